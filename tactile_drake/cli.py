@@ -1,0 +1,101 @@
+"""The `tactile-drake` command: run | calibrate | diagrams."""
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from tactile_drake.scenario import ScenarioError
+
+
+def _cmd_run(args) -> int:
+    from tactile_drake.runner import run
+    from tactile_drake.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    meshcat = None
+    if args.meshcat or args.html:
+        from pydrake.geometry import Meshcat, MeshcatParams
+
+        meshcat = Meshcat(MeshcatParams(host="localhost"))
+        if args.meshcat:
+            print(f"Meshcat is live at {meshcat.web_url()}")
+    result = run(
+        scenario,
+        args.out,
+        meshcat=meshcat,
+        html_path=args.html,
+        progress=not args.no_progress,
+    )
+    print(f"wrote {Path(args.out) / 'summary.json'} (status {result.summary['status']})")
+    if args.html:
+        print(f"wrote {args.html}")
+    return 0 if result.summary["status"] == "ok" else 1
+
+
+def calibration_table() -> dict:
+    """name -> (probe-measured stiffness, Table II value or None), for every library material."""
+    from tactile_drake.contact_probe import reference_block_stiffness_n_per_m
+    from tactile_drake.materials import LIBRARY, TABLE_II_STIFFNESS_N_PER_M, calibrated_pressure_gradient
+
+    table = {}
+    for name, material in LIBRARY.items():
+        gradient = calibrated_pressure_gradient(material.stiffness_n_per_m)
+        table[name] = (
+            reference_block_stiffness_n_per_m(gradient),
+            TABLE_II_STIFFNESS_N_PER_M.get(name),
+            gradient,
+        )
+    return table
+
+
+def _cmd_calibrate(args) -> int:
+    table = calibration_table()
+    if args.json:
+        print(json.dumps({name: round(k, 3) for name, (k, _, _) in table.items()}))
+        return 0
+    print("Probe: forearm (r = 0.030 m) across the 0.10 m face of a 0.20 x 0.10 x 0.20 m block,")
+    print("secant stiffness between 1 N and 3 N of normal force.\n")
+    print(f"{'material':<14} {'probe k [N/m]':>14} {'Table II k_o':>13} {'error':>7} {'G [Pa/m]':>11}")
+    for name, (k, paper, gradient) in table.items():
+        paper_text = f"{paper:13.2f}" if paper else f"{'-':>13}"
+        error = f"{100 * (k - paper) / paper:+6.2f}%" if paper else f"{'-':>7}"
+        print(f"{name:<14} {k:14.2f} {paper_text} {error} {gradient:11.4g}")
+    print(f"\naluminium / wood = {table['aluminium'][0] / table['wood'][0]:.0f}")
+    return 0
+
+
+def _cmd_diagrams(args) -> int:
+    from tactile_drake.diagrams import write_diagrams
+
+    for path in write_diagrams(args.out):
+        print(f"wrote {path}")
+    return 0
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="tactile-drake", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="simulate a scenario and write summary.json, log.npz, plots")
+    run.add_argument("scenario", help="scenario YAML file")
+    run.add_argument("--out", required=True, help="output folder")
+    run.add_argument("--meshcat", action="store_true", help="show the run live in Meshcat")
+    run.add_argument("--html", help="save the Meshcat recording as standalone HTML here")
+    run.add_argument("--no-progress", action="store_true", help="no progress bar")
+    run.set_defaults(func=_cmd_run)
+    calibrate = sub.add_parser("calibrate", help="probe every library material's stiffness")
+    calibrate.add_argument("--json", action="store_true", help='print {"sponge": k, ...} in N/m')
+    calibrate.set_defaults(func=_cmd_calibrate)
+    diagrams = sub.add_parser("diagrams", help="write the Graphviz of every shipped diagram")
+    diagrams.add_argument("--out", default="diagrams", help="output folder (default diagrams/)")
+    diagrams.set_defaults(func=_cmd_diagrams)
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ScenarioError as e:
+        print(f"tactile-drake: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,194 @@
+"""One builder per task: scenario -> Diagram; and the Graphviz export of every shipped diagram."""
+
+import dataclasses
+import subprocess
+from pathlib import Path
+
+import numpy as np
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Adder, LogVectorOutput, RandomSource
+from pydrake.common import RandomDistribution
+
+from tactile_drake.arms import ElasticArm, add_arm, elastic_arm
+from tactile_drake.gravity_model import GravityModel
+from tactile_drake.objects import PlacedObject, add_object
+from tactile_drake.scenario import Scenario
+from tactile_drake.sensor_model import TorqueSensorModel
+from tactile_drake.systems.encoders import Encoders
+from tactile_drake.systems.motor_drive import MotorDrive
+from tactile_drake.systems.press_controller import PressController
+from tactile_drake.systems.torque_sensor import TorqueSensor
+from tactile_drake.truth import ContactTruth
+
+
+@dataclasses.dataclass
+class Station:
+    """A built task diagram and the handles a runner needs."""
+
+    diagram: Diagram
+    plant: object  # MultibodyPlant
+    arm: ElasticArm
+    objects: list  # of PlacedObject
+    loggers: dict  # signal name -> VectorLogSink
+    visualizer: object = None  # MeshcatVisualizer, where a Meshcat was given
+
+
+def _add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario):
+    """The plant with the arm and the scenario's objects, its springs, drives and sensors."""
+    config = MultibodyPlantConfig(
+        time_step=scenario.time_step_s,
+        contact_model="hydroelastic_with_fallback",
+        discrete_contact_approximation="sap",
+    )
+    plant, scene_graph = AddMultibodyPlant(config, builder)
+    instance = add_arm(plant, scenario.arm)
+    objects = [add_object(plant, spec) for spec in scenario.objects]
+    plant.Finalize()
+    arm = elastic_arm(plant, instance)
+
+    sensor_spec = scenario.sensor
+    sensor_model = TorqueSensorModel(
+        full_scale_nm=arm.params.sensor_full_scale_nm,
+        nonlinearity_fraction=sensor_spec.nonlinearity_fraction_of_full_scale,
+        noise_fraction=sensor_spec.noise_fraction_of_full_scale,
+        quantization_bits=sensor_spec.quantization_bits,
+        saturate=sensor_spec.saturate,
+    )
+    sensor = builder.AddNamedSystem("torque_sensor", TorqueSensor(arm, sensor_model))
+    noise = builder.AddNamedSystem(
+        "sensor_noise",
+        RandomSource(RandomDistribution.kGaussian, arm.num_joints, sensor_spec.period_s),
+    )
+    encoders = builder.AddNamedSystem("encoders", Encoders(arm, sensor_spec.period_s))
+    drive = builder.AddNamedSystem("motor_drive", MotorDrive(arm))
+    forces = builder.AddNamedSystem("generalized_force_sum", Adder(2, arm.num_velocities))
+    truth = builder.AddNamedSystem("contact_truth", ContactTruth(plant, instance))
+
+    state = plant.get_state_output_port()
+    builder.Connect(state, sensor.GetInputPort("plant_state"))
+    builder.Connect(noise.get_output_port(0), sensor.GetInputPort("noise"))
+    builder.Connect(state, encoders.GetInputPort("plant_state"))
+    builder.Connect(state, drive.GetInputPort("plant_state"))
+    builder.Connect(sensor.GetOutputPort("generalized_force"), forces.get_input_port(0))
+    builder.Connect(drive.GetOutputPort("friction_generalized_force"), forces.get_input_port(1))
+    builder.Connect(forces.get_output_port(), plant.get_applied_generalized_force_input_port())
+    builder.Connect(drive.GetOutputPort("actuation"), plant.get_actuation_input_port())
+    builder.Connect(plant.get_contact_results_output_port(), truth.GetInputPort("contact_results"))
+    return plant, scene_graph, arm, objects, sensor, encoders, drive, truth
+
+
+def set_resting_start(plant, arm: ElasticArm, link_angles_rad) -> None:
+    """Default state: links at `link_angles_rad`, each motor ahead by the spring deflection that
+    carries the model gravity torque, so the arm starts at rest."""
+    deflection = GravityModel(arm.name).torque_nm(link_angles_rad) / arm.params.spring_stiffness_nm_per_rad
+    for i, name in enumerate(arm.params.joint_names):
+        plant.GetJointByName(name, arm.model_instance).set_default_angle(link_angles_rad[i])
+        plant.GetJointByName(name + "_motor", arm.model_instance).set_default_angle(
+            link_angles_rad[i] + deflection[i]
+        )
+
+
+def build_press(scenario: Scenario, meshcat=None) -> Station:
+    """The `press` task: the forearm moves into an object and holds a set force.
+
+    Args:
+        scenario: a validated scenario with task `press`.
+        meshcat: a pydrake Meshcat to draw to, or None.
+    """
+    builder = DiagramBuilder()
+    plant, scene_graph, arm, objects, sensor, encoders, drive, truth = _add_elastic_arm_plant(
+        builder, scenario
+    )
+    press = scenario.press
+    start = np.radians(press.start_angles_deg)
+    motor_start = start + (
+        GravityModel(arm.name).torque_nm(start) / arm.params.spring_stiffness_nm_per_rad
+    )
+    set_resting_start(plant, arm, start)
+    controller = builder.AddNamedSystem(
+        "press_controller",
+        PressController(
+            arm,
+            start_angles_rad=motor_start,
+            approach_velocity_rad_per_s=np.radians(press.approach_velocity_deg_per_s),
+            press_joint=3,
+            force_setpoint_n=press.force_setpoint_n,
+            contact_lever_m=press.contact_lever_m,
+            contact_threshold_nm=press.contact_threshold_nm,
+            period_s=scenario.sensor.period_s,
+        ),
+    )
+    builder.Connect(encoders.GetOutputPort("motor_angles_rad"), controller.GetInputPort("motor_angles_rad"))
+    builder.Connect(
+        encoders.GetOutputPort("motor_velocities_rad_per_s"),
+        controller.GetInputPort("motor_velocities_rad_per_s"),
+    )
+    builder.Connect(sensor.GetOutputPort("measured_torque_nm"), controller.GetInputPort("measured_torque_nm"))
+    builder.Connect(
+        controller.GetOutputPort("motor_torque_command_nm"), drive.GetInputPort("motor_torque_command_nm")
+    )
+    period = scenario.sensor.period_s
+    loggers = {
+        "plant_state": LogVectorOutput(plant.get_state_output_port(), builder, period),
+        "measured_torque_nm": LogVectorOutput(sensor.GetOutputPort("measured_torque_nm"), builder, period),
+        "spring_torque_nm": LogVectorOutput(sensor.GetOutputPort("spring_torque_nm"), builder, period),
+        "motor_angles_rad": LogVectorOutput(encoders.GetOutputPort("motor_angles_rad"), builder, period),
+        "external_torque_nm": LogVectorOutput(controller.GetOutputPort("external_torque_nm"), builder, period),
+        "motor_torque_command_nm": LogVectorOutput(
+            controller.GetOutputPort("motor_torque_command_nm"), builder, period
+        ),
+        "stage": LogVectorOutput(controller.GetOutputPort("stage"), builder, period),
+        "contact_truth": LogVectorOutput(truth.GetOutputPort("truth"), builder, period),
+    }
+    for name, logger in loggers.items():
+        logger.set_name(f"log_{name}")
+    visualizer = None
+    if meshcat is not None:
+        from tactile_drake.visualization import add_meshcat
+
+        visualizer = add_meshcat(builder, plant, scene_graph, meshcat)
+    diagram = builder.Build()
+    diagram.set_name(f"{scenario.task}_{scenario.arm}")
+    return Station(diagram, plant, arm, objects, loggers, visualizer)
+
+
+BUILDERS = {"press": build_press}
+
+
+def build_station(scenario: Scenario, meshcat=None) -> Station:
+    return BUILDERS[scenario.task](scenario, meshcat)
+
+
+def graphviz_string(diagram: Diagram) -> str:
+    """The diagram's Graphviz source, one level deep (the plant and each LeafSystem a node)."""
+    return diagram.GetGraphvizString(max_depth=1)
+
+
+def shipped_scenarios() -> dict:
+    """name -> scenario path of every diagram shipped in diagrams/."""
+    from tactile_drake.paths import examples_dir
+
+    return {"press": examples_dir() / "scenarios" / "press_sponge.yaml"}
+
+
+def write_diagrams(out_dir: Path) -> list:
+    """Writes `<name>.dot` and `<name>.svg` (when Graphviz's `dot` is there) for every shipped
+    diagram; returns the paths written."""
+    from tactile_drake.scenario import load_scenario
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, path in shipped_scenarios().items():
+        station = build_station(load_scenario(path))
+        dot_path = out_dir / f"{name}.dot"
+        dot_path.write_text(graphviz_string(station.diagram))
+        written.append(dot_path)
+        svg_path = out_dir / f"{name}.svg"
+        try:
+            subprocess.run(["dot", "-Tsvg", str(dot_path), "-o", str(svg_path)], check=True)
+            written.append(svg_path)
+        except FileNotFoundError:
+            print("Graphviz's `dot` is not installed: wrote the .dot files only")
+    return written

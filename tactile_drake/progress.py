@@ -1,0 +1,39 @@
+"""A text progress bar over simulated time, for long runs."""
+
+import sys
+import time
+
+
+class ProgressBar:
+    """Prints `[#####.....]  3.2 / 6.0 s sim, RTF 0.7` to stderr, refreshed in place."""
+
+    def __init__(self, total_s: float, width: int = 30, stream=None):
+        self._total = total_s
+        self._width = width
+        self._stream = stream or sys.stderr
+        self._start = time.perf_counter()
+        self._interactive = self._stream.isatty()
+        self._printed_tenths = -1
+
+    def update(self, sim_time_s: float) -> None:
+        fraction = min(sim_time_s / self._total, 1.0) if self._total > 0 else 1.0
+        if not self._interactive:  # a log file: one line every tenth of the run
+            tenths = int(fraction * 10 + 1e-9)
+            if tenths == self._printed_tenths:
+                return
+            self._printed_tenths = tenths
+        filled = int(round(fraction * self._width))
+        elapsed = time.perf_counter() - self._start
+        rtf = sim_time_s / elapsed if elapsed > 0 else 0.0
+        self._stream.write(
+            ("\r" if self._interactive else "")
+            + f"[{'#' * filled}{'.' * (self._width - filled)}] "
+            f"{sim_time_s:5.1f} / {self._total:.1f} s simulated, real-time factor {rtf:.2f}"
+            + ("" if self._interactive else "\n")
+        )
+        self._stream.flush()
+
+    def close(self) -> None:
+        if self._interactive:
+            self._stream.write("\n")
+        self._stream.flush()

@@ -1,0 +1,243 @@
+"""The typed YAML scenario (the schema of DESIGN.md) and its validation.
+
+Loading goes through `pydrake.common.yaml.yaml_load_typed`; before that, `check_schema` walks the
+raw YAML against the dataclasses so that a bad key or value is reported by its path
+(`objects[0].material.stiffness_n_per_m`) in one line.
+"""
+
+import dataclasses
+import math
+import typing
+from pathlib import Path
+
+import yaml
+from pydrake.common.yaml import yaml_load_typed
+
+from tactile_drake.materials import custom_material, material_by_name
+
+TASKS = ("press",)
+SHAPES = ("box", "cylinder", "sphere", "table")
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be run; the message names the offending key."""
+
+
+@dataclasses.dataclass
+class CustomMaterial:
+    # Nominal secant stiffness on the reference block (see tactile_drake.materials), N/m.
+    stiffness_n_per_m: float = math.nan
+
+
+@dataclasses.dataclass
+class ObjectSpec:
+    # Name of the object in the plant and in Meshcat.
+    name: str = "object"
+    # box | cylinder | sphere | table (a table is a large box).
+    shape: str = "box"
+    # box and table [x, y, z]; cylinder [radius, length]; sphere [radius]; metres.
+    size_m: typing.List[float] = dataclasses.field(default_factory=lambda: [0.1, 0.1, 0.1])
+    # Position of the object's centre in the world (the shoulder is the origin), metres.
+    position_m: typing.List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
+    # Orientation as roll, pitch, yaw, degrees (a cylinder's axis is its z).
+    rpy_deg: typing.List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
+    # A library name (sponge, rubber_sponge, rubber, wood, aluminium) or {stiffness_n_per_m: k}.
+    material: typing.Union[str, CustomMaterial] = "wood"
+
+
+@dataclasses.dataclass
+class SensorSpec:
+    # Non-linearity: maximum deviation from the best-fit line, fraction of full scale.
+    nonlinearity_fraction_of_full_scale: float = 0.025
+    # Standard deviation of white noise, fraction of full scale.
+    noise_fraction_of_full_scale: float = 0.0005
+    # ADC bits over [-full scale, full scale]; 0 turns quantisation off.
+    quantization_bits: int = 12
+    # Whether readings clip at full scale.
+    saturate: bool = True
+    # Sample period of the torque sensors and encoders, seconds.
+    period_s: float = 0.001
+
+
+@dataclasses.dataclass
+class PressSpec:
+    # Joint angles at t = 0 (joints 1-4), degrees.
+    start_angles_deg: typing.List[float] = dataclasses.field(
+        default_factory=lambda: [0.0, 0.0, 0.0, 100.0]
+    )
+    # Joint velocities of the approach, degrees per second.
+    approach_velocity_deg_per_s: typing.List[float] = dataclasses.field(
+        default_factory=lambda: [0.0, 0.0, 0.0, -8.0]
+    )
+    # Normal force to hold once in contact, newtons.
+    force_setpoint_n: float = 3.0
+    # Where that force is taken to act: distance from the elbow along the forearm, metres.
+    contact_lever_m: float = 0.12
+    # External elbow torque that ends the approach, newton-metres.
+    contact_threshold_nm: float = 0.08
+
+
+@dataclasses.dataclass
+class Scenario:
+    # tsetserukou (more arms come with their tasks).
+    arm: str = "tsetserukou"
+    # press (more tasks come with their issues).
+    task: str = "press"
+    # Simulated time, seconds.
+    duration_s: float = 6.0
+    # Seed of the sensors' noise.
+    seed: int = 0
+    # Time step of the discrete plant (SAP), seconds.
+    time_step_s: float = 0.001
+    # The objects in the world.
+    objects: typing.List[ObjectSpec] = dataclasses.field(default_factory=list)
+    # The torque sensor and encoder model.
+    sensor: SensorSpec = dataclasses.field(default_factory=SensorSpec)
+    # The press task.
+    press: PressSpec = dataclasses.field(default_factory=PressSpec)
+
+
+def _type_name(t) -> str:
+    return getattr(t, "__name__", str(t))
+
+
+def check_schema(value, schema, path: str) -> None:
+    """Raises ScenarioError naming `path` where raw YAML `value` does not fit type `schema`."""
+    origin = typing.get_origin(schema)
+    if dataclasses.is_dataclass(schema):
+        if not isinstance(value, dict):
+            raise ScenarioError(f"{path or 'scenario'}: expected a mapping, got {value!r}")
+        hints = typing.get_type_hints(schema)
+        for key, item in value.items():
+            where = f"{path}.{key}" if path else str(key)
+            if key not in hints:
+                raise ScenarioError(
+                    f"{where}: unknown key; expected one of {', '.join(hints)}"
+                )
+            check_schema(item, hints[key], where)
+    elif origin is typing.Union:
+        options = typing.get_args(schema)
+        if isinstance(value, dict):
+            (dataclass_type,) = [t for t in options if dataclasses.is_dataclass(t)]
+            check_schema(value, dataclass_type, path)
+        elif not isinstance(value, str):
+            raise ScenarioError(f"{path}: expected a name or a mapping, got {value!r}")
+    elif origin is list:
+        (item_type,) = typing.get_args(schema)
+        if not isinstance(value, list):
+            raise ScenarioError(f"{path}: expected a list, got {value!r}")
+        for i, item in enumerate(value):
+            check_schema(item, item_type, f"{path}[{i}]")
+    elif schema is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ScenarioError(f"{path}: expected a number, got {value!r}")
+        if not math.isfinite(value):
+            raise ScenarioError(f"{path}: expected a finite number, got {value!r}")
+    elif schema is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ScenarioError(f"{path}: expected an integer, got {value!r}")
+    elif schema is bool:
+        if not isinstance(value, bool):
+            raise ScenarioError(f"{path}: expected true or false, got {value!r}")
+    elif schema is str:
+        if not isinstance(value, str):
+            raise ScenarioError(f"{path}: expected a string, got {value!r}")
+    else:
+        raise TypeError(f"check_schema: unsupported type {_type_name(schema)} at {path}")
+
+
+class _Tagged(dict):
+    """A mapping that YAML writes with a `!CustomMaterial` tag, as yaml_load_typed wants it."""
+
+
+yaml.SafeDumper.add_representer(
+    _Tagged, lambda dumper, data: dumper.represent_mapping("!CustomMaterial", dict(data))
+)
+
+_SIZE_LENGTHS = {"box": 3, "table": 3, "cylinder": 2, "sphere": 1}
+
+
+def validate(scenario: Scenario) -> Scenario:
+    """Checks what the types alone do not: names, lengths, signs. Raises ScenarioError."""
+    if scenario.arm != "tsetserukou":
+        raise ScenarioError(f"arm: unknown arm {scenario.arm!r}; available: tsetserukou")
+    if scenario.task not in TASKS:
+        raise ScenarioError(f"task: unknown task {scenario.task!r}; available: {', '.join(TASKS)}")
+    for key in ("duration_s", "time_step_s"):
+        if not getattr(scenario, key) > 0:
+            raise ScenarioError(f"{key}: must be positive, got {getattr(scenario, key)!r}")
+    names = set()
+    for i, obj in enumerate(scenario.objects):
+        where = f"objects[{i}]"
+        if obj.name in names:
+            raise ScenarioError(f"{where}.name: {obj.name!r} is used twice")
+        names.add(obj.name)
+        if obj.shape not in SHAPES:
+            raise ScenarioError(
+                f"{where}.shape: unknown shape {obj.shape!r}; expected {', '.join(SHAPES)}"
+            )
+        if len(obj.size_m) != _SIZE_LENGTHS[obj.shape] or min(obj.size_m) <= 0:
+            raise ScenarioError(
+                f"{where}.size_m: a {obj.shape} needs {_SIZE_LENGTHS[obj.shape]} positive "
+                f"lengths, got {obj.size_m}"
+            )
+        for key in ("position_m", "rpy_deg"):
+            if len(getattr(obj, key)) != 3:
+                raise ScenarioError(f"{where}.{key}: expected 3 numbers, got {getattr(obj, key)}")
+        try:
+            resolve_material(obj.material)
+        except ValueError as e:
+            suffix = ".stiffness_n_per_m" if isinstance(obj.material, CustomMaterial) else ""
+            raise ScenarioError(f"{where}.material{suffix}: {e}") from None
+    press = scenario.press
+    for key in ("start_angles_deg", "approach_velocity_deg_per_s"):
+        if len(getattr(press, key)) != 4:
+            raise ScenarioError(f"press.{key}: expected 4 numbers, got {getattr(press, key)}")
+    for key in ("force_setpoint_n", "contact_lever_m", "contact_threshold_nm"):
+        if not getattr(press, key) > 0:
+            raise ScenarioError(f"press.{key}: must be positive, got {getattr(press, key)!r}")
+    if not press.force_setpoint_n <= 10.0:
+        raise ScenarioError("press.force_setpoint_n: at most 10 N keeps the forearm safe")
+    if not any(press.approach_velocity_deg_per_s):
+        raise ScenarioError("press.approach_velocity_deg_per_s: at least one joint must move")
+    if not 0 < scenario.sensor.period_s <= 0.01:
+        raise ScenarioError("sensor.period_s: must be in (0, 0.01] s")
+    return scenario
+
+
+def resolve_material(material):
+    """The library Material of a scenario's `material` value."""
+    if isinstance(material, CustomMaterial):
+        return custom_material(material.stiffness_n_per_m)
+    return material_by_name(material)
+
+
+def load_scenario_text(text: str, source: str = "scenario") -> Scenario:
+    """Parses and validates a scenario from YAML text; raises ScenarioError with the key's path."""
+    try:
+        raw = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise ScenarioError(f"{source}: not valid YAML: {str(e).splitlines()[0]}") from None
+    if raw is None:
+        raw = {}
+    check_schema(raw, Scenario, "")
+    for obj in raw.get("objects") or []:
+        if isinstance(obj.get("material"), dict):
+            obj["material"] = _Tagged(obj["material"])
+    try:
+        scenario = yaml_load_typed(
+            schema=Scenario, data=yaml.safe_dump(raw), allow_schema_with_no_yaml=True
+        )
+    except (RuntimeError, ValueError) as e:
+        raise ScenarioError(f"{source}: {str(e).splitlines()[0]}") from None
+    return validate(scenario)
+
+
+def load_scenario(path) -> Scenario:
+    """Loads and validates a scenario file."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise ScenarioError(f"{path}: cannot read: {e.strerror}") from None
+    return load_scenario_text(text, str(path))

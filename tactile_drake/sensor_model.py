@@ -1,0 +1,106 @@
+"""The optical torque sensor's reading as plain functions (seed 000, section II).
+
+reading = quantise(saturate(tau + nonlinearity(tau) + noise))
+
+The seed's sensors have ranges of +/-12.5, 10.5, 4.5 and 4.5 Nm and a non-linearity of 2.5 % of full
+scale, "the maximum deviated value from the best-fit line". The deviation here is the fixed smooth
+cubic d(x) = A (x^3 - 3x/5), x = tau / FS, which is orthogonal to 1 and x on [-1, 1], so the best-fit
+line of reading against load is the identity and max |d| = 0.4 A (at the ends) = fraction * FS.
+"""
+
+import dataclasses
+
+import numpy as np
+
+
+@dataclasses.dataclass(frozen=True)
+class TorqueSensorModel:
+    """How one set of torque sensors reads; every array has one entry per joint."""
+
+    full_scale_nm: np.ndarray  # +/- range; the reading saturates there
+    nonlinearity_fraction: float = 0.025  # max deviation from the best-fit line / full scale
+    noise_fraction: float = 0.0005  # standard deviation of white noise / full scale
+    quantization_bits: int = 12  # ADC bits over the full range [-FS, FS]; 0 = no quantisation
+    saturate: bool = True
+
+    def resolution_nm(self) -> np.ndarray:
+        if self.quantization_bits <= 0:
+            return np.zeros_like(self.full_scale_nm)
+        return 2.0 * self.full_scale_nm / 2**self.quantization_bits
+
+
+def nonlinearity_nm(torque_nm, full_scale_nm, fraction):
+    """The fixed deviation of the reading from the best-fit line: A (x^3 - 0.6 x), A = FS f / 0.4."""
+    x = np.asarray(torque_nm) / full_scale_nm
+    return (fraction * full_scale_nm / 0.4) * (x**3 - 0.6 * x)
+
+
+def quantize(value, resolution):
+    """Rounds to the nearest multiple of `resolution` (elementwise; 0 leaves a value as it is)."""
+    value = np.asarray(value, dtype=float)
+    resolution = np.broadcast_to(resolution, value.shape)
+    out = value.copy()
+    mask = resolution > 0
+    out[mask] = np.round(value[mask] / resolution[mask]) * resolution[mask]
+    return out
+
+
+def sensor_reading_nm(model: TorqueSensorModel, torque_nm, standard_normal):
+    """The reading of sensors carrying `torque_nm`, with `standard_normal` samples for the noise."""
+    fs = model.full_scale_nm
+    reading = (
+        np.asarray(torque_nm)
+        + nonlinearity_nm(torque_nm, fs, model.nonlinearity_fraction)
+        + model.noise_fraction * fs * np.asarray(standard_normal)
+    )
+    if model.saturate:
+        reading = np.clip(reading, -fs, fs)
+    return quantize(reading, model.resolution_nm())
+
+
+@dataclasses.dataclass(frozen=True)
+class Calibration:
+    gain: float  # reading per newton-metre of load, from the best-fit line
+    offset_nm: float
+    nonlinearity_fraction_of_full_scale: float  # max |residual| from the best-fit line / FS
+
+
+def calibrate_from_weights(load_nm, mean_reading_nm, full_scale_nm) -> Calibration:
+    """Least-squares line of reading against known load (reference weights on a lever arm), as the
+    seed calibrates its sensors, and the non-linearity as the largest deviation from that line."""
+    load = np.asarray(load_nm, dtype=float)
+    reading = np.asarray(mean_reading_nm, dtype=float)
+    gain, offset = np.polyfit(load, reading, 1)
+    residual = reading - (gain * load + offset)
+    return Calibration(float(gain), float(offset), float(np.max(np.abs(residual)) / full_scale_nm))
+
+
+def weights_on_lever_calibration(
+    model: TorqueSensorModel,
+    joint: int,
+    lever_m: float = 0.2,
+    num_weights: int = 21,
+    samples_per_weight: int = 200,
+    seed: int = 0,
+) -> Calibration:
+    """The seed's calibration of one sensor: reference weights hung on a lever arm.
+
+    Weights from -FS to +FS in `num_weights` steps (a negative weight hangs on the other side of
+    the lever) load the sensor with m g lever; the mean of `samples_per_weight` noisy readings is
+    fitted against the load.
+    """
+    g = 9.81
+    fs = model.full_scale_nm[joint]
+    masses_kg = np.linspace(-fs, fs, num_weights) / (g * lever_m)
+    load = masses_kg * g * lever_m
+    rng = np.random.default_rng(seed)
+    n = len(model.full_scale_nm)
+    readings = []
+    for tau in load:
+        torque = np.zeros((samples_per_weight, n))
+        torque[:, joint] = tau
+        samples = np.array(
+            [sensor_reading_nm(model, t, rng.standard_normal(n)) for t in torque]
+        )
+        readings.append(samples[:, joint].mean())
+    return calibrate_from_weights(load, readings, fs)

@@ -1,0 +1,102 @@
+"""Ground truth from the plant's contact results: for logs and scores only.
+
+Nothing in perception or control may read these ports; they feed loggers and `summary.json`.
+"""
+
+import numpy as np
+from pydrake.multibody.plant import ContactResults, MultibodyPlant
+from pydrake.systems.framework import LeafSystem
+
+from tactile_drake.contact_probe import ContactProbe
+from tactile_drake.objects import PlacedObject, outward_normal_O
+
+# Layout of the truth vector: force on the arm (3), its magnitude (1), the force-weighted contact
+# centroid (3), the mean contact normal pointing into the arm (3), the number of contacts (1) and
+# the index of the arm body that carries the largest force (1; -1 without contact).
+TRUTH_SIZE = 12
+
+
+class ContactTruth(LeafSystem):
+    """The total contact force the world exerts on the arm, where, and along which normal.
+
+    Input ports:
+        contact_results: the plant's ContactResults.
+    Output ports:
+        truth: [force_W (N, 3), |force| (N), centroid_W (m, 3), normal_W (3), contact count,
+            body index of the most loaded arm link].
+    """
+
+    def __init__(self, plant: MultibodyPlant, arm_instance):
+        super().__init__()
+        self._arm_bodies = set(plant.GetBodyIndices(arm_instance))
+        self._geometry_body = {
+            g: int(b)
+            for b in self._arm_bodies
+            for g in plant.GetCollisionGeometriesForBody(plant.get_body(b))
+        }
+        self._arm_geometries = set(self._geometry_body)
+        self._results_port = self.DeclareAbstractInputPort(
+            "contact_results", plant.get_contact_results_output_port().Allocate()
+        )
+        self.DeclareVectorOutputPort("truth", TRUTH_SIZE, self._calc)
+
+    def _calc(self, context, output):
+        results: ContactResults = self._results_port.Eval(context)
+        forces, points, bodies = [], [], []
+        for i in range(results.num_hydroelastic_contacts()):
+            info = results.hydroelastic_contact_info(i)
+            surface = info.contact_surface()
+            f = info.F_Ac_W().translational()  # on the body of geometry M
+            if surface.id_M() in self._arm_geometries:
+                forces.append(f)
+                bodies.append(self._geometry_body[surface.id_M()])
+            elif surface.id_N() in self._arm_geometries:
+                forces.append(-f)
+                bodies.append(self._geometry_body[surface.id_N()])
+            else:
+                continue
+            points.append(surface.centroid())
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)
+            a, b = info.bodyA_index() in self._arm_bodies, info.bodyB_index() in self._arm_bodies
+            if a == b:
+                continue  # the arm touching itself, or nothing of the arm
+            f = info.contact_force()  # on body B
+            forces.append(f if b else -f)
+            bodies.append(int(info.bodyB_index() if b else info.bodyA_index()))
+            points.append(info.contact_point())
+        out = np.zeros(TRUTH_SIZE)
+        out[11] = -1
+        if forces:
+            total = np.sum(forces, axis=0)
+            weights = np.array([np.linalg.norm(f) for f in forces])
+            weights = weights / weights.sum() if weights.sum() > 0 else np.full(len(forces), 1 / len(forces))
+            magnitude = np.linalg.norm(total)
+            out[0:3] = total
+            out[3] = magnitude
+            out[4:7] = weights @ np.array(points)
+            out[7:10] = total / magnitude if magnitude > 0 else 0.0
+            out[10] = len(forces)
+            out[11] = bodies[int(np.argmax(weights))]
+        output.SetFromVector(out)
+
+
+def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W):
+    """The object's own stiffness where the arm touched it: the forearm probe at the contact
+    centroid, along the undeformed surface's normal there, with the forearm's axis (world frame).
+    """
+    R_OW = obj.X_WO.rotation().inverse()
+    centroid_O = obj.X_WO.inverse() @ np.asarray(centroid_W)
+    normal_O = outward_normal_O(obj.shape, obj.spec.size_m, centroid_O)
+    # Start the probe 2 cm outside the (deformed) contact so the search brackets the first touch.
+    start_O = centroid_O + 0.02 * normal_O
+    probe = ContactProbe(
+        obj.shape,
+        obj.spec.size_m,
+        obj.hydroelastic_modulus_pa,
+        surface_point_m=start_O,
+        normal=normal_O,
+        probe_axis=R_OW @ np.asarray(forearm_axis_W),
+        max_depth_m=0.065,
+    )
+    return probe.secant_stiffness().stiffness_n_per_m
