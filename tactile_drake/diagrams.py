@@ -1,6 +1,7 @@
 """One builder per task: scenario -> Diagram; and the Graphviz export of every shipped diagram."""
 
 import dataclasses
+import re
 import subprocess
 from pathlib import Path
 
@@ -161,8 +162,26 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
 
 
 def graphviz_string(diagram: Diagram) -> str:
-    """The diagram's Graphviz source, one level deep (the plant and each LeafSystem a node)."""
-    return diagram.GetGraphvizString(max_depth=1)
+    """The diagram's Graphviz source, one level deep (the plant and each LeafSystem a node).
+
+    Drake names nodes by system id (`s203`, `cluster222diagram`), which depends on how many
+    systems the process made before; they are renumbered in order of first appearance, and the
+    edges sorted, so that the text depends on the wiring alone.
+    """
+    dot = diagram.GetGraphvizString(max_depth=1)
+    ids = {}
+    pattern = re.compile(r"\b(_|cluster|s)(\d+)(?=[a-z:\s\[]|$)", re.MULTILINE)
+
+    def renumber(match):
+        number = ids.setdefault(match.group(2), len(ids))
+        return f"{match.group(1)}{number}"
+
+    lines = pattern.sub(renumber, dot).splitlines()
+    # Drake writes the edges in an order of its own (it varies from run to run): sort them.
+    edges = sorted(line for line in lines if "->" in line)
+    first = next(i for i, line in enumerate(lines) if "->" in line)
+    others = [line for line in lines if "->" not in line]
+    return "\n".join(others[:first] + edges + others[first:]) + "\n"
 
 
 def shipped_scenarios() -> dict:

@@ -1,11 +1,13 @@
 """The optical torque sensor's reading as plain functions (seed 000, section II).
 
-reading = quantise(saturate(tau + nonlinearity(tau) + noise))
+reading = quantise(f(saturate(tau)) + noise),   f(tau) = tau + nonlinearity(tau)
 
 The seed's sensors have ranges of +/-12.5, 10.5, 4.5 and 4.5 Nm and a non-linearity of 2.5 % of full
 scale, "the maximum deviated value from the best-fit line". The deviation here is the fixed smooth
 cubic d(x) = A (x^3 - 3x/5), x = tau / FS, which is orthogonal to 1 and x on [-1, 1], so the best-fit
 line of reading against load is the identity and max |d| = 0.4 A (at the ends) = fraction * FS.
+Saturation acts on the load: beyond +/-FS the spring member's travel (or the photo-interrupter's
+output) ends, so the reading stays at f(+/-FS).
 """
 
 import dataclasses
@@ -38,23 +40,20 @@ def nonlinearity_nm(torque_nm, full_scale_nm, fraction):
 def quantize(value, resolution):
     """Rounds to the nearest multiple of `resolution` (elementwise; 0 leaves a value as it is)."""
     value = np.asarray(value, dtype=float)
-    resolution = np.broadcast_to(resolution, value.shape)
-    out = value.copy()
-    mask = resolution > 0
-    out[mask] = np.round(value[mask] / resolution[mask]) * resolution[mask]
-    return out
+    resolution = np.broadcast_to(np.asarray(resolution, dtype=float), value.shape)
+    safe = np.where(resolution > 0, resolution, 1.0)
+    return np.where(resolution > 0, np.round(value / safe) * safe, value)
 
 
 def sensor_reading_nm(model: TorqueSensorModel, torque_nm, standard_normal):
     """The reading of sensors carrying `torque_nm`, with `standard_normal` samples for the noise."""
     fs = model.full_scale_nm
+    load = np.clip(torque_nm, -fs, fs) if model.saturate else np.asarray(torque_nm, dtype=float)
     reading = (
-        np.asarray(torque_nm)
-        + nonlinearity_nm(torque_nm, fs, model.nonlinearity_fraction)
+        load
+        + nonlinearity_nm(load, fs, model.nonlinearity_fraction)
         + model.noise_fraction * fs * np.asarray(standard_normal)
     )
-    if model.saturate:
-        reading = np.clip(reading, -fs, fs)
     return quantize(reading, model.resolution_nm())
 
 
@@ -79,13 +78,14 @@ def weights_on_lever_calibration(
     model: TorqueSensorModel,
     joint: int,
     lever_m: float = 0.2,
-    num_weights: int = 21,
+    num_weights: int = 81,
     samples_per_weight: int = 200,
     seed: int = 0,
 ) -> Calibration:
     """The seed's calibration of one sensor: reference weights hung on a lever arm.
 
-    Weights from -FS to +FS in `num_weights` steps (a negative weight hangs on the other side of
+    Weights from -FS to +FS in `num_weights` steps (with fewer, the discrete best-fit line bends
+    toward the ends and the figure comes out lower: 2.14 % FS with 21 weights, 2.40 % with 81) (a negative weight hangs on the other side of
     the lever) load the sensor with m g lever; the mean of `samples_per_weight` noisy readings is
     fitted against the load.
     """

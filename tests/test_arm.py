@@ -1,0 +1,85 @@
+"""The arm model against the seed's kinematics (eqs. 7-8), gravity (eq. 1) and stiffness."""
+
+import numpy as np
+import pytest
+from pydrake.multibody.plant import MultibodyPlant
+
+from tactile_drake.arms import TSETSERUKOU, add_arm, elastic_arm, forearm_contact_stiffness_n_per_m, set_arm_angles
+from tactile_drake.gravity_model import GravityModel, planar_gravity_torque_nm
+
+L1, L2 = 0.308, 0.241
+
+
+def seed_elbow_and_tip(theta):
+    s, c = np.sin(theta), np.cos(theta)
+    p_e = np.array([L1 * s[0] * c[1], L1 * s[1], -L1 * c[0] * c[1]])  # eq. (8)
+    p_t = np.array(  # eq. (7)
+        [
+            L2 * (s[0] * s[1] * s[2] * s[3] + c[0] * c[2] * s[3] + s[0] * c[1] * c[3]) + L1 * s[0] * c[1],
+            -L2 * (c[1] * s[2] * s[3] - s[1] * c[3]) + L1 * s[1],
+            -L2 * (c[0] * s[1] * s[2] * s[3] - s[0] * c[2] * s[3] + c[0] * c[1] * c[3]) - L1 * c[0] * c[1],
+        ]
+    )
+    return p_e, p_t
+
+
+@pytest.fixture(scope="module")
+def plant_and_arm():
+    plant = MultibodyPlant(0.0)
+    instance = add_arm(plant)
+    plant.Finalize()
+    return plant, elastic_arm(plant, instance)
+
+
+def test_structure(plant_and_arm):
+    plant, arm = plant_and_arm
+    assert plant.num_positions() == 8 and arm.num_joints == 4
+    # actuators sit on the motor joints only, in joint order
+    names = [plant.get_joint_actuator(i).joint().name() for i in plant.GetJointActuatorIndices()]
+    assert names == ["j1_motor", "j2_motor", "j3_motor", "j4_motor"]
+
+
+def test_kinematics_match_seed_eqs_7_and_8(plant_and_arm):
+    plant, arm = plant_and_arm
+    context = plant.CreateDefaultContext()
+    forearm = plant.GetBodyByName("forearm")
+    for theta in np.random.default_rng(0).uniform(-1.5, 1.5, size=(20, 4)):
+        set_arm_angles(plant, context, arm, theta)
+        X = forearm.EvalPoseInWorld(context)
+        p_e, p_t = seed_elbow_and_tip(theta)
+        np.testing.assert_allclose(X.translation(), p_e, atol=1e-12)
+        np.testing.assert_allclose(X.multiply([0, 0, -L2]), p_t, atol=1e-12)
+
+
+def test_gravity_model_matches_seed_eq_1():
+    # Point masses of eq. (1): the forearm (1.0 kg at 0.11 m); the upper arm 1.8 kg at 0.14 m plus
+    # the elbow rotor (0.1 kg) at the elbow, 0.308 m. Rotors on the shoulder axes add no torque.
+    m1 = 1.9
+    l_m2 = (1.8 * 0.14 + 0.1 * 0.308) / m1
+    gravity = GravityModel()
+    for t1, t4 in [(0.3, 0.7), (-0.5, 1.2), (1.0, 0.0)]:
+        tau1, tau4 = planar_gravity_torque_nm(t1, t4, m1, 1.0, L1, l_m2, 0.11)
+        tau = gravity.torque_nm([t1, 0.0, 0.0, t4])
+        assert tau[0] == pytest.approx(tau1, rel=1e-6)
+        assert tau[3] == pytest.approx(tau4, rel=1e-6)
+    # hand-worked: arm horizontal forward, elbow straight: 1.9 * 9.81 * 0.1476 + 1.0 * 9.81 * 0.418
+    assert gravity.torque_nm([np.pi / 2, 0, 0, 0])[0] == pytest.approx(9.81 * (0.2828 + 0.418), rel=1e-6)
+
+
+def test_mass_error_scales_gravity():
+    exact, heavy = GravityModel(), GravityModel(mass_scale=1.1)
+    angles = [0.4, 0.0, 0.0, 0.8]
+    np.testing.assert_allclose(heavy.torque_nm(angles), 1.1 * exact.torque_nm(angles), rtol=1e-9)
+
+
+def test_spring_stiffness_gives_seed_k_r():
+    # Seed eq. (4) with its worked inputs reduces to k = dtau / (P_C^2 dtheta): 0.0293 Nm over
+    # 2.758e-4 rad at P_C = 0.175 m gives 3468.6 N/m; our elbow spring gives that at P_C.
+    k_joint = TSETSERUKOU.spring_stiffness_nm_per_rad[3]
+    assert k_joint / 0.175**2 == pytest.approx(3468.6, rel=0.01)
+    # and equal full-scale deflection: k_s proportional to the sensor ranges
+    ratio = TSETSERUKOU.spring_stiffness_nm_per_rad / TSETSERUKOU.sensor_full_scale_nm
+    np.testing.assert_allclose(ratio, ratio[3], rtol=0.01)
+    # Both springs in series at mid-forearm, elbow at 90 degrees: of the order of k_r.
+    k = forearm_contact_stiffness_n_per_m([0, 0, 0, np.pi / 2], 0.12)
+    assert 1000 < k < 10000

@@ -1,0 +1,60 @@
+"""Scenario input: bad keys and values end with a one-line error naming the key, exit status 2."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from tactile_drake.runner import SUMMARY_KEYS
+from tactile_drake.scenario import ScenarioError, load_scenario_text
+
+GOOD_OBJECT = "{name: block, shape: box, size_m: [0.1, 0.1, 0.1], position_m: [0.12, 0, -0.385], material: sponge}"
+
+
+def _cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "tactile_drake.cli", *args], capture_output=True, text=True, cwd=cwd)
+
+
+@pytest.mark.parametrize(
+    "text, key",
+    [
+        ("colour: red", "colour"),
+        ("duration_s: soon", "duration_s"),
+        ("seed: 1.5", "seed"),
+        (f"objects: [{GOOD_OBJECT[:-1]}, mass_kg: 2}}]", "objects[0].mass_kg"),
+        ("objects: [{name: a, material: foam}]", "objects[0].material"),
+        ("objects: [{name: a, material: {stiffness_n_per_m: -3000}}]", "objects[0].material.stiffness_n_per_m"),
+        ("objects: [{name: a, material: {stiffness_n_per_m: .nan}}]", "objects[0].material.stiffness_n_per_m"),
+        ("objects: [{name: a, shape: cone}]", "objects[0].shape"),
+        ("objects: [{name: a, shape: box, size_m: [0.1, 0.1]}]", "objects[0].size_m"),
+        ("press: {force_setpoint_n: -1}", "press.force_setpoint_n"),
+    ],
+)
+def test_bad_input_names_the_key(tmp_path, text, key):
+    with pytest.raises(ScenarioError) as error:
+        load_scenario_text(text)
+    assert str(error.value).startswith(key)
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    result = _cli("run", str(path), "--out", str(tmp_path / "out"))
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and key in lines[0] and "Traceback" not in result.stderr
+
+
+def test_press_on_custom_material_from_the_schema_alone(tmp_path):
+    """A press scenario written from DESIGN.md's schema runs and writes every summary key."""
+    path = tmp_path / "press.yaml"
+    path.write_text(
+        "arm: tsetserukou\ntask: press\nduration_s: 2.5\nseed: 4\nobjects:\n"
+        "  - name: pad\n    shape: box\n    size_m: [0.12, 0.10, 0.10]\n    position_m: [0.12, 0.0, -0.385]\n"
+        "    rpy_deg: [0, 0, 0]\n    material: {stiffness_n_per_m: 3000}\n"
+    )
+    result = _cli("run", str(path), "--out", str(tmp_path / "out"), "--no-progress")
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert set(SUMMARY_KEYS) <= set(summary)
+    assert summary["status"] == "ok" and summary["task"] == "press"
+    assert summary["contact_detected"] is True
+    assert (tmp_path / "out" / "log.npz").is_file() and (tmp_path / "out" / "press.png").is_file()

@@ -1,0 +1,67 @@
+"""The torque sensor's reading model against hand-worked numbers and statistics."""
+
+import numpy as np
+import pytest
+
+from tactile_drake.arms import TSETSERUKOU
+from tactile_drake.sensor_model import (
+    TorqueSensorModel,
+    calibrate_from_weights,
+    nonlinearity_nm,
+    quantize,
+    sensor_reading_nm,
+    weights_on_lever_calibration,
+)
+
+FS = TSETSERUKOU.sensor_full_scale_nm
+
+
+def test_nonlinearity_hand_worked():
+    # FS 4.5 Nm, 2.5 %: A = 0.1125 / 0.4 = 0.28125; at tau = FS: A (1 - 0.6) = 0.1125 Nm.
+    assert nonlinearity_nm(4.5, 4.5, 0.025) == pytest.approx(0.1125)
+    assert nonlinearity_nm(-4.5, 4.5, 0.025) == pytest.approx(-0.1125)
+    # at x = 0.5: A (0.125 - 0.3) = -0.0492 Nm
+    assert nonlinearity_nm(2.25, 4.5, 0.025) == pytest.approx(-0.28125 * 0.175)
+
+
+def test_nonlinearity_is_a_deviation_from_the_identity_best_fit_line():
+    tau = np.linspace(-4.5, 4.5, 2001)
+    reading = tau + nonlinearity_nm(tau, 4.5, 0.025)
+    gain, offset = np.polyfit(tau, reading, 1)
+    assert gain == pytest.approx(1.0, abs=2e-3)
+    assert offset == pytest.approx(0.0, abs=1e-9)
+    assert np.max(np.abs(reading - tau)) / 4.5 == pytest.approx(0.025, rel=1e-6)
+
+
+def test_quantize_and_saturate():
+    model = TorqueSensorModel(full_scale_nm=FS, nonlinearity_fraction=0.0, noise_fraction=0.0)
+    # 12 bits over [-4.5, 4.5]: 9 / 4096 = 2.197e-3 Nm per count.
+    assert model.resolution_nm()[3] == pytest.approx(9.0 / 4096)
+    assert quantize(0.0033, 9.0 / 4096) == pytest.approx(2 * 9.0 / 4096)
+    reading = sensor_reading_nm(model, np.array([20.0, -20.0, 1.0, -9.0]), np.zeros(4))
+    np.testing.assert_allclose(reading[[0, 1, 3]], [12.5, -10.5, -4.5], atol=0.004)
+    unsaturated = TorqueSensorModel(full_scale_nm=FS, nonlinearity_fraction=0.0, noise_fraction=0.0, saturate=False)
+    assert sensor_reading_nm(unsaturated, np.array([0, 0, 0, 9.0]), np.zeros(4))[3] == pytest.approx(9.0, abs=2e-3)
+
+
+def test_noise_statistics():
+    model = TorqueSensorModel(full_scale_nm=FS, nonlinearity_fraction=0.0, noise_fraction=0.002, quantization_bits=16)
+    rng = np.random.default_rng(3)
+    samples = np.array([sensor_reading_nm(model, np.full(4, 1.0), rng.standard_normal(4)) for _ in range(20000)])
+    np.testing.assert_allclose(samples.std(axis=0), 0.002 * FS, rtol=0.03)
+    standard_error = 0.002 * FS / np.sqrt(20000)
+    assert np.all(np.abs(samples.mean(axis=0) - 1.0) < 4 * standard_error + 1e-4)
+
+
+def test_fit_of_known_line():
+    cal = calibrate_from_weights([0, 1, 2, 3], [0.5, 2.5, 4.5, 6.5], 10.0)
+    assert (cal.gain, cal.offset_nm, cal.nonlinearity_fraction_of_full_scale) == pytest.approx((2.0, 0.5, 0.0), abs=1e-12)
+
+
+@pytest.mark.parametrize("joint", [0, 3])
+def test_weights_calibration_recovers_the_seed_nonlinearity(joint):
+    model = TorqueSensorModel(full_scale_nm=FS)
+    cal = weights_on_lever_calibration(model, joint, samples_per_weight=100)
+    assert cal.gain == pytest.approx(1.0, abs=0.01)
+    assert cal.offset_nm == pytest.approx(0.0, abs=0.002 * FS[joint])
+    assert cal.nonlinearity_fraction_of_full_scale == pytest.approx(0.025, abs=0.002)
