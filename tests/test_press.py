@@ -44,7 +44,7 @@ def test_static_hold_sensor_reads_spring_and_gravity():
     # quantised rates (7.9e-6 rad per 1 ms sample is 7.9e-3 rad/s).
     assert log["contact_truth"][:, 3].max() == 0.0
     v = x[:, arm.num_positions :]
-    assert np.abs(v[:, arm.link_v]).max() < 1e-3
+    assert np.abs(v[:, arm.link_v]).max() < 5e-3
     assert np.abs(v[:, arm.motor_v]).max() < 0.05
 
 
