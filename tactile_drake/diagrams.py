@@ -79,15 +79,15 @@ def _add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario):
     return plant, scene_graph, arm, objects, sensor, encoders, drive, truth
 
 
-def set_resting_start(plant, arm: ElasticArm, link_angles_rad) -> None:
+def set_resting_start(plant, arm: ElasticArm, link_angles_rad) -> np.ndarray:
     """Default state: links at `link_angles_rad`, each motor ahead by the spring deflection that
-    carries the model gravity torque, so the arm starts at rest."""
+    carries the model gravity torque, so the arm starts at rest. Returns the motor angles."""
     deflection = GravityModel(arm.name).torque_nm(link_angles_rad) / arm.params.spring_stiffness_nm_per_rad
+    motor_angles = np.asarray(link_angles_rad) + deflection
     for i, name in enumerate(arm.params.joint_names):
         plant.GetJointByName(name, arm.model_instance).set_default_angle(link_angles_rad[i])
-        plant.GetJointByName(name + "_motor", arm.model_instance).set_default_angle(
-            link_angles_rad[i] + deflection[i]
-        )
+        plant.GetJointByName(name + "_motor", arm.model_instance).set_default_angle(motor_angles[i])
+    return motor_angles
 
 
 def build_press(scenario: Scenario, meshcat=None) -> Station:
@@ -102,11 +102,7 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
         builder, scenario
     )
     press = scenario.press
-    start = np.radians(press.start_angles_deg)
-    motor_start = start + (
-        GravityModel(arm.name).torque_nm(start) / arm.params.spring_stiffness_nm_per_rad
-    )
-    set_resting_start(plant, arm, start)
+    motor_start = set_resting_start(plant, arm, np.radians(press.start_angles_deg))
     controller = builder.AddNamedSystem(
         "press_controller",
         PressController(

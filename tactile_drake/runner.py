@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.common import RandomGenerator
+from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.analysis import Simulator
 
 from tactile_drake.diagrams import Station, build_station
@@ -132,7 +133,7 @@ def press_summary(scenario: Scenario, station: Station, log: dict, status: str, 
     if in_contact.any():
         dt = np.diff(t, prepend=t[0])
         body = int(np.bincount(truth[in_contact, 11].astype(int)).argmax())
-        summary["contact_link"] = station.plant.get_body(_body_index(body)).name()
+        summary["contact_link"] = station.plant.get_body(BodyIndex(body)).name()
         summary["max_contact_force_n"] = float(force.max())
         summary["contact_impulse_n_s"] = float(np.sum(force * dt))
         # The hold: the second half of the time spent pressing, once the force has settled.
@@ -151,12 +152,6 @@ def press_summary(scenario: Scenario, station: Station, log: dict, status: str, 
             except ValueError:
                 pass  # the probe could not bracket the window here (an edge, or too soft)
     return {k: (_round(v) if not isinstance(v, (str, bool)) else v) for k, v in summary.items()}
-
-
-def _body_index(i):
-    from pydrake.multibody.tree import BodyIndex
-
-    return BodyIndex(i)
 
 
 def _touched_object(station: Station, point_W):
