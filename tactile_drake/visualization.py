@@ -14,6 +14,9 @@ def add_meshcat(builder, plant, scene_graph, meshcat: Meshcat):
         builder, plant, meshcat, ContactVisualizerParams(newtons_per_meter=10.0)
     )
     meshcat.SetCameraPose([0.9, -0.9, 0.1], [0.1, 0.0, -0.3])
+    # The grid lies at z = 0, the shoulder's height; the arm works below it, so it only gets in
+    # the way.
+    meshcat.SetProperty("/Grid", "visible", False)
     return visualizer
 
 
