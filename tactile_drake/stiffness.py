@@ -1,0 +1,55 @@
+"""Object stiffness from joint angle and torque increments: seed 000, eqs. (2)-(6), as plain math.
+
+Re-derived (the OCR'd text keeps the symbols here, but the worked numbers pin down the inputs):
+a contact at distance P_C from the joint along the link, on its surface h (half the link's
+thickness) off the axis, moves on a circle of radius r = sqrt(P_C^2 + h^2) (eq. 3's r_i). Turning
+by d_theta moves it r d_theta perpendicular to the radius; the component along the contact normal
+(perpendicular to the link) is r d_theta cos(phi), phi = arctan(h / P_C) (eq. 2), so
+delta = r cos(phi) d_theta = P_C d_theta (eq. 3). The normal force that the torque increment
+d_tau balances acts on the lever P_C: F = d_tau / P_C. Hence (eq. 4)
+
+    k = F / delta = d_tau / (P_C d_theta r cos(phi)) = d_tau / (P_C^2 d_theta).
+
+The object and the arm's own compliance are springs in series (eq. 5): 1/k = 1/k_o + 1/k_r, so
+k_o = k_r k / (k_r - k) (eq. 6), with k_r the total stiffness measured on aluminium (k_o ~ inf).
+
+Check against the seed: its k_r from d_tau = 0.0293 Nm, d_theta = 2.758e-4 rad, P_C = 0.175 m
+gives 3468.7 N/m with r cos(phi) = P_C exactly (3468.6 printed; the rounded r = 0.1776 m and
+cos(phi) = 0.986 give 3466.6). Table II's k_i follow from Table I with P_C = 0.170 m, except
+wood: its Table I row gives 2631 N/m against Table II's 2469.04 (Table II is self-consistent
+through eq. (6); a Table I d_theta of 4.09e-4 rad instead of 3.84e-4 would fit).
+
+The estimator system that measures d_theta and d_tau between two torque levels comes with the
+perception work; these are its formulas.
+"""
+
+import numpy as np
+
+
+def contact_angle_rad(contact_distance_m, half_thickness_m):
+    """phi = arctan(h / P_C), eq. (2)."""
+    return np.arctan2(half_thickness_m, contact_distance_m)
+
+
+def contact_radius_m(contact_distance_m, half_thickness_m):
+    """r = sqrt(P_C^2 + h^2): the radius of the contact point's circle about the joint."""
+    return np.hypot(contact_distance_m, half_thickness_m)
+
+
+def normal_deformation_m(delta_theta_rad, contact_distance_m, half_thickness_m):
+    """delta = d_theta r cos(phi), eq. (3); equal to P_C d_theta."""
+    r = contact_radius_m(contact_distance_m, half_thickness_m)
+    return delta_theta_rad * r * np.cos(contact_angle_rad(contact_distance_m, half_thickness_m))
+
+
+def total_stiffness_n_per_m(delta_tau_nm, delta_theta_rad, contact_distance_m, half_thickness_m):
+    """k_i = d_tau / (P_C d_theta r cos(phi)), eq. (4): object and arm in series."""
+    force_n = delta_tau_nm / contact_distance_m
+    return force_n / normal_deformation_m(delta_theta_rad, contact_distance_m, half_thickness_m)
+
+
+def object_stiffness_n_per_m(total_stiffness, arm_stiffness):
+    """k_o = k_r k_i / (k_r - k_i), eq. (6). Infinite where k_i reaches k_r (a rigid object)."""
+    k, k_r = np.asarray(total_stiffness, dtype=float), float(arm_stiffness)
+    with np.errstate(divide="ignore"):
+        return np.where(k < k_r, k_r * k / (k_r - k), np.inf)

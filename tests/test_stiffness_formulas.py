@@ -1,0 +1,50 @@
+"""Seed 000 eqs. (2)-(6) against the seed's own worked numbers (Tables I and II)."""
+
+import numpy as np
+import pytest
+
+from tactile_drake.stiffness import (
+    contact_angle_rad,
+    contact_radius_m,
+    normal_deformation_m,
+    object_stiffness_n_per_m,
+    total_stiffness_n_per_m,
+)
+
+H = 0.0303  # the seed's r = 0.1776 m at P_C = 0.175 m: h = sqrt(0.1776^2 - 0.175^2)
+
+
+def test_seed_worked_k_r():
+    # eq. (2)-(3) inputs as printed: r = 0.1776 m, cos(phi) = 0.986
+    assert contact_radius_m(0.175, H) == pytest.approx(0.1776, abs=1e-4)
+    assert np.cos(contact_angle_rad(0.175, H)) == pytest.approx(0.986, abs=1e-3)
+    assert normal_deformation_m(2.758e-4, 0.175, H) == pytest.approx(0.175 * 2.758e-4, rel=1e-12)
+    assert total_stiffness_n_per_m(0.0293, 2.758e-4, 0.175, H) == pytest.approx(3468.6, rel=1e-4)
+
+
+@pytest.mark.parametrize(
+    "d_theta, d_tau, k_i, k_o",
+    [  # Table I (d_theta 1e-4 rad, d_tau 1e-2 Nm) and Table II
+        (39.53e-4, 2.98e-2, 260.84, 282.04),
+        (10.82e-4, 3.0e-2, 959.3, 1325.92),
+        (4.12e-4, 2.79e-2, 2343.78, 7223.94),
+    ],
+)
+def test_tables_i_and_ii(d_theta, d_tau, k_i, k_o):
+    k = total_stiffness_n_per_m(d_tau, d_theta, 0.170, H)
+    assert k == pytest.approx(k_i, rel=2e-3)
+    assert object_stiffness_n_per_m(k_i, 3468.6) == pytest.approx(k_o, rel=1e-3)
+
+
+def test_rigid_object_is_infinite():
+    assert np.isinf(object_stiffness_n_per_m(3468.6, 3468.6))
+    assert np.isinf(object_stiffness_n_per_m(4000.0, 3468.6))
+
+
+def test_wood_row_of_table_i_disagrees_with_table_ii():
+    """Table I's wood row (3.84e-4 rad, 2.92e-2 Nm) gives k_i = 2631 N/m, not Table II's 2469.04;
+    Table II's k_i and k_o agree with each other through eq. (6), so the OCR'd Table I is off
+    (d_theta = 4.09e-4 rad would fit)."""
+    assert total_stiffness_n_per_m(2.92e-2, 3.84e-4, 0.170, H) == pytest.approx(2631.2, rel=1e-3)
+    assert total_stiffness_n_per_m(2.92e-2, 4.092e-4, 0.170, H) == pytest.approx(2469.04, rel=1e-3)
+    assert object_stiffness_n_per_m(2469.04, 3468.6) == pytest.approx(8562.90, rel=1e-3)
