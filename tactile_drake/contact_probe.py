@@ -153,17 +153,20 @@ class ContactProbe:
             force += results.hydroelastic_contact_info(i).F_Ac_W().translational()
         return abs(float(force.dot(self._normal)))
 
-    def deformation_at_m(self, force_n: float) -> float:
-        """The penetration at which the normal force equals `force_n`."""
-        if self.normal_force_n(self._max_depth_m) < force_n:
-            raise ValueError(
-                f"the object is too soft: {force_n} N is not reached within "
-                f"{self._max_depth_m * 1000:.0f} mm of penetration"
-            )
+    def deformation_at_m(self, force_n: float, step_m: float = 0.001) -> float:
+        """The first penetration at which the normal force reaches `force_n`: a scan in `step_m`
+        steps brackets it (past a small object's middle the force falls again), then a root
+        search refines it."""
         if self.normal_force_n(0.0) > force_n:
             raise ValueError("the probe starts inside the object")
-        return brentq(
-            lambda d: self.normal_force_n(d) - force_n, 0.0, self._max_depth_m, xtol=1e-13
+        previous = 0.0
+        for depth in np.arange(step_m, self._max_depth_m + step_m / 2, step_m):
+            if self.normal_force_n(depth) >= force_n:
+                return brentq(lambda d: self.normal_force_n(d) - force_n, previous, depth, xtol=1e-13)
+            previous = depth
+        raise ValueError(
+            f"the object is too soft: {force_n} N is not reached within "
+            f"{self._max_depth_m * 1000:.0f} mm of penetration"
         )
 
     def secant_stiffness(self, window_n=STIFFNESS_WINDOW_N) -> ProbeResult:

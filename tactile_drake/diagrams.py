@@ -8,17 +8,21 @@ from pathlib import Path
 import numpy as np
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Adder, LogVectorOutput, RandomSource
+from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, RandomSource
 from pydrake.common import RandomDistribution
 
 from tactile_drake.arms import ElasticArm, add_arm, elastic_arm
-from tactile_drake.gravity_model import GravityModel
+from tactile_drake.arm_model import ArmModel
 from tactile_drake.objects import PlacedObject, add_object
 from tactile_drake.scenario import Scenario
 from tactile_drake.sensor_model import TorqueSensorModel
+from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS, ContactEstimator, StiffnessProbeParams
 from tactile_drake.systems.encoders import Encoders
+from tactile_drake.systems.gravity_observer import GravityObserver
+from tactile_drake.systems.momentum_observer import MomentumObserver
 from tactile_drake.systems.motor_drive import MotorDrive
-from tactile_drake.systems.press_controller import PressController
+from tactile_drake.systems.press_controller import TSETSERUKOU_PRESS_GAINS, PressController
+from tactile_drake.systems.probe_controller import ProbeController
 from tactile_drake.systems.torque_sensor import TorqueSensor
 from tactile_drake.truth import ContactTruth
 
@@ -79,10 +83,48 @@ def _add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario):
     return plant, scene_graph, arm, objects, sensor, encoders, drive, truth
 
 
+def _add_observers(builder, scenario: Scenario, arm: ElasticArm, encoders, sensor):
+    """The gravity and momentum observers, on the encoders and torque sensors."""
+    period = scenario.sensor.period_s
+    observers = []
+    for name, system in (
+        ("gravity_observer", GravityObserver(ArmModel(arm.name), period_s=period)),
+        ("momentum_observer", MomentumObserver(ArmModel(arm.name), period_s=period)),
+    ):
+        observer = builder.AddNamedSystem(name, system)
+        builder.Connect(encoders.GetOutputPort("motor_angles_rad"), observer.GetInputPort("motor_angles_rad"))
+        builder.Connect(sensor.GetOutputPort("measured_torque_nm"), observer.GetInputPort("measured_torque_nm"))
+        observers.append(observer)
+    return observers
+
+
+def _log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer) -> dict:
+    """Loggers of the signals every task records."""
+    signals = {
+        "plant_state": plant.get_state_output_port(),
+        "measured_torque_nm": sensor.GetOutputPort("measured_torque_nm"),
+        "spring_torque_nm": sensor.GetOutputPort("spring_torque_nm"),
+        "motor_angles_rad": encoders.GetOutputPort("motor_angles_rad"),
+        "external_torque_nm": gravity_observer.GetOutputPort("external_torque_nm"),
+        "model_gravity_torque_nm": gravity_observer.GetOutputPort("model_gravity_torque_nm"),
+        "contact_flags": gravity_observer.GetOutputPort("contact_flags"),
+        "torque_rate_nm_per_s": gravity_observer.GetOutputPort("torque_rate_nm_per_s"),
+        "impact": gravity_observer.GetOutputPort("impact"),
+        "momentum_external_torque_nm": momentum_observer.GetOutputPort("external_torque_nm"),
+        "momentum_contact_flags": momentum_observer.GetOutputPort("contact_flags"),
+        "contact_truth": truth.GetOutputPort("truth"),
+    }
+    loggers = {}
+    for name, port in signals.items():
+        loggers[name] = LogVectorOutput(port, builder, period)
+        loggers[name].set_name(f"log_{name}")
+    return loggers
+
+
 def set_resting_start(plant, arm: ElasticArm, link_angles_rad) -> np.ndarray:
     """Default state: links at `link_angles_rad`, each motor ahead by the spring deflection that
     carries the model gravity torque, so the arm starts at rest. Returns the motor angles."""
-    deflection = GravityModel(arm.name).torque_nm(link_angles_rad) / arm.params.spring_stiffness_nm_per_rad
+    deflection = ArmModel(arm.name).torque_nm(link_angles_rad) / arm.params.spring_stiffness_nm_per_rad
     motor_angles = np.asarray(link_angles_rad) + deflection
     for i, name in enumerate(arm.params.joint_names):
         plant.GetJointByName(name, arm.model_instance).set_default_angle(link_angles_rad[i])
@@ -102,7 +144,9 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
         builder, scenario
     )
     press = scenario.press
-    motor_start = set_resting_start(plant, arm, np.radians(press.start_angles_deg))
+    link_start = np.radians(press.start_angles_deg)
+    motor_start = set_resting_start(plant, arm, link_start)
+    gravity_observer, momentum_observer = _add_observers(builder, scenario, arm, encoders, sensor)
     controller = builder.AddNamedSystem(
         "press_controller",
         PressController(
@@ -113,6 +157,7 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
             force_setpoint_n=press.force_setpoint_n,
             contact_lever_m=press.contact_lever_m,
             contact_threshold_nm=press.contact_threshold_nm,
+            hold_torque_nm=ArmModel(arm.name).torque_nm(link_start),
             period_s=scenario.sensor.period_s,
         ),
     )
@@ -121,25 +166,16 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
         encoders.GetOutputPort("motor_velocities_rad_per_s"),
         controller.GetInputPort("motor_velocities_rad_per_s"),
     )
-    builder.Connect(sensor.GetOutputPort("measured_torque_nm"), controller.GetInputPort("measured_torque_nm"))
+    for port in ("external_torque_nm", "model_gravity_torque_nm"):
+        builder.Connect(gravity_observer.GetOutputPort(port), controller.GetInputPort(port))
     builder.Connect(
         controller.GetOutputPort("motor_torque_command_nm"), drive.GetInputPort("motor_torque_command_nm")
     )
     period = scenario.sensor.period_s
-    loggers = {
-        "plant_state": LogVectorOutput(plant.get_state_output_port(), builder, period),
-        "measured_torque_nm": LogVectorOutput(sensor.GetOutputPort("measured_torque_nm"), builder, period),
-        "spring_torque_nm": LogVectorOutput(sensor.GetOutputPort("spring_torque_nm"), builder, period),
-        "motor_angles_rad": LogVectorOutput(encoders.GetOutputPort("motor_angles_rad"), builder, period),
-        "external_torque_nm": LogVectorOutput(controller.GetOutputPort("external_torque_nm"), builder, period),
-        "motor_torque_command_nm": LogVectorOutput(
-            controller.GetOutputPort("motor_torque_command_nm"), builder, period
-        ),
-        "stage": LogVectorOutput(controller.GetOutputPort("stage"), builder, period),
-        "contact_truth": LogVectorOutput(truth.GetOutputPort("truth"), builder, period),
-    }
-    for name, logger in loggers.items():
-        logger.set_name(f"log_{name}")
+    loggers = _log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer)
+    for name in ("motor_torque_command_nm", "stage"):
+        loggers[name] = LogVectorOutput(controller.GetOutputPort(name), builder, period)
+        loggers[name].set_name(f"log_{name}")
     visualizer = None
     if meshcat is not None:
         from tactile_drake.visualization import add_meshcat
@@ -150,11 +186,89 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
     return Station(diagram, plant, arm, objects, loggers, visualizer)
 
 
-BUILDERS = {"press": build_press}
+def probe_estimator_params(arm: ElasticArm, scale: float) -> StiffnessProbeParams:
+    """The estimator's model of the arm's stiffness: the elbow's spring (its motor angle is the
+    measurement) and, at the other joints, spring and motor position loop in series."""
+    k_s = arm.params.spring_stiffness_nm_per_rad
+    k_p = TSETSERUKOU_PRESS_GAINS.motor_stiffness_nm_per_rad
+    joint_stiffness = 1.0 / (1.0 / k_s + 1.0 / k_p)
+    joint_stiffness[3] = k_s[3]
+    return StiffnessProbeParams(joint=3, joint_stiffness_nm_per_rad=joint_stiffness, arm_stiffness_scale=scale)
 
 
-def build_station(scenario: Scenario, meshcat=None) -> Station:
-    return BUILDERS[scenario.task](scenario, meshcat)
+def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale: float | None = None) -> Station:
+    """The `stiffness_probe` task (seed 000 Fig. 3): the arm moves at constant joint velocity into
+    an object; the contact estimator locates the contact and measures the object's stiffness.
+
+    Args:
+        arm_stiffness_scale: the k_r calibration; None takes the scenario's.
+    """
+    builder = DiagramBuilder()
+    plant, scene_graph, arm, objects, sensor, encoders, drive, truth = _add_elastic_arm_plant(builder, scenario)
+    probe = scenario.probe
+    link_start = np.radians(probe.start_angles_deg)
+    motor_start = set_resting_start(plant, arm, link_start)
+    gravity_observer, momentum_observer = _add_observers(builder, scenario, arm, encoders, sensor)
+    period = scenario.sensor.period_s
+    scale = probe.arm_stiffness_scale if arm_stiffness_scale is None else arm_stiffness_scale
+    estimator = builder.AddNamedSystem(
+        "contact_estimator", ContactEstimator(ArmModel(arm.name), probe_estimator_params(arm, scale or 1.0), period)
+    )
+    controller = builder.AddNamedSystem(
+        "probe_controller",
+        ProbeController(
+            arm,
+            start_angles_rad=motor_start,
+            velocity_rad_per_s=np.radians(probe.velocity_deg_per_s),
+            hold_torque_nm=ArmModel(arm.name).torque_nm(link_start),
+            safety_torque_nm=np.full(arm.num_joints, probe.safety_torque_nm),
+            period_s=period,
+        ),
+    )
+    angles = encoders.GetOutputPort("motor_angles_rad")
+    builder.Connect(angles, estimator.GetInputPort("motor_angles_rad"))
+    builder.Connect(gravity_observer.GetOutputPort("external_torque_nm"), estimator.GetInputPort("external_torque_nm"))
+    builder.Connect(gravity_observer.GetOutputPort("link_angles_rad"), estimator.GetInputPort("link_angles_rad"))
+    builder.Connect(gravity_observer.GetOutputPort("contact"), estimator.GetInputPort("contact"))
+    builder.Connect(angles, controller.GetInputPort("motor_angles_rad"))
+    builder.Connect(encoders.GetOutputPort("motor_velocities_rad_per_s"), controller.GetInputPort("motor_velocities_rad_per_s"))
+    for port in ("external_torque_nm", "model_gravity_torque_nm"):
+        builder.Connect(gravity_observer.GetOutputPort(port), controller.GetInputPort(port))
+    done = builder.AddNamedSystem("estimate_done", _Selector(len(ESTIMATE_FIELDS), ESTIMATE["done"]))
+    builder.Connect(estimator.GetOutputPort("estimate"), done.get_input_port())
+    builder.Connect(done.get_output_port(), controller.GetInputPort("estimate_done"))
+    builder.Connect(controller.GetOutputPort("motor_torque_command_nm"), drive.GetInputPort("motor_torque_command_nm"))
+    loggers = _log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer)
+    for name, port in (
+        ("estimate", estimator.GetOutputPort("estimate")),
+        ("contact_distance_m", estimator.GetOutputPort("contact_distance_m")),
+        ("motor_torque_command_nm", controller.GetOutputPort("motor_torque_command_nm")),
+    ):
+        loggers[name] = LogVectorOutput(port, builder, period)
+        loggers[name].set_name(f"log_{name}")
+    visualizer = None
+    if meshcat is not None:
+        from tactile_drake.visualization import add_meshcat
+
+        visualizer = add_meshcat(builder, plant, scene_graph, meshcat)
+    diagram = builder.Build()
+    diagram.set_name(f"{scenario.task}_{scenario.arm}")
+    return Station(diagram, plant, arm, objects, loggers, visualizer)
+
+
+def _Selector(size: int, index: int):
+    """A MatrixGain picking one entry of a vector."""
+    gain = np.zeros((1, size))
+    gain[0, index] = 1.0
+    return MatrixGain(gain)
+
+
+BUILDERS = {"press": build_press, "stiffness_probe": build_stiffness_probe}
+
+
+def build_station(scenario: Scenario, meshcat=None, **options) -> Station:
+    """The task's diagram; `options` go to its builder."""
+    return BUILDERS[scenario.task](scenario, meshcat, **options)
 
 
 def graphviz_string(diagram: Diagram) -> str:
@@ -184,7 +298,8 @@ def shipped_scenarios() -> dict:
     """name -> scenario path of every diagram shipped in diagrams/."""
     from tactile_drake.paths import examples_dir
 
-    return {"press": examples_dir() / "scenarios" / "press_sponge.yaml"}
+    scenarios = examples_dir() / "scenarios"
+    return {"press": scenarios / "press_sponge.yaml", "stiffness_probe": scenarios / "stiffness_probe_wood.yaml"}
 
 
 def write_diagrams(out_dir: Path) -> list:
@@ -196,7 +311,7 @@ def write_diagrams(out_dir: Path) -> list:
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
     for name, path in shipped_scenarios().items():
-        station = build_station(load_scenario(path))
+        station = build_station(load_scenario(path), arm_stiffness_scale=1.0) if name == "stiffness_probe" else build_station(load_scenario(path))
         dot_path = out_dir / f"{name}.dot"
         dot_path.write_text(graphviz_string(station.diagram))
         written.append(dot_path)

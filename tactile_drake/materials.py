@@ -33,27 +33,36 @@ TABLE_II_STIFFNESS_N_PER_M = {
 class Material:
     name: str
     stiffness_n_per_m: float  # nominal secant stiffness on the reference block
-    hunt_crossley_dissipation_s_per_m: float  # Drake's hydroelastic dissipation
+    hunt_crossley_dissipation_s_per_m: float  # Drake's hydroelastic dissipation (TAMSI, lagged)
+    relaxation_time_s: float  # SAP's Kelvin-Voigt dissipation (SAP ignores Hunt-Crossley)
     friction_coefficient: float  # Coulomb friction against the arm (static = dynamic)
     rgba: tuple  # colour in Meshcat
 
 
 # Dissipation and friction are typical values (foams are lossy and grippy, metal is neither).
+# Dissipation is kept low enough that stiffness measured in motion is the elastic stiffness: the
+# viscous share of the force is tau_r * (d delta/dt) / delta, under 3 % at the stiffness probe's
+# rates (SAP's default relaxation time, 0.1 s a geometry, would make it several times the
+# elastic force on wood). Hunt-Crossley: F = F_elastic (1 + d v), under 4 % at 17 mm/s.
 LIBRARY = {
-    "sponge": Material("sponge", TABLE_II_STIFFNESS_N_PER_M["sponge"], 5.0, 0.8, (0.95, 0.85, 0.25, 1.0)),
+    "sponge": Material("sponge", TABLE_II_STIFFNESS_N_PER_M["sponge"], 2.0, 0.01, 0.8, (0.95, 0.85, 0.25, 1.0)),
     "rubber_sponge": Material(
-        "rubber_sponge", TABLE_II_STIFFNESS_N_PER_M["rubber_sponge"], 3.0, 0.9, (0.35, 0.55, 0.85, 1.0)
+        "rubber_sponge", TABLE_II_STIFFNESS_N_PER_M["rubber_sponge"], 1.5, 0.005, 0.9, (0.35, 0.55, 0.85, 1.0)
     ),
-    "rubber": Material("rubber", TABLE_II_STIFFNESS_N_PER_M["rubber"], 1.0, 1.0, (0.15, 0.15, 0.15, 1.0)),
-    "wood": Material("wood", TABLE_II_STIFFNESS_N_PER_M["wood"], 0.5, 0.5, (0.6, 0.4, 0.2, 1.0)),
-    "aluminium": Material("aluminium", 2.0e6, 0.2, 0.3, (0.75, 0.78, 0.82, 1.0)),
+    "rubber": Material("rubber", TABLE_II_STIFFNESS_N_PER_M["rubber"], 1.0, 0.002, 1.0, (0.15, 0.15, 0.15, 1.0)),
+    "wood": Material("wood", TABLE_II_STIFFNESS_N_PER_M["wood"], 0.5, 0.002, 0.5, (0.6, 0.4, 0.2, 1.0)),
+    "aluminium": Material("aluminium", 2.0e6, 0.2, 0.001, 0.3, (0.75, 0.78, 0.82, 1.0)),
 }
 
 # Objects at least this stiff are dangerous to strike (seed 000: rubber, wood and metal are;
-# sponge and rubber sponge are not). The threshold is the geometric mean of the stiffest safe
-# (rubber sponge, 1326 N/m) and the softest dangerous (rubber, 7224 N/m) material of Table II, so
-# an estimate may be off by a factor 2.3 either way before the class changes.
-DANGER_THRESHOLD_N_PER_M = 3095.0
+# sponge and rubber sponge are not). The class is decided on the stiffness the forearm feels,
+# which is what sets the force of an impact (F = v sqrt(k m) for a mass m striking at speed v),
+# and that depends on the contact's shape as well as the material: across a flat face the
+# library's materials measure 282, 1326, 7224, 8563 N/m (Table II); across a post of 0.04 m
+# radius 192, 663, 2379, 2699 N/m. The threshold is the geometric mean of the two nearest values
+# on either side over both shapes (1326 N/m: rubber sponge, flat; 2379 N/m: rubber, post), so
+# an estimate may be 33 % off before a class changes.
+DANGER_THRESHOLD_N_PER_M = 1776.0
 
 
 def danger_class(stiffness_n_per_m: float) -> str:
@@ -78,7 +87,7 @@ def custom_material(stiffness_n_per_m: float) -> Material:
             f"stiffness_n_per_m must be a number in [{MIN_STIFFNESS_N_PER_M:g}, "
             f"{MAX_STIFFNESS_N_PER_M:g}] N/m, got {stiffness_n_per_m!r}"
         )
-    # Softer materials are lossier: log-linear between sponge (282 N/m, 5 s/m) and aluminium.
+    # Softer materials are lossier: log-linear between sponge (282 N/m, 2 s/m) and aluminium.
     soft, hard = LIBRARY["sponge"], LIBRARY["aluminium"]
     s = (math.log(k) - math.log(soft.stiffness_n_per_m)) / (
         math.log(hard.stiffness_n_per_m) - math.log(soft.stiffness_n_per_m)
@@ -88,7 +97,8 @@ def custom_material(stiffness_n_per_m: float) -> Material:
         (1 - s) * math.log(soft.hunt_crossley_dissipation_s_per_m)
         + s * math.log(hard.hunt_crossley_dissipation_s_per_m)
     )
-    return Material(f"custom_{k:g}", k, dissipation, 0.6, _CUSTOM_RGBA)
+    relaxation = math.exp((1 - s) * math.log(soft.relaxation_time_s) + s * math.log(hard.relaxation_time_s))
+    return Material(f"custom_{k:g}", k, dissipation, relaxation, 0.6, _CUSTOM_RGBA)
 
 
 def material_by_name(name: str) -> Material:

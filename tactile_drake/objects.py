@@ -47,6 +47,7 @@ def add_object(plant: MultibodyPlant, spec: ObjectSpec) -> PlacedObject:
     AddContactMaterial(
         material.hunt_crossley_dissipation_s_per_m, None, CoulombFriction(mu, mu), props
     )
+    props.AddProperty("material", "relaxation_time", material.relaxation_time_s)
     X_WO = object_pose(spec)
     geometry = make_shape(shape, spec.size_m)
     geometry_id = plant.RegisterCollisionGeometry(

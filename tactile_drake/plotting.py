@@ -46,3 +46,73 @@ def plot_press(log: dict, summary: dict, out_dir) -> Path:
 
 
 PLOTS = {"press": plot_press}
+
+
+def plot_stiffness_probe(log: dict, summary: dict, out_dir) -> Path:
+    """One probe: elbow external torque against the elbow motor angle (Fig. 5), with the
+    estimator's torque levels, and the true contact force over time."""
+    t = log["time_s"]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    contact = log["contact_flags"].any(axis=1)
+    ax = axes[0]
+    angle = np.degrees(log["motor_angles_rad"][:, 3])
+    ax.plot(angle[contact], np.abs(log["external_torque_nm"][contact, 3]), "C1", lw=1)
+    if summary.get("contact_distance_m"):
+        for f in (1.0, 3.0):
+            ax.axhline(f * summary["contact_distance_m"], color="k", ls=":", lw=1)
+    ax.set_xlabel("elbow motor angle [deg]")
+    ax.set_ylabel("elbow external torque [Nm]")
+    k, k_true = summary.get("stiffness_estimate_n_per_m"), summary.get("stiffness_true_n_per_m")
+    ax.set_title(f"k_o estimate {k:.0f} N/m, truth {k_true:.0f} N/m" if k and k_true else "no estimate")
+    ax = axes[1]
+    ax.plot(t, log["contact_truth"][:, 3], "C3", label="contact force (truth)")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("force [N]")
+    ax.legend()
+    fig.tight_layout()
+    path = Path(out_dir) / "stiffness_probe.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def plot_stiffness_study(logs: dict, summaries: dict, out_dir) -> Path:
+    """Seed 000 Figs. 5 and 4 for a set of probes: torque against angle per material (a-e),
+    d tau / dt on aluminium (f), measured against model gravity torque and the error (Fig. 4)."""
+    fig, axes = plt.subplots(2, 4, figsize=(16, 7))
+    for ax, (material, log) in zip(axes.flat[:5], logs.items()):
+        contact = log["contact_flags"].any(axis=1)
+        angle = np.degrees(log["motor_angles_rad"][contact, 3])
+        ax.plot(angle - angle[0] if len(angle) else angle, np.abs(log["external_torque_nm"][contact, 3]), "C1")
+        s = summaries[material]
+        ax.set_title(f"{material}: k_o {s['stiffness_estimate_n_per_m'] or 0:.0f} (truth {s['stiffness_true_n_per_m'] or 0:.0f}) N/m", fontsize=9)
+        ax.set_xlabel("elbow angle from contact [deg]")
+        ax.set_ylabel("torque [Nm]")
+    if "aluminium" in logs:
+        log = logs["aluminium"]
+        ax = axes.flat[5]
+        ax.plot(log["time_s"], log["torque_rate_nm_per_s"][:, 3], "C0")
+        ax.set_title("aluminium: d tau / dt at the elbow (Fig. 5 f)", fontsize=9)
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("dtau/dt [Nm/s]")
+    log = next(iter(logs.values()))
+    free = ~log["contact_flags"].any(axis=1)
+    ax = axes.flat[6]
+    ax.plot(log["time_s"][free], log["measured_torque_nm"][free, 3], label="measured")
+    ax.plot(log["time_s"][free], log["model_gravity_torque_nm"][free, 3], "--", label="model gravity")
+    ax.set_title("elbow: measured and model gravity torque (Fig. 4 a)", fontsize=9)
+    ax.set_xlabel("time [s]")
+    ax.legend(fontsize=8)
+    ax = axes.flat[7]
+    ax.plot(log["time_s"][free], log["external_torque_nm"][free, 3], "C2")
+    ax.set_title("elbow: estimation error in free motion (Fig. 4 b)", fontsize=9)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("torque [Nm]")
+    fig.tight_layout()
+    path = Path(out_dir) / "stiffness_study.png"
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
+PLOTS["stiffness_probe"] = plot_stiffness_probe

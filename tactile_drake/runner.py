@@ -112,46 +112,28 @@ def _round(x, digits=6):
 
 
 def press_summary(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
-    """The summary of a `press` run, in the DESIGN.md keys."""
+    """The summary of a `press` run, in the DESIGN.md keys: contact is detected when the
+    controller switches to pressing; the force figures are those of the hold."""
+    summary = _common_contact_summary(scenario, station, log, status, rtf)
     t = log["time_s"]
     truth = log["contact_truth"]
-    force = truth[:, 3]
-    in_contact = force > 0
     pressing = log["stage"][:, 0] == PRESS
-    summary = dict.fromkeys(SUMMARY_KEYS)
+    in_contact = truth[:, 3] > 0
     summary.update(
-        task=scenario.task,
-        arm=scenario.arm,
-        duration_s=scenario.duration_s,
-        real_time_factor=rtf,
         contact_detected=bool(pressing.any()),
-        first_contact_time_s=float(t[np.argmax(pressing)]) if pressing.any() else None,
-        first_contact_time_true_s=float(t[np.argmax(in_contact)]) if in_contact.any() else None,
+        first_contact_time_s=_first_time(t, pressing),
         contact_force_setpoint_n=scenario.press.force_setpoint_n,
-        status=status,
     )
     if in_contact.any():
-        dt = np.diff(t, prepend=t[0])
-        body = int(np.bincount(truth[in_contact, 11].astype(int)).argmax())
-        summary["contact_link"] = station.plant.get_body(BodyIndex(body)).name()
-        summary["max_contact_force_n"] = float(force.max())
-        summary["contact_impulse_n_s"] = float(np.sum(force * dt))
         # The hold: the second half of the time spent pressing, once the force has settled.
         hold = np.flatnonzero(pressing & in_contact)
         hold = hold[len(hold) // 2 :] if len(hold) else np.flatnonzero(in_contact)
-        summary["mean_contact_force_n"] = float(force[hold].mean())
-        centroid = truth[hold, 4:7].mean(axis=0)
-        summary["contact_points_true_m"] = [centroid.tolist()]
-        touched = _touched_object(station, centroid)
-        if touched is not None:
-            axis = _forearm_axis_W(station, log["plant_state"][hold[-1]])
-            try:
-                k = probe_true_stiffness_n_per_m(touched, centroid, axis)
-                summary["stiffness_true_n_per_m"] = k
-                summary["classification_true"] = danger_class(k)
-            except ValueError:
-                pass  # the probe could not bracket the window here (an edge, or too soft)
-    return {k: (_round(v) if not isinstance(v, (str, bool)) else v) for k, v in summary.items()}
+        summary["mean_contact_force_n"] = float(truth[hold, 3].mean())
+        summary["contact_points_true_m"] = [truth[hold, 4:7].mean(axis=0).tolist()]
+        k = true_stiffness_at(station, log, int(hold[-1]))
+        summary["stiffness_true_n_per_m"] = k
+        summary["classification_true"] = danger_class(k) if k is not None else None
+    return summary
 
 
 def _touched_object(station: Station, point_W):
@@ -170,7 +152,88 @@ def _forearm_axis_W(station: Station, plant_state) -> np.ndarray:
     return plant.EvalBodyPoseInWorld(context, forearm).rotation().col(2)
 
 
-SUMMARIES = {"press": press_summary}
+def _first_time(t, mask):
+    return float(t[np.argmax(mask)]) if mask.any() else None
+
+
+def _common_contact_summary(scenario, station, log, status, rtf) -> dict:
+    """The keys every task fills the same way: detection, the touching link, force figures."""
+    t = log["time_s"]
+    truth = log["contact_truth"]
+    force = truth[:, 3]
+    in_contact = force > 0
+    flagged = log["contact_flags"].any(axis=1)
+    summary = dict.fromkeys(SUMMARY_KEYS)
+    summary.update(
+        task=scenario.task,
+        arm=scenario.arm,
+        duration_s=scenario.duration_s,
+        real_time_factor=rtf,
+        contact_detected=bool(flagged.any()),
+        first_contact_time_s=_first_time(t, flagged),
+        first_contact_time_true_s=_first_time(t, in_contact),
+        first_contact_time_momentum_s=_first_time(t, log["momentum_contact_flags"].any(axis=1)),
+        first_impact_time_s=_first_time(t, log["impact"][:, 0] > 0),
+        status=status,
+    )
+    if in_contact.any():
+        dt = np.diff(t, prepend=t[0])
+        body = int(np.bincount(truth[in_contact, 11].astype(int)).argmax())
+        summary["contact_link"] = station.plant.get_body(BodyIndex(body)).name()
+        summary["max_contact_force_n"] = float(force.max())
+        summary["contact_impulse_n_s"] = float(np.sum(force * dt))
+        summary["mean_contact_force_n"] = float(force[in_contact].mean())
+    return summary
+
+
+def true_stiffness_at(station: Station, log: dict, index: int):
+    """The probe-measured stiffness of the touched object at the true contact of sample `index`
+    (ground truth, for scoring); None where the probe cannot bracket the window."""
+    centroid = log["contact_truth"][index, 4:7]
+    touched = _touched_object(station, centroid)
+    if touched is None:
+        return None
+    axis = _forearm_axis_W(station, log["plant_state"][index])
+    try:
+        return probe_true_stiffness_n_per_m(touched, centroid, axis)
+    except ValueError:
+        return None
+
+
+def stiffness_probe_summary(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
+    """The summary of a `stiffness_probe` run: the estimates beside the truth."""
+    from tactile_drake.systems.contact_estimator import ESTIMATE
+
+    summary = _common_contact_summary(scenario, station, log, status, rtf)
+    estimate = log["estimate"]
+    done = estimate[:, ESTIMATE["done"]] > 0
+    summary["estimate_time_s"] = _first_time(log["time_s"], done)
+    if not done.any():
+        return summary
+    i = int(np.argmax(done))
+    e = estimate[i]
+    point = e[ESTIMATE["contact_point_x_m"] : ESTIMATE["contact_point_z_m"] + 1]
+    true_point = log["contact_truth"][i, 4:7]
+    k_true = true_stiffness_at(station, log, i)
+    k_o = e[ESTIMATE["object_stiffness_n_per_m"]]
+    summary.update(
+        stiffness_estimate_n_per_m=k_o,
+        stiffness_true_n_per_m=k_true,
+        classification="dangerous" if e[ESTIMATE["dangerous"]] else "safe",
+        classification_true=danger_class(k_true) if k_true is not None else None,
+        contact_points_estimated_m=[point.tolist()],
+        contact_points_true_m=[true_point.tolist()],
+        contact_point_error_m=float(np.linalg.norm(point - true_point)),
+        contact_distance_m=e[ESTIMATE["contact_distance_m"]],
+        total_stiffness_n_per_m=e[ESTIMATE["total_stiffness_n_per_m"]],
+        arm_stiffness_n_per_m=e[ESTIMATE["arm_stiffness_n_per_m"]],
+        delta_theta_rad=e[ESTIMATE["delta_theta_rad"]],
+        delta_tau_nm=e[ESTIMATE["delta_tau_nm"]],
+    )
+    return summary
+
+
+SUMMARIES = {"press": press_summary, "stiffness_probe": stiffness_probe_summary}
 
 
 def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True, plots=True) -> RunResult:
@@ -182,11 +245,18 @@ def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    station = build_station(scenario, meshcat)
+    options = {}
+    if scenario.task == "stiffness_probe":
+        from tactile_drake.probe_calibration import arm_stiffness_scale
+
+        scale = scenario.probe.arm_stiffness_scale or arm_stiffness_scale(scenario)
+        options["arm_stiffness_scale"] = scale
+    station = build_station(scenario, meshcat, **options)
     status, wall_s, context = simulate(station, scenario, progress)
     log = collect_log(station, context)
     sim_s = float(context.get_time())
     summary = SUMMARIES[scenario.task](scenario, station, log, status, sim_s / wall_s)
+    summary.update(options)
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     np.savez_compressed(out_dir / "log.npz", **log)
     if plots:

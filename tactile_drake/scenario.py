@@ -15,7 +15,7 @@ from pydrake.common.yaml import yaml_load_typed
 
 from tactile_drake.materials import custom_material, material_by_name
 
-TASKS = ("press",)
+TASKS = ("press", "stiffness_probe")
 SHAPES = ("box", "cylinder", "sphere", "table")
 
 
@@ -78,6 +78,22 @@ class PressSpec:
 
 
 @dataclasses.dataclass
+class ProbeSpec:
+    # Joint angles at t = 0 (joints 1-4), degrees.
+    start_angles_deg: typing.List[float] = dataclasses.field(
+        default_factory=lambda: [0.0, 0.0, 0.0, 100.0]
+    )
+    # Constant joint velocities of the probe (seed 000 Fig. 3: joints 1 and 4), degrees per second.
+    velocity_deg_per_s: typing.List[float] = dataclasses.field(
+        default_factory=lambda: [0.0, 0.0, 0.0, -8.0]
+    )
+    # External torque at any joint that stops the probe, newton-metres.
+    safety_torque_nm: float = 2.5
+    # k_r = scale * the arm model's k_r; 0 calibrates it by the same probe on aluminium first.
+    arm_stiffness_scale: float = 0.0
+
+
+@dataclasses.dataclass
 class Scenario:
     # tsetserukou (more arms come with their tasks).
     arm: str = "tsetserukou"
@@ -95,6 +111,8 @@ class Scenario:
     sensor: SensorSpec = dataclasses.field(default_factory=SensorSpec)
     # The press task.
     press: PressSpec = dataclasses.field(default_factory=PressSpec)
+    # The stiffness_probe task.
+    probe: ProbeSpec = dataclasses.field(default_factory=ProbeSpec)
 
 
 def _type_name(t) -> str:
@@ -200,6 +218,16 @@ def validate(scenario: Scenario) -> Scenario:
         raise ScenarioError("press.force_setpoint_n: at most 10 N keeps the forearm safe")
     if not any(press.approach_velocity_deg_per_s):
         raise ScenarioError("press.approach_velocity_deg_per_s: at least one joint must move")
+    probe = scenario.probe
+    for key in ("start_angles_deg", "velocity_deg_per_s"):
+        if len(getattr(probe, key)) != 4:
+            raise ScenarioError(f"probe.{key}: expected 4 numbers, got {getattr(probe, key)}")
+    if not any(probe.velocity_deg_per_s):
+        raise ScenarioError("probe.velocity_deg_per_s: at least one joint must move")
+    if not probe.safety_torque_nm > 0:
+        raise ScenarioError(f"probe.safety_torque_nm: must be positive, got {probe.safety_torque_nm!r}")
+    if not probe.arm_stiffness_scale >= 0:
+        raise ScenarioError("probe.arm_stiffness_scale: must be 0 (calibrate) or positive")
     if not 0 < scenario.sensor.period_s <= 0.01:
         raise ScenarioError("sensor.period_s: must be in (0, 0.01] s")
     return scenario

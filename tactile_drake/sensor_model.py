@@ -4,8 +4,10 @@ reading = quantise(f(saturate(tau)) + noise),   f(tau) = tau + nonlinearity(tau)
 
 The seed's sensors have ranges of +/-12.5, 10.5, 4.5 and 4.5 Nm and a non-linearity of 2.5 % of full
 scale, "the maximum deviated value from the best-fit line". The deviation here is the fixed smooth
-cubic d(x) = A (x^3 - 3x/5), x = tau / FS, which is orthogonal to 1 and x on [-1, 1], so the best-fit
-line of reading against load is the identity and max |d| = 0.4 A (at the ends) = fraction * FS.
+quintic d(x) = A (x^5 - 5x^3/7), x = tau / FS, which is orthogonal to 1 and x on [-1, 1], so the
+best-fit line of reading against load is the identity, and max |d| = 2A/7 (at the ends) =
+fraction * FS. It is flat at zero load (d'(0) = 0; a cubic would put a 3.75 % gain error there),
+as a spring member's deviation grows toward its travel's ends.
 Saturation acts on the load: beyond +/-FS the spring member's travel (or the photo-interrupter's
 output) ends, so the reading stays at f(+/-FS).
 """
@@ -32,9 +34,10 @@ class TorqueSensorModel:
 
 
 def nonlinearity_nm(torque_nm, full_scale_nm, fraction):
-    """The fixed deviation of the reading from the best-fit line: A (x^3 - 0.6 x), A = FS f / 0.4."""
+    """The fixed deviation of the reading from the best-fit line: A (x^5 - 5 x^3 / 7) with
+    A = 3.5 FS f, so that |d(+/-FS)| = f FS."""
     x = np.asarray(torque_nm) / full_scale_nm
-    return (fraction * full_scale_nm / 0.4) * (x**3 - 0.6 * x)
+    return (3.5 * fraction * full_scale_nm) * (x**5 - (5.0 / 7.0) * x**3)
 
 
 def quantize(value, resolution):

@@ -53,3 +53,28 @@ def object_stiffness_n_per_m(total_stiffness, arm_stiffness):
     k, k_r = np.asarray(total_stiffness, dtype=float), float(arm_stiffness)
     with np.errstate(divide="ignore"):
         return np.where(k < k_r, k_r * k / (k_r - k), np.inf)
+
+
+def angle_at_torque(angle_rad, torque_nm, level_nm, half_width_nm):
+    """The angle at which the rising torque reaches `level_nm`: a least-squares line of angle
+    against torque through the samples within `half_width_nm` of the level, which averages out
+    the sensor's noise and quantisation. The samples are those of one rise (the estimator stops
+    collecting at the upper level). None if the torque never reaches the level."""
+    angle_rad, torque_nm = np.asarray(angle_rad), np.asarray(torque_nm)
+    reached = np.flatnonzero(torque_nm >= level_nm)
+    if len(reached) == 0:
+        return None
+    near = np.abs(torque_nm - level_nm) <= half_width_nm
+    if near.sum() < 3 or np.ptp(torque_nm[near]) < 1e-9:
+        return float(angle_rad[reached[0]])
+    slope, intercept = np.polyfit(torque_nm[near], angle_rad[near], 1)
+    return float(slope * level_nm + intercept)
+
+
+def arm_contact_stiffness_n_per_m(moment_arms_m, joint_stiffness_nm_per_rad):
+    """k_r: the arm's own stiffness along the contact force, from each joint's moment arm
+    (J_i^T F / |F|) and its stiffness: 1/k_r = sum_i arm_i^2 / k_i. For the joint whose motor
+    angle measures d_theta, k_i is its spring member; for the others, their spring in series with
+    their motor's position loop."""
+    arms = np.asarray(moment_arms_m, dtype=float)
+    return 1.0 / np.sum(arms**2 / np.asarray(joint_stiffness_nm_per_rad, dtype=float))

@@ -88,8 +88,9 @@ def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W):
     R_OW = obj.X_WO.rotation().inverse()
     centroid_O = obj.X_WO.inverse() @ np.asarray(centroid_W)
     normal_O = outward_normal_O(obj.shape, obj.spec.size_m, centroid_O)
-    # Start the probe 2 cm outside the (deformed) contact so the search brackets the first touch.
-    start_O = centroid_O + 0.02 * normal_O
+    # Start the probe 5 cm outside the (deformed) contact so the search brackets the first touch
+    # (a soft object's contact lies centimetres inside its undeformed surface).
+    start_O = centroid_O + 0.05 * normal_O
     probe = ContactProbe(
         obj.shape,
         obj.spec.size_m,
@@ -97,6 +98,6 @@ def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W):
         surface_point_m=start_O,
         normal=normal_O,
         probe_axis=R_OW @ np.asarray(forearm_axis_W),
-        max_depth_m=0.065,
+        max_depth_m=0.095,
     )
     return probe.secant_stiffness().stiffness_n_per_m

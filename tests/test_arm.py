@@ -5,7 +5,7 @@ import pytest
 from pydrake.multibody.plant import MultibodyPlant
 
 from tactile_drake.arms import TSETSERUKOU, add_arm, elastic_arm, forearm_contact_stiffness_n_per_m, set_arm_angles
-from tactile_drake.gravity_model import GravityModel, planar_gravity_torque_nm
+from tactile_drake.arm_model import ArmModel, planar_gravity_torque_nm
 
 L1, L2 = 0.308, 0.241
 
@@ -52,22 +52,30 @@ def test_kinematics_match_seed_eqs_7_and_8(plant_and_arm):
 
 
 def test_gravity_model_matches_seed_eq_1():
-    # Point masses of eq. (1): the forearm (1.0 kg at 0.11 m); the upper arm 1.8 kg at 0.14 m plus
-    # the elbow rotor (0.1 kg) at the elbow, 0.308 m. Rotors on the shoulder axes add no torque.
-    m1 = 1.9
-    l_m2 = (1.8 * 0.14 + 0.1 * 0.308) / m1
-    gravity = GravityModel()
+    # Point masses of eq. (1): the forearm (1.0 kg at 0.11 m), the upper arm 1.8 kg at 0.14 m.
+    # The rotors turn on the shoulder base and load no joint.
+    m1, l_m2 = 1.8, 0.14
+    gravity = ArmModel()
     for t1, t4 in [(0.3, 0.7), (-0.5, 1.2), (1.0, 0.0)]:
         tau1, tau4 = planar_gravity_torque_nm(t1, t4, m1, 1.0, L1, l_m2, 0.11)
         tau = gravity.torque_nm([t1, 0.0, 0.0, t4])
         assert tau[0] == pytest.approx(tau1, rel=1e-6)
         assert tau[3] == pytest.approx(tau4, rel=1e-6)
-    # hand-worked: arm horizontal forward, elbow straight: 1.9 * 9.81 * 0.1476 + 1.0 * 9.81 * 0.418
-    assert gravity.torque_nm([np.pi / 2, 0, 0, 0])[0] == pytest.approx(9.81 * (0.2828 + 0.418), rel=1e-6)
+    # hand-worked: arm horizontal forward, elbow straight: 9.81 (1.8 * 0.14 + 1.0 * 0.418) = 6.573 Nm
+    assert gravity.torque_nm([np.pi / 2, 0, 0, 0])[0] == pytest.approx(6.5728, rel=1e-4)
+
+
+def test_mass_matrix_is_block_diagonal(plant_and_arm):
+    plant, arm = plant_and_arm
+    context = plant.CreateDefaultContext()
+    set_arm_angles(plant, context, arm, [0.3, 0.2, 0.4, 0.9])
+    M = plant.CalcMassMatrix(context)
+    assert np.abs(M[np.ix_(arm.link_v, arm.motor_v)]).max() == 0.0
+    np.testing.assert_allclose(np.diag(M)[arm.motor_v], [0.02, 0.02, 0.005, 0.005])
 
 
 def test_mass_error_scales_gravity():
-    exact, heavy = GravityModel(), GravityModel(mass_scale=1.1)
+    exact, heavy = ArmModel(), ArmModel(mass_scale=1.1)
     angles = [0.4, 0.0, 0.0, 0.8]
     np.testing.assert_allclose(heavy.torque_nm(angles), 1.1 * exact.torque_nm(angles), rtol=1e-9)
 

@@ -8,7 +8,7 @@ from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import Simulator
 
 from tactile_drake.diagrams import build_station
-from tactile_drake.gravity_model import GravityModel
+from tactile_drake.arm_model import ArmModel
 from tactile_drake.materials import LIBRARY
 from tactile_drake.runner import SUMMARY_KEYS, collect_log
 from tactile_drake.scenario import load_scenario_text
@@ -38,7 +38,7 @@ def test_static_hold_sensor_reads_spring_and_gravity():
     assert np.all(np.abs(reading - spring) < accuracy)
     # The truth port carries the same spring torque (damping adds nothing at rest).
     np.testing.assert_allclose(log["spring_torque_nm"][-200:], spring, atol=1e-3)
-    gravity = GravityModel().torque_nm(q[-1, arm.link_q])
+    gravity = ArmModel().torque_nm(q[-1, arm.link_q])
     assert np.all(np.abs(reading.mean(axis=0) - gravity) < accuracy)
     # Nothing touches the arm and it holds still; the motors jitter a little on the encoders'
     # quantised rates (7.9e-6 rad per 1 ms sample is 7.9e-3 rad/s).

@@ -17,11 +17,13 @@ FS = TSETSERUKOU.sensor_full_scale_nm
 
 
 def test_nonlinearity_hand_worked():
-    # FS 4.5 Nm, 2.5 %: A = 0.1125 / 0.4 = 0.28125; at tau = FS: A (1 - 0.6) = 0.1125 Nm.
+    # FS 4.5 Nm, 2.5 %: A = 3.5 * 0.1125 = 0.39375; at tau = FS: A (1 - 5/7) = 0.1125 Nm.
     assert nonlinearity_nm(4.5, 4.5, 0.025) == pytest.approx(0.1125)
     assert nonlinearity_nm(-4.5, 4.5, 0.025) == pytest.approx(-0.1125)
-    # at x = 0.5: A (0.125 - 0.3) = -0.0492 Nm
-    assert nonlinearity_nm(2.25, 4.5, 0.025) == pytest.approx(-0.28125 * 0.175)
+    # at x = 0.5: A (1/32 - 5/56) = 0.39375 * -0.058036 = -0.022852 Nm
+    assert nonlinearity_nm(2.25, 4.5, 0.025) == pytest.approx(-0.022852, abs=1e-6)
+    # flat at zero load
+    assert nonlinearity_nm(0.01, 4.5, 0.025) == pytest.approx(0.0, abs=1e-7)
 
 
 def test_nonlinearity_is_a_deviation_from_the_identity_best_fit_line():

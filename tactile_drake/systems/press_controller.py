@@ -3,10 +3,9 @@
 import dataclasses
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
 
 from tactile_drake.arms import ElasticArm
-from tactile_drake.gravity_model import GravityModel
+from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 
 APPROACH, PRESS = 0, 1
 
@@ -23,11 +22,6 @@ TSETSERUKOU_PRESS_GAINS = PressGains(
     motor_stiffness_nm_per_rad=np.array([600.0, 600.0, 300.0, 300.0]),
     motor_damping_nm_s_per_rad=np.array([4.8, 4.8, 1.7, 1.7]),
 )
-
-
-def link_angles_from_spring(motor_angles_rad, measured_torque_nm, stiffness_nm_per_rad):
-    """theta_l = theta_m - tau / k_s: the link angle behind the spring member."""
-    return np.asarray(motor_angles_rad) - np.asarray(measured_torque_nm) / stiffness_nm_per_rad
 
 
 def motor_pd_torque_nm(reference, angle, rate, stiffness, damping, feedforward):
@@ -47,21 +41,21 @@ def press_reference_rate(resistance_nm, setpoint_nm, direction, gain, max_rate):
     return direction * np.clip(gain * (setpoint_nm - resistance_nm), -max_rate, max_rate)
 
 
-class PressController(LeafSystem):
+class PressController(DiscreteBlocksSystem):
     """Moves the arm's motor references at a constant joint velocity until the external torque at
-    the pressing joint crosses a threshold, then regulates that torque to the set force times the
-    nominal contact lever (the force's distance from the elbow along the forearm, a commanded
-    value). The external torque is the measured torque less the model gravity torque at the link
-    angles behind the springs, less its value at rest at t = 0 (a tare, as a real arm zeroes its
-    sensors before it moves); it uses only encoder angles and measured torques.
+    the pressing joint (from an observer) opposes the motion by more than a threshold, then
+    regulates it to the set force times the nominal contact lever (the force's distance from the
+    elbow along the forearm, a commanded value). The motor loops add the model gravity torque as
+    feed-forward. It sees encoder angles and the observer's estimates only.
 
     Input ports:
         motor_angles_rad, motor_velocities_rad_per_s: from the encoders.
-        measured_torque_nm: from the torque sensors.
+        external_torque_nm: the environment's push on the links, from an observer.
+        model_gravity_torque_nm: the model gravity torque at the estimated link angles.
     Output ports:
         motor_torque_command_nm: for the motor drive.
         stage: 0 approach, 1 press.
-        external_torque_nm: measured torque less model gravity torque, per joint.
+        motor_reference_rad: the motor position references.
 
     Args:
         arm: the arm.
@@ -70,6 +64,7 @@ class PressController(LeafSystem):
         press_joint: index of the joint that presses (3, the elbow, for the Tsetserukou arm).
         force_setpoint_n, contact_lever_m: the set force and where on the forearm it acts.
         contact_threshold_nm: the external torque that ends the approach.
+        hold_torque_nm: the command until the first sample (the start pose's gravity torque).
         gains: the position and force loops.
         period_s: the control period.
         ramp_s: the approach velocity rises smoothly from zero over this time.
@@ -84,15 +79,13 @@ class PressController(LeafSystem):
         force_setpoint_n: float,
         contact_lever_m: float,
         contact_threshold_nm: float,
+        hold_torque_nm,
         gains: PressGains = TSETSERUKOU_PRESS_GAINS,
         period_s: float = 0.001,
         ramp_s: float = 0.5,
     ):
         super().__init__()
         n = arm.num_joints
-        self._k_s = arm.params.spring_stiffness_nm_per_rad
-        self._gravity = GravityModel(arm.name)
-        self._start = np.asarray(start_angles_rad, dtype=float)
         self._velocity = np.asarray(approach_velocity_rad_per_s, dtype=float)
         self._joint = press_joint
         self._direction = float(np.sign(self._velocity[press_joint]) or 1.0)
@@ -103,49 +96,33 @@ class PressController(LeafSystem):
         self._ramp_s = ramp_s
         self._angles_port = self.DeclareVectorInputPort("motor_angles_rad", n)
         self._rates_port = self.DeclareVectorInputPort("motor_velocities_rad_per_s", n)
-        self._torque_port = self.DeclareVectorInputPort("measured_torque_nm", n)
-        # Discrete state: [references (n), stage (1), command (n), external torque (n), tare (n),
-        # tared (1)]. Until the first sample the command holds the start pose against gravity.
-        self._n = n
-        link_start = self._start - self._gravity.torque_nm(self._start) / self._k_s
-        hold = self._gravity.torque_nm(link_start)
-        self._state = self.DeclareDiscreteState(
-            np.concatenate([self._start, [APPROACH], hold, np.zeros(2 * n), [0.0]])
+        self._external_port = self.DeclareVectorInputPort("external_torque_nm", n)
+        self._gravity_port = self.DeclareVectorInputPort("model_gravity_torque_nm", n)
+        self._declare_blocks(
+            {"reference": n, "stage": 1, "command": n},
+            initial={"reference": start_angles_rad, "stage": APPROACH, "command": hold_torque_nm},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
-        self.DeclareVectorOutputPort(
-            "motor_torque_command_nm", n, self._calc_command, {self.xd_ticket()}
-        )
-        self.DeclareVectorOutputPort("stage", 1, self._calc_stage, {self.xd_ticket()})
-        self.DeclareVectorOutputPort(
-            "external_torque_nm", n, self._calc_external, {self.xd_ticket()}
-        )
+        self._declare_block_output("motor_torque_command_nm", "command")
+        self._declare_block_output("stage", "stage")
+        self._declare_block_output("motor_reference_rad", "reference")
 
     def _update(self, context, discrete_state):
-        n, j = self._n, self._joint
-        t = context.get_time()
-        x = context.get_discrete_state_vector().value()
-        reference, stage = x[:n].copy(), int(x[n])
+        if context.get_time() == 0.0:
+            return  # the observers take their first sample now: hold until the next
+        j, T = self._joint, self._period_s
+        x = self._read_blocks(context)
+        reference, stage = x["reference"], int(x["stage"][0])
         angles = self._angles_port.Eval(context)
-        rates = self._rates_port.Eval(context)
-        torque = self._torque_port.Eval(context)
-        gravity = self._gravity.torque_nm(link_angles_from_spring(angles, torque, self._k_s))
-        # The first sample tares the external torque: the sensors' offset from the model at rest.
-        initializing = x[4 * n + 1] == 0.0
-        tare = torque - gravity if initializing else x[3 * n + 1 : 4 * n + 1]
-        external = torque - gravity - tare
-        # tau_s = tau_gravity - tau_contact at rest, so an object resisting the motion shows as
-        # external torque along the direction of motion.
-        resistance = self._direction * external[j]
-        if initializing:
-            pass
-        elif stage == APPROACH:
+        # The object resists the motion: its push on the link opposes the direction of motion.
+        resistance = -self._direction * self._external_port.Eval(context)[j]
+        if stage == APPROACH:
             if resistance > self._threshold_nm:
                 stage = PRESS
             else:
-                reference += smooth_start(t, self._ramp_s) * self._velocity * self._period_s
-        if stage == PRESS and not initializing:
-            reference[j] += self._period_s * press_reference_rate(
+                reference = reference + smooth_start(context.get_time(), self._ramp_s) * self._velocity * T
+        if stage == PRESS:
+            reference[j] += T * press_reference_rate(
                 resistance,
                 self._setpoint_nm,
                 self._direction,
@@ -155,22 +132,9 @@ class PressController(LeafSystem):
         command = motor_pd_torque_nm(
             reference,
             angles,
-            rates,
+            self._rates_port.Eval(context),
             self._gains.motor_stiffness_nm_per_rad,
             self._gains.motor_damping_nm_s_per_rad,
-            gravity,
+            self._gravity_port.Eval(context),
         )
-        discrete_state.get_mutable_vector().SetFromVector(
-            np.concatenate([reference, [stage], command, external, tare, [1.0]])
-        )
-
-    def _calc_command(self, context, output):
-        n = self._n
-        output.SetFromVector(context.get_discrete_state_vector().value()[n + 1 : 2 * n + 1])
-
-    def _calc_stage(self, context, output):
-        output.SetFromVector([context.get_discrete_state_vector().value()[self._n]])
-
-    def _calc_external(self, context, output):
-        n = self._n
-        output.SetFromVector(context.get_discrete_state_vector().value()[2 * n + 1 : 3 * n + 1])
+        self._write_blocks(discrete_state, {"reference": reference, "stage": stage, "command": command})

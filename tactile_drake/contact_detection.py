@@ -1,0 +1,23 @@
+"""Small pieces shared by the contact observers: link angles behind the springs, the sensors'
+tare, hysteresis flags and a first-order filter."""
+
+import numpy as np
+
+
+def link_angles_from_spring(motor_angles_rad, measured_torque_nm, stiffness_nm_per_rad):
+    """theta_l = theta_m - tau / k_s: the link angle behind the spring member."""
+    return np.asarray(motor_angles_rad) - np.asarray(measured_torque_nm) / stiffness_nm_per_rad
+
+
+def hysteresis_flags(flags, magnitude, on_threshold, off_threshold):
+    """A flag rises when |value| exceeds `on_threshold` and falls only below `off_threshold`."""
+    magnitude = np.abs(magnitude)
+    flags = np.asarray(flags, dtype=bool)
+    return np.where(flags, magnitude > off_threshold, magnitude > on_threshold)
+
+
+def lowpass_gain(period_s, time_constant_s):
+    """The gain a of y += a (u - y): the exact discretisation of a first-order lag."""
+    if time_constant_s <= 0:
+        return 1.0
+    return 1.0 - np.exp(-period_s / time_constant_s)

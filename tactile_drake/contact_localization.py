@@ -1,0 +1,72 @@
+"""Where on a link a contact is, from joint torques (torque-ratio localisation) or from the
+intersection of successive link lines (seed 000 section III-C, eqs. 7-8): plain math."""
+
+import numpy as np
+
+
+def perpendicular_basis(axis):
+    """Two unit vectors perpendicular to `axis` and to each other."""
+    a = np.asarray(axis, dtype=float)
+    a = a / np.linalg.norm(a)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    b1 = np.cross(a, helper)
+    b1 /= np.linalg.norm(b1)
+    return np.column_stack([b1, np.cross(a, b1)])
+
+
+def locate_on_link(external_torque_nm, jacobian_at_0, jacobian_at_1, axis_W, length_m, weights=None, samples=2001):
+    """The point on a link's axis, and the force perpendicular to the axis, that best explain the
+    external joint torques: tau_ext = J(d)^T F, with J(d) = J0 + d (J1 - J0) the translational
+    Jacobian of the axis point d metres along the link (linear in d), F perpendicular to the axis.
+    For a contact force along the surface normal, a point on the axis and the surface point it
+    covers have the same moment, so d is the contact's distance along the link.
+
+    Args:
+        external_torque_nm: tau_ext, one per joint.
+        jacobian_at_0, jacobian_at_1: J (3 x n) of the axis points at d = 0 and d = 1 m.
+        axis_W: the link's unit axis direction (from its joint toward its end).
+        length_m: the link's length; d is searched in [0, length].
+        weights: per-joint weights of the fit (e.g. 1 / sensor full scale).
+    Returns:
+        (d in m, F in N as a 3-vector, relative residual |W (J^T F - tau)| / |W tau|).
+    """
+    tau = np.asarray(external_torque_nm, dtype=float)
+    w = np.ones_like(tau) if weights is None else np.asarray(weights, dtype=float)
+    B = perpendicular_basis(axis_W)
+    A0 = (jacobian_at_0.T @ B) * w[:, None]  # n x 2
+    A1 = ((jacobian_at_1 - jacobian_at_0).T @ B) * w[:, None]
+    b = tau * w
+    d = np.linspace(0.0, length_m, samples)
+    A = A0[None] + d[:, None, None] * A1[None]  # samples x n x 2
+    AtA = np.einsum("kni,knj->kij", A, A)
+    Atb = np.einsum("kni,n->ki", A, b)
+    det = AtA[:, 0, 0] * AtA[:, 1, 1] - AtA[:, 0, 1] * AtA[:, 1, 0]
+    det = np.where(np.abs(det) < 1e-18, 1e-18, det)
+    f0 = (AtA[:, 1, 1] * Atb[:, 0] - AtA[:, 0, 1] * Atb[:, 1]) / det
+    f1 = (AtA[:, 0, 0] * Atb[:, 1] - AtA[:, 1, 0] * Atb[:, 0]) / det
+    residual = np.linalg.norm(np.einsum("kni,ki->kn", A, np.column_stack([f0, f1])) - b, axis=1)
+    best = int(np.argmin(residual))
+    force = B @ np.array([f0[best], f1[best]])
+    return float(d[best]), force, float(residual[best] / max(np.linalg.norm(b), 1e-12))
+
+
+def planar_contact_distance_m(tau_shoulder_nm, tau_elbow_nm, elbow_angle_rad, upper_arm_length_m):
+    """The planar special case (joints 1 and 4 in one plane, force normal to the forearm):
+    tau_4 = F d and tau_1 = F (d + L1 cos(theta_4)), so d = L1 cos(theta_4) tau_4 / (tau_1 - tau_4)."""
+    return upper_arm_length_m * np.cos(elbow_angle_rad) * tau_elbow_nm / (tau_shoulder_nm - tau_elbow_nm)
+
+
+def line_intersection(p1, u1, p2, u2):
+    """The point nearest to two lines p + s u (their intersection when they meet), and the
+    lines' distance apart there; for nearly parallel lines, None."""
+    u1 = np.asarray(u1, dtype=float) / np.linalg.norm(u1)
+    u2 = np.asarray(u2, dtype=float) / np.linalg.norm(u2)
+    w = np.asarray(p1, dtype=float) - np.asarray(p2, dtype=float)
+    b = u1 @ u2
+    denominator = 1.0 - b * b
+    if denominator < 1e-12:
+        return None
+    s = (b * (u2 @ w) - (u1 @ w)) / denominator
+    t = ((u2 @ w) - b * (u1 @ w)) / denominator
+    q1, q2 = p1 + s * u1, p2 + t * u2
+    return (q1 + q2) / 2.0, float(np.linalg.norm(q1 - q2))

@@ -1,0 +1,37 @@
+"""A LeafSystem whose discrete state is a set of named blocks, each readable as an output port."""
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+
+class DiscreteBlocksSystem(LeafSystem):
+    """Base for periodic systems: declare named state blocks once, expose any as an output port,
+    and read or write them by name in the update."""
+
+    def _declare_blocks(self, sizes: dict, initial: dict | None = None) -> None:
+        self._blocks = {}
+        start = 0
+        for name, size in sizes.items():
+            self._blocks[name] = slice(start, start + size)
+            start += size
+        x0 = np.zeros(start)
+        for name, value in (initial or {}).items():
+            x0[self._blocks[name]] = value
+        self.DeclareDiscreteState(x0)
+
+    def _declare_block_output(self, port_name: str, block: str):
+        part = self._blocks[block]
+
+        def calc(context, output):
+            output.SetFromVector(context.get_discrete_state_vector().value()[part])
+
+        return self.DeclareVectorOutputPort(port_name, part.stop - part.start, calc, {self.xd_ticket()})
+
+    def _read_blocks(self, context) -> dict:
+        x = context.get_discrete_state_vector().value()
+        return {name: x[part].copy() for name, part in self._blocks.items()}
+
+    def _write_blocks(self, discrete_state, blocks: dict) -> None:
+        x = discrete_state.get_mutable_vector().get_mutable_value()
+        for name, value in blocks.items():
+            x[self._blocks[name]] = value

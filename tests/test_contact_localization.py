@@ -1,0 +1,55 @@
+"""Torque-ratio localisation and line intersection against hand-worked and constructed cases."""
+
+import numpy as np
+import pytest
+
+from tactile_drake.arm_model import ArmModel
+from tactile_drake.contact_localization import line_intersection, locate_on_link, perpendicular_basis, planar_contact_distance_m
+
+
+@pytest.fixture(scope="module")
+def model():
+    return ArmModel()
+
+
+@pytest.mark.parametrize("d_true", [0.05, 0.12, 0.19])
+def test_locate_recovers_a_constructed_push(model, d_true):
+    angles = np.radians([30.0, 0.0, 0.0, 30.0])
+    _, J0 = model.forearm_point_jacobian(angles, 0.0)
+    _, J1 = model.forearm_point_jacobian(angles, 1.0)
+    elbow, tip = model.forearm_line_m(angles)
+    axis = (tip - elbow) / np.linalg.norm(tip - elbow)
+    force = 2.5 * perpendicular_basis(axis)[:, 0]
+    _, J = model.forearm_point_jacobian(angles, d_true)
+    tau = J.T @ force
+    d, f, residual = locate_on_link(tau, J0, J1, axis, 0.241)
+    assert d == pytest.approx(d_true, abs=2e-4)
+    np.testing.assert_allclose(f, force, atol=1e-2)
+    assert residual < 1e-3
+
+
+def test_planar_formula_hand_worked():
+    # theta_4 = 60 deg, L1 = 0.308: tau_4 = F d = 0.3 (F = 2.5 N, d = 0.12), tau_1 = F (d + L1/2) = 0.685
+    assert planar_contact_distance_m(0.685, 0.3, np.radians(60), 0.308) == pytest.approx(0.12)
+
+
+def test_planar_formula_agrees_with_the_general_one(model):
+    angles = np.radians([0.0, 0.0, 0.0, 60.0])
+    _, J0 = model.forearm_point_jacobian(angles, 0.0)
+    _, J1 = model.forearm_point_jacobian(angles, 1.0)
+    elbow, tip = model.forearm_line_m(angles)
+    axis = (tip - elbow) / np.linalg.norm(tip - elbow)
+    normal_in_plane = np.cross([0.0, 1.0, 0.0], axis)
+    _, J = model.forearm_point_jacobian(angles, 0.15)
+    tau = J.T @ (3.0 * normal_in_plane)
+    assert abs(planar_contact_distance_m(tau[0], tau[3], angles[3], 0.308)) == pytest.approx(0.15, rel=1e-9)
+
+
+def test_line_intersection_hand_worked():
+    point, gap = line_intersection([0, 0, 0], [1, 0, 0], [1, -1, 0], [0, 1, 0])
+    np.testing.assert_allclose(point, [1, 0, 0])
+    assert gap == pytest.approx(0.0)
+    point, gap = line_intersection([0, 0, 0], [1, 0, 0], [1, -1, 0.2], [0, 1, 0])
+    np.testing.assert_allclose(point, [1, 0, 0.1])
+    assert gap == pytest.approx(0.2)
+    assert line_intersection([0, 0, 0], [1, 0, 0], [0, 1, 0], [2, 0, 0]) is None

@@ -1,0 +1,40 @@
+"""The observers' formulas against numbers; the systems are exercised in tests/test_press.py and
+tests/test_stiffness_probe.py."""
+
+import numpy as np
+import pytest
+
+from tactile_drake.contact_detection import hysteresis_flags, link_angles_from_spring, lowpass_gain
+from tactile_drake.systems.gravity_observer import gravity_external_torque_nm
+from tactile_drake.systems.momentum_observer import momentum_residual_step
+
+
+def test_gravity_external_torque_hand_worked():
+    # tau_g = 1.0, reading 0.7 with a tare of -0.05: the springs carry 0.75, the push is 0.25
+    assert gravity_external_torque_nm(0.7, 1.0, -0.05) == pytest.approx(0.25)
+
+
+def test_link_angle_behind_the_spring():
+    assert link_angles_from_spring(1.0, 10.6, 106.0) == pytest.approx(0.9)
+
+
+def test_hysteresis():
+    flags = np.array([False, True, True, False])
+    values = np.array([0.09, 0.05, 0.03, 0.07])
+    np.testing.assert_array_equal(hysteresis_flags(flags, values, 0.08, 0.04), [True, True, False, False])
+
+
+def test_lowpass_gain_is_the_exact_discretisation():
+    assert lowpass_gain(0.001, 0.01) == pytest.approx(1 - np.exp(-0.1))
+    assert lowpass_gain(0.001, 0.0) == 1.0
+
+
+def test_momentum_residual_tracks_a_step_push_on_a_mass():
+    """A 1-DOF inertia M = 0.05 kg m^2 at rest, no gravity, pushed from t = 0 by tau_ext = 0.3 Nm
+    with the spring torque -0.1 Nm: the residual follows 0.3 (1 - exp(-K t)), K = 40 /s."""
+    M, T, K = 0.05, 0.001, 40.0
+    v, r, integral = 0.0, np.zeros(1), np.zeros(1)
+    for k in range(200):
+        v += T * (-0.1 + 0.3) / M
+        r, integral = momentum_residual_step(r, integral, np.array([M * v]), np.zeros(1), np.array([-0.1]), np.zeros(1), np.zeros(1), K, T)
+    assert r[0] == pytest.approx(0.3 * (1 - np.exp(-K * 0.2)), rel=0.02)
