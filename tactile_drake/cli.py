@@ -1,4 +1,4 @@
-"""The `tactile-drake` command: run | calibrate | diagrams."""
+"""The `tactile-drake` command: run | calibrate | diagrams | bench."""
 
 import argparse
 import json
@@ -73,6 +73,24 @@ def _cmd_diagrams(args) -> int:
     return 0
 
 
+def _cmd_bench(args) -> int:
+    from tactile_drake.bench import observer_benchmark, write_observer_benchmark
+    from tactile_drake.paths import examples_dir
+    from tactile_drake.scenario import load_scenario
+
+    contact = load_scenario(examples_dir() / "scenarios" / "stiffness_probe_wood.yaml")
+    rows = observer_benchmark(tuple(args.speeds), contact)
+    print(f"{'speed':>6} {'peak deg/s':>10} {'false: gravity':>15} {'momentum':>9} {'latency ms: gravity':>20} {'momentum':>9}")
+    for r in rows:
+        lat = [("-" if r.get(k) is None else f"{1000 * r[k]:.0f}") for k in ("latency_gravity_s", "latency_momentum_s")]
+        print(
+            f"{r['speed_factor']:>6} {r['peak_speed_deg_per_s']:10.1f} {r['false_detections_gravity']:15d} "
+            f"{r['false_detections_momentum']:9d} {lat[0]:>20} {lat[1]:>9}"
+        )
+    print(f"wrote {write_observer_benchmark(rows, args.out)}")
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="tactile-drake", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -89,6 +107,11 @@ def main(argv=None) -> int:
     diagrams = sub.add_parser("diagrams", help="write the Graphviz of every shipped diagram")
     diagrams.add_argument("--out", default="diagrams", help="output folder (default diagrams/)")
     diagrams.set_defaults(func=_cmd_diagrams)
+    bench = sub.add_parser("bench", help="benchmarks, measured side by side in one run")
+    bench.add_argument("which", choices=["observers"], help="observers: gravity vs momentum over arm speeds")
+    bench.add_argument("--speeds", type=float, nargs="+", default=[1, 2, 3, 4], help="speed factors")
+    bench.add_argument("--out", default="out/bench", help="output folder")
+    bench.set_defaults(func=_cmd_bench)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

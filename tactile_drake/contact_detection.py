@@ -21,3 +21,17 @@ def lowpass_gain(period_s, time_constant_s):
     if time_constant_s <= 0:
         return 1.0
     return 1.0 - np.exp(-period_s / time_constant_s)
+
+
+# Samples averaged for the tare: the first 50 ms, while the arm still rests (its motion starts
+# with a smooth ramp); one sample alone would leave its noise and quantisation as an offset.
+TARE_SAMPLES = 50
+
+
+def update_tare(tare, count, offset):
+    """The running mean of the sensors' offset from the model over the first TARE_SAMPLES.
+    Returns (tare, count)."""
+    if count >= TARE_SAMPLES:
+        return tare, count
+    count += 1
+    return tare + (np.asarray(offset) - tare) / count, count

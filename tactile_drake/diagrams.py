@@ -1,6 +1,7 @@
 """One builder per task: scenario -> Diagram; and the Graphviz export of every shipped diagram."""
 
 import dataclasses
+import functools
 import re
 import subprocess
 from pathlib import Path
@@ -19,10 +20,11 @@ from tactile_drake.sensor_model import TorqueSensorModel
 from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS, ContactEstimator, StiffnessProbeParams
 from tactile_drake.systems.encoders import Encoders
 from tactile_drake.systems.gravity_observer import GravityObserver
+from tactile_drake.systems.line_contact_locator import LineContactLocator
 from tactile_drake.systems.momentum_observer import MomentumObserver
 from tactile_drake.systems.motor_drive import MotorDrive
 from tactile_drake.systems.press_controller import TSETSERUKOU_PRESS_GAINS, PressController
-from tactile_drake.systems.probe_controller import ProbeController
+from tactile_drake.systems.probe_controller import ProbeController, sinusoid_reference
 from tactile_drake.systems.torque_sensor import TorqueSensor
 from tactile_drake.truth import ContactTruth
 
@@ -37,6 +39,7 @@ class Station:
     objects: list  # of PlacedObject
     loggers: dict  # signal name -> VectorLogSink
     visualizer: object = None  # MeshcatVisualizer, where a Meshcat was given
+    final_ports: dict = dataclasses.field(default_factory=dict)  # name -> port read once, at the end
 
 
 def _add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario):
@@ -115,10 +118,27 @@ def _log_common(builder, period, plant, sensor, encoders, truth, gravity_observe
         "contact_truth": truth.GetOutputPort("truth"),
     }
     loggers = {}
-    for name, port in signals.items():
-        loggers[name] = LogVectorOutput(port, builder, period)
-        loggers[name].set_name(f"log_{name}")
+    _log_ports(builder, loggers, signals, period)
     return loggers
+
+
+def _log_ports(builder, loggers: dict, ports: dict, period_s: float) -> None:
+    """Adds a logger of each named port to `loggers`."""
+    for name, port in ports.items():
+        loggers[name] = LogVectorOutput(port, builder, period_s)
+        loggers[name].set_name(f"log_{name}")
+
+
+def _finish(builder, scenario, plant, scene_graph, arm, objects, loggers, meshcat) -> Station:
+    """Meshcat (where given), the build, the name: the end of every task's builder."""
+    visualizer = None
+    if meshcat is not None:
+        from tactile_drake.visualization import add_meshcat
+
+        visualizer = add_meshcat(builder, plant, scene_graph, meshcat)
+    diagram = builder.Build()
+    diagram.set_name(f"{scenario.task}_{scenario.arm}")
+    return Station(diagram, plant, arm, objects, loggers, visualizer)
 
 
 def set_resting_start(plant, arm: ElasticArm, link_angles_rad) -> np.ndarray:
@@ -173,17 +193,8 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
     )
     period = scenario.sensor.period_s
     loggers = _log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer)
-    for name in ("motor_torque_command_nm", "stage"):
-        loggers[name] = LogVectorOutput(controller.GetOutputPort(name), builder, period)
-        loggers[name].set_name(f"log_{name}")
-    visualizer = None
-    if meshcat is not None:
-        from tactile_drake.visualization import add_meshcat
-
-        visualizer = add_meshcat(builder, plant, scene_graph, meshcat)
-    diagram = builder.Build()
-    diagram.set_name(f"{scenario.task}_{scenario.arm}")
-    return Station(diagram, plant, arm, objects, loggers, visualizer)
+    _log_ports(builder, loggers, {name: controller.GetOutputPort(name) for name in ("motor_torque_command_nm", "stage")}, period)
+    return _finish(builder, scenario, plant, scene_graph, arm, objects, loggers, meshcat)
 
 
 def probe_estimator_params(arm: ElasticArm, scale: float) -> StiffnessProbeParams:
@@ -214,12 +225,20 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
     estimator = builder.AddNamedSystem(
         "contact_estimator", ContactEstimator(ArmModel(arm.name), probe_estimator_params(arm, scale or 1.0), period)
     )
+    reference = None
+    if probe.motion == "sinusoid":
+        reference = functools.partial(
+            sinusoid_reference, start_rad=motor_start, amplitude_rad=np.radians(probe.amplitude_deg), period_s=probe.period_s
+        )
     controller = builder.AddNamedSystem(
         "probe_controller",
         ProbeController(
             arm,
             start_angles_rad=motor_start,
             velocity_rad_per_s=np.radians(probe.velocity_deg_per_s),
+            reference=reference,
+            slide_velocity_rad_per_s=np.radians(probe.slide_velocity_deg_per_s) if any(probe.slide_velocity_deg_per_s) else None,
+            slide_force_n=probe.slide_force_n,
             hold_torque_nm=ArmModel(arm.name).torque_nm(link_start),
             safety_torque_nm=np.full(arm.num_joints, probe.safety_torque_nm),
             period_s=period,
@@ -237,23 +256,27 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
     done = builder.AddNamedSystem("estimate_done", _Selector(len(ESTIMATE_FIELDS), ESTIMATE["done"]))
     builder.Connect(estimator.GetOutputPort("estimate"), done.get_input_port())
     builder.Connect(done.get_output_port(), controller.GetInputPort("estimate_done"))
+    builder.Connect(estimator.GetOutputPort("contact_distance_m"), controller.GetInputPort("contact_distance_m"))
+    lines = builder.AddNamedSystem("line_contact_locator", LineContactLocator(ArmModel(arm.name), period))
+    builder.Connect(gravity_observer.GetOutputPort("link_angles_rad"), lines.GetInputPort("link_angles_rad"))
+    builder.Connect(controller.GetOutputPort("sliding"), lines.GetInputPort("contact"))
+    builder.Connect(estimator.GetOutputPort("push_direction"), lines.GetInputPort("push_direction"))
     builder.Connect(controller.GetOutputPort("motor_torque_command_nm"), drive.GetInputPort("motor_torque_command_nm"))
     loggers = _log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer)
-    for name, port in (
-        ("estimate", estimator.GetOutputPort("estimate")),
-        ("contact_distance_m", estimator.GetOutputPort("contact_distance_m")),
-        ("motor_torque_command_nm", controller.GetOutputPort("motor_torque_command_nm")),
-    ):
-        loggers[name] = LogVectorOutput(port, builder, period)
-        loggers[name].set_name(f"log_{name}")
-    visualizer = None
-    if meshcat is not None:
-        from tactile_drake.visualization import add_meshcat
-
-        visualizer = add_meshcat(builder, plant, scene_graph, meshcat)
-    diagram = builder.Build()
-    diagram.set_name(f"{scenario.task}_{scenario.arm}")
-    return Station(diagram, plant, arm, objects, loggers, visualizer)
+    _log_ports(
+        builder,
+        loggers,
+        {
+            "estimate": estimator.GetOutputPort("estimate"),
+            "contact_distance_m": estimator.GetOutputPort("contact_distance_m"),
+            "motor_torque_command_nm": controller.GetOutputPort("motor_torque_command_nm"),
+            "probe_phase": controller.GetOutputPort("phase"),
+        },
+        period,
+    )
+    station = _finish(builder, scenario, plant, scene_graph, arm, objects, loggers, meshcat)
+    station.final_ports["line_points"] = lines.GetOutputPort("points")
+    return station
 
 
 def _Selector(size: int, index: int):

@@ -93,12 +93,16 @@ def simulate(station: Station, scenario: Scenario, progress: bool = True, meshca
 
 
 def collect_log(station: Station, context) -> dict:
-    """The loggers' data as arrays: `time_s` and one (samples x width) array per signal."""
+    """The loggers' data as arrays: `time_s` and one (samples x width) array per signal; and the
+    final value of each of the station's `final_ports`."""
     log = {}
     for name, logger in station.loggers.items():
         data = logger.FindLog(context)
         log.setdefault("time_s", data.sample_times().copy())
         log[name] = data.data().T.copy()
+    for name, port in station.final_ports.items():
+        system = port.get_system()
+        log[name] = port.Eval(system.GetMyContextFromRoot(context)).copy()
     return log
 
 
@@ -142,6 +146,22 @@ def _touched_object(station: Station, point_W):
         return None
     distances = [np.linalg.norm(o.X_WO.translation() - point_W) for o in station.objects]
     return station.objects[int(np.argmin(distances))]
+
+
+def true_surface_contact_point(station: Station, plant_state, centre_of_pressure, force_on_arm):
+    """Where the contact's resultant meets the forearm's surface (ground truth, for scoring):
+    the centre of pressure moved along the force's line of action to the forearm's radius. For a
+    soft contact that wraps around the forearm, the centre of pressure itself lies inside it."""
+    plant = station.plant
+    context = plant.CreateDefaultContext()
+    plant.SetPositionsAndVelocities(context, plant_state)
+    X = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName("forearm", station.arm.model_instance))
+    elbow, axis = X.translation(), -X.rotation().col(2)
+    direction = force_on_arm / np.linalg.norm(force_on_arm)
+    # The line of action meets the axis (pressure on a cylinder acts through its axis).
+    closest = centre_of_pressure - ((centre_of_pressure - elbow) @ direction) * direction
+    on_axis = elbow + ((closest - elbow) @ axis) * axis
+    return on_axis - station.arm.params.forearm_radius_m * direction
 
 
 def _forearm_axis_W(station: Station, plant_state) -> np.ndarray:
@@ -213,9 +233,11 @@ def stiffness_probe_summary(scenario: Scenario, station: Station, log: dict, sta
     i = int(np.argmax(done))
     e = estimate[i]
     point = e[ESTIMATE["contact_point_x_m"] : ESTIMATE["contact_point_z_m"] + 1]
-    true_point = log["contact_truth"][i, 4:7]
+    centre_of_pressure = log["contact_truth"][i, 4:7]
+    true_point = true_surface_contact_point(station, log["plant_state"][i], centre_of_pressure, log["contact_truth"][i, :3])
     k_true = true_stiffness_at(station, log, i)
     k_o = e[ESTIMATE["object_stiffness_n_per_m"]]
+    summary.update(line_contact_summary(station, log))
     summary.update(
         stiffness_estimate_n_per_m=k_o,
         stiffness_true_n_per_m=k_true,
@@ -224,6 +246,7 @@ def stiffness_probe_summary(scenario: Scenario, station: Station, log: dict, sta
         contact_points_estimated_m=[point.tolist()],
         contact_points_true_m=[true_point.tolist()],
         contact_point_error_m=float(np.linalg.norm(point - true_point)),
+        contact_centre_of_pressure_m=centre_of_pressure.tolist(),
         contact_distance_m=e[ESTIMATE["contact_distance_m"]],
         total_stiffness_n_per_m=e[ESTIMATE["total_stiffness_n_per_m"]],
         arm_stiffness_n_per_m=e[ESTIMATE["arm_stiffness_n_per_m"]],
@@ -231,6 +254,28 @@ def stiffness_probe_summary(scenario: Scenario, station: Station, log: dict, sta
         delta_tau_nm=e[ESTIMATE["delta_tau_nm"]],
     )
     return summary
+
+
+def line_contact_summary(station: Station, log: dict) -> dict:
+    """The contact points of successive forearm lines (seed 000 III-C) against the truth at
+    their times: where the resultant met the forearm's surface then."""
+    packed = log.get("line_points")
+    if packed is None or int(packed[0]) == 0:
+        return {"contact_points_lines_m": None, "contact_point_lines_error_max_m": None}
+    points = packed[1:].reshape(-1, 4)[: int(packed[0])]
+    t = log["time_s"]
+    errors = []
+    for time_s, *point in points:
+        i = min(int(np.searchsorted(t, time_s)), len(t) - 1)
+        truth = log["contact_truth"][i]
+        if truth[3] > 0:
+            true = true_surface_contact_point(station, log["plant_state"][i], truth[4:7], truth[:3])
+            errors.append(float(np.linalg.norm(np.asarray(point) - true)))
+    return {
+        "contact_points_lines_m": points[:, 1:].tolist(),
+        "contact_point_lines_error_max_m": max(errors) if errors else None,
+        "contact_point_lines_error_rms_m": float(np.sqrt(np.mean(np.square(errors)))) if errors else None,
+    }
 
 
 SUMMARIES = {"press": press_summary, "stiffness_probe": stiffness_probe_summary}

@@ -91,6 +91,17 @@ class ProbeSpec:
     safety_torque_nm: float = 2.5
     # k_r = scale * the arm model's k_r; 0 calibrates it by the same probe on aluminium first.
     arm_stiffness_scale: float = 0.0
+    # constant_velocity (the probe) or sinusoid: start + amplitude sin(2 pi t / period).
+    motion: str = "constant_velocity"
+    # Amplitudes of the sinusoid (joints 1-4), degrees.
+    amplitude_deg: typing.List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0, 0.0])
+    # Period of the sinusoid, seconds.
+    period_s: float = 8.0
+    # After the estimate, move on at these joint velocities along the object (seed 000 III-C),
+    # degrees per second; all zero holds still.
+    slide_velocity_deg_per_s: typing.List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0, 0.0])
+    # The normal force held while sliding, newtons.
+    slide_force_n: float = 2.0
 
 
 @dataclasses.dataclass
@@ -222,8 +233,18 @@ def validate(scenario: Scenario) -> Scenario:
     for key in ("start_angles_deg", "velocity_deg_per_s"):
         if len(getattr(probe, key)) != 4:
             raise ScenarioError(f"probe.{key}: expected 4 numbers, got {getattr(probe, key)}")
-    if not any(probe.velocity_deg_per_s):
+    if probe.motion not in ("constant_velocity", "sinusoid"):
+        raise ScenarioError(f"probe.motion: unknown motion {probe.motion!r}; expected constant_velocity or sinusoid")
+    if probe.motion == "constant_velocity" and not any(probe.velocity_deg_per_s):
         raise ScenarioError("probe.velocity_deg_per_s: at least one joint must move")
+    if len(probe.amplitude_deg) != 4:
+        raise ScenarioError(f"probe.amplitude_deg: expected 4 numbers, got {probe.amplitude_deg}")
+    if len(probe.slide_velocity_deg_per_s) != 4:
+        raise ScenarioError(f"probe.slide_velocity_deg_per_s: expected 4 numbers, got {probe.slide_velocity_deg_per_s}")
+    if not 0 < probe.slide_force_n <= 10.0:
+        raise ScenarioError(f"probe.slide_force_n: must be in (0, 10] N, got {probe.slide_force_n!r}")
+    if not probe.period_s > 0:
+        raise ScenarioError(f"probe.period_s: must be positive, got {probe.period_s!r}")
     if not probe.safety_torque_nm > 0:
         raise ScenarioError(f"probe.safety_torque_nm: must be positive, got {probe.safety_torque_nm!r}")
     if not probe.arm_stiffness_scale >= 0:

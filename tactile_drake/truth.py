@@ -10,8 +10,8 @@ from pydrake.systems.framework import LeafSystem
 from tactile_drake.contact_probe import ContactProbe
 from tactile_drake.objects import PlacedObject, outward_normal_O
 
-# Layout of the truth vector: force on the arm (3), its magnitude (1), the force-weighted contact
-# centroid (3), the mean contact normal pointing into the arm (3), the number of contacts (1) and
+# Layout of the truth vector: force on the arm (3), its magnitude (1), the contact's centre of
+# pressure (3, see centre_of_pressure), the mean contact normal pointing into the arm (3), the number of contacts (1) and
 # the index of the arm body that carries the largest force (1; -1 without contact).
 TRUTH_SIZE = 12
 
@@ -22,7 +22,7 @@ class ContactTruth(LeafSystem):
     Input ports:
         contact_results: the plant's ContactResults.
     Output ports:
-        truth: [force_W (N, 3), |force| (N), centroid_W (m, 3), normal_W (3), contact count,
+        truth: [force_W (N, 3), |force| (N), centre of pressure_W (m, 3), normal_W (3), contact count,
             body index of the most loaded arm link].
     """
 
@@ -42,19 +42,21 @@ class ContactTruth(LeafSystem):
 
     def _calc(self, context, output):
         results: ContactResults = self._results_port.Eval(context)
-        forces, points, bodies = [], [], []
+        forces, points, bodies, moments = [], [], [], []
         for i in range(results.num_hydroelastic_contacts()):
             info = results.hydroelastic_contact_info(i)
             surface = info.contact_surface()
-            f = info.F_Ac_W().translational()  # on the body of geometry M
+            spatial = info.F_Ac_W()  # on the body of geometry M, at the surface's centroid
             if surface.id_M() in self._arm_geometries:
-                forces.append(f)
+                sign = 1.0
                 bodies.append(self._geometry_body[surface.id_M()])
             elif surface.id_N() in self._arm_geometries:
-                forces.append(-f)
+                sign = -1.0
                 bodies.append(self._geometry_body[surface.id_N()])
             else:
                 continue
+            forces.append(sign * spatial.translational())
+            moments.append(sign * spatial.rotational())
             points.append(surface.centroid())
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
@@ -63,6 +65,7 @@ class ContactTruth(LeafSystem):
                 continue  # the arm touching itself, or nothing of the arm
             f = info.contact_force()  # on body B
             forces.append(f if b else -f)
+            moments.append(np.zeros(3))
             bodies.append(int(info.bodyB_index() if b else info.bodyA_index()))
             points.append(info.contact_point())
         out = np.zeros(TRUTH_SIZE)
@@ -74,11 +77,22 @@ class ContactTruth(LeafSystem):
             magnitude = np.linalg.norm(total)
             out[0:3] = total
             out[3] = magnitude
-            out[4:7] = weights @ np.array(points)
+            out[4:7] = centre_of_pressure(np.array(forces), np.array(moments), np.array(points), weights)
             out[7:10] = total / magnitude if magnitude > 0 else 0.0
             out[10] = len(forces)
             out[11] = bodies[int(np.argmax(weights))]
         output.SetFromVector(out)
+
+
+def centre_of_pressure(forces, moments, points, weights):
+    """The point of the total force's line of action nearest to the force-weighted centroid of
+    the contact surfaces: where a single force would act to give the same force and moment.
+    For a large, curved (soft) contact the area centroid of the surface lies off that line."""
+    centroid = weights @ points
+    total = forces.sum(axis=0)
+    moment = np.sum(np.cross(points - centroid, forces), axis=0) + moments.sum(axis=0)
+    norm2 = total @ total
+    return centroid + np.cross(total, moment) / norm2 if norm2 > 0 else centroid
 
 
 def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W):

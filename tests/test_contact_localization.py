@@ -53,3 +53,23 @@ def test_line_intersection_hand_worked():
     np.testing.assert_allclose(point, [1, 0, 0.1])
     assert gap == pytest.approx(0.2)
     assert line_intersection([0, 0, 0], [1, 0, 0], [0, 1, 0], [2, 0, 0]) is None
+
+
+def test_surface_point_from_lines_rolling_round_a_post():
+    """A forearm (radius 0.03) rolling round a post of radius 0.04 centred at c: its axis lines
+    are tangent to the circle of radius 0.07; two of them 1 degree apart meet near the tangent
+    points, and the surface point lies on the post (0.04 from c) within 0.1 mm."""
+    from tactile_drake.systems.line_contact_locator import surface_point_from_lines
+
+    c = np.array([0.2, 0.0, -0.4])
+    lines = []
+    for phi in np.radians([60.0, 61.0]):
+        normal = np.array([np.cos(phi), 0.0, np.sin(phi)])  # from the post toward the forearm axis
+        tangent = np.array([np.sin(phi), 0.0, -np.cos(phi)])
+        touch = c + 0.07 * normal
+        lines.append((touch - 0.1 * tangent, tangent, normal))
+    (e_a, u_a, _), (e_b, u_b, n_b) = lines
+    point = surface_point_from_lines(e_a, u_a, e_b, u_b, push_direction=n_b, radius_m=0.03, length_m=0.241)
+    assert np.linalg.norm(point - c) == pytest.approx(0.04, abs=1e-4)
+    # lines that meet at the elbow (a swing about the joint) give no contact
+    assert surface_point_from_lines(e_b, u_a, e_b, u_b, push_direction=n_b, radius_m=0.03, length_m=0.241) is None

@@ -1,8 +1,7 @@
 """The stiffness probe end to end: the estimate, the class and the contact point against the truth
 for each material (seed 000 III-B), with k_r calibrated on aluminium by the same run."""
 
-import copy
-
+import numpy as np
 import pytest
 
 from tactile_drake.runner import SUMMARY_KEYS, run
@@ -17,15 +16,63 @@ CLASS = {"sponge": "safe", "rubber_sponge": "safe", "rubber": "dangerous", "wood
 @pytest.mark.parametrize("material", ["sponge", "rubber_sponge", "rubber", "wood", "aluminium"])
 def test_probe_estimates_against_truth(tmp_path, material):
     scenario = load_scenario(PROBE)
-    scenario.duration_s = 7.0  # the sponge, the slowest, is done by 6.5 s
-    scenario = copy.deepcopy(scenario)
     scenario.objects[0].material = material
     summary = run(scenario, tmp_path, progress=False).summary
     assert set(SUMMARY_KEYS) <= set(summary)
     assert summary["status"] == "ok" and summary["contact_detected"]
     assert summary["classification"] == CLASS[material]
     assert summary["classification_true"] == CLASS[material]
-    assert summary["contact_point_error_m"] <= 0.007  # issue goal 5 mm; the sponge reaches 6.5 mm
+    assert summary["contact_point_error_m"] <= 0.005
     assert 0.95 < summary["arm_stiffness_scale"] < 1.05  # the arm model's k_r is nearly right
     if material != "aluminium":
         assert summary["stiffness_estimate_n_per_m"] == pytest.approx(summary["stiffness_true_n_per_m"], rel=0.15)
+    # Detected after the true first contact: no false flag during the approach.
+    assert summary["first_contact_time_s"] >= summary["first_contact_time_true_s"]
+
+
+def post_position_m(distance_from_elbow_m, gap_m=0.002):
+    """Centre of the 0.04 m post that the forearm meets at this distance from the elbow, with the
+    arm at joint 1 = joint 4 = 30 degrees (the scenario's contact pose)."""
+    t1, t4 = np.radians(30.0), np.radians(30.0)
+    elbow = 0.308 * np.array([np.sin(t1), 0.0, -np.cos(t1)])
+    axis = np.array([np.sin(t1 + t4), 0.0, -np.cos(t1 + t4)])
+    motion = -np.array([np.cos(t1 + t4), 0.0, np.sin(t1 + t4)])
+    return elbow + distance_from_elbow_m * axis + (0.030 + 0.040 + gap_m) * motion
+
+
+def test_post_position_matches_the_example():
+    np.testing.assert_allclose(post_position_m(0.12), [0.2219, 0.0, -0.3891], atol=1e-4)
+
+
+@pytest.mark.parametrize(
+    "distance_m, material",
+    [(0.06, "sponge"), (0.06, "wood"), (0.18, "sponge"), (0.18, "wood"), (0.12, {"stiffness_n_per_m": 300.0}), (0.12, {"stiffness_n_per_m": 8000.0})],
+)
+def test_probe_along_the_forearm_and_custom_stiffness(tmp_path, distance_m, material):
+    """Anywhere on the middle 60 % of the forearm (0.048-0.193 m), and for custom stiffnesses.
+    Nearer the elbow the contact moves more slowly at the same 3 deg/s, so the run is longer (the
+    estimate is rate-dependent: at 6 deg/s wood comes out 20 % high)."""
+    from tactile_drake.scenario import CustomMaterial
+
+    scenario = load_scenario(PROBE)
+    scenario.objects[0].position_m = post_position_m(distance_m).tolist()
+    scenario.duration_s = 2.6 + 5.4 * max(1.0, 0.12 / distance_m)
+    scenario.objects[0].material = CustomMaterial(**material) if isinstance(material, dict) else material
+    summary = run(scenario, tmp_path, progress=False).summary
+    assert summary["stiffness_estimate_n_per_m"] == pytest.approx(summary["stiffness_true_n_per_m"], rel=0.15)
+    assert summary["classification"] == summary["classification_true"]
+    assert summary["contact_point_error_m"] <= 0.005
+
+
+def test_slide_along_the_post_collects_line_contact_points(tmp_path):
+    """After the estimate the shoulder moves on at 1.5 deg/s while the elbow holds 2 N: the
+    forearm rolls over the post and successive forearm lines meet at the contact (seed 000 III-C,
+    method (a)). Measured: 5 points, 14 mm rms from the truth; the issue's 5 mm is not reached yet
+    (the forearm does not pivot cleanly about the contact with this force loop)."""
+    scenario = load_scenario(PROBE)
+    scenario.duration_s = 10.0
+    scenario.probe.slide_velocity_deg_per_s = [1.5, 0.0, 0.0, 0.0]
+    summary = run(scenario, tmp_path, progress=False).summary
+    assert len(summary["contact_points_lines_m"]) >= 3
+    assert summary["contact_point_lines_error_rms_m"] < 0.02
+    assert summary["max_contact_force_n"] < 10.0

@@ -5,7 +5,7 @@
 # forearm differ and locate it.
 arm: tsetserukou
 task: stiffness_probe
-duration_s: 9.0
+duration_s: 8.0
 seed: 0
 objects:
   - name: post

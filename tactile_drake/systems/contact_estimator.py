@@ -89,6 +89,7 @@ class ContactEstimator(LeafSystem):
     Output ports:
         estimate: the ESTIMATE_FIELDS vector (zeros until done).
         contact_distance_m: the running torque-ratio estimate of P_C (0 without contact).
+        push_direction: the running direction of the contact force on the arm.
     """
 
     def __init__(self, arm_model: ArmModel, params: StiffnessProbeParams, period_s: float = 0.001):
@@ -108,6 +109,7 @@ class ContactEstimator(LeafSystem):
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
         self.DeclareVectorOutputPort("estimate", len(ESTIMATE_FIELDS), self._calc_estimate, {self.abstract_state_ticket(self._state)})
         self.DeclareVectorOutputPort("contact_distance_m", 1, self._calc_distance, {self.abstract_state_ticket(self._state)})
+        self.DeclareVectorOutputPort("push_direction", 3, self._calc_push, {self.abstract_state_ticket(self._state)})
 
     # Samples kept from the first contact flag on (at 1 kHz, 20 s of contact).
     CAPACITY = 20000
@@ -121,6 +123,7 @@ class ContactEstimator(LeafSystem):
             "above": 0,
             "estimate": np.zeros(len(ESTIMATE_FIELDS)),
             "distance": 0.0,
+            "push": np.zeros(3),
         }
 
     def locate(self, external_torque_nm, link_angles_rad):
@@ -138,12 +141,18 @@ class ContactEstimator(LeafSystem):
 
     def _update(self, context, state):
         memory = dict(context.get_abstract_state(0).get_value())
-        if memory["estimate"][ESTIMATE["done"]] or not self._contact_port.Eval(context)[0]:
+        if not self._contact_port.Eval(context)[0]:
             return
         j = self._params.joint
         external = self._external_port.Eval(context)
         link = self._link_port.Eval(context)
         d, force, point, J, residual = self.locate(external, link)
+        memory["push"] = force / max(np.linalg.norm(force), 1e-12)
+        if memory["estimate"][ESTIMATE["done"]]:
+            # Done measuring: keep tracking the contact's distance and direction.
+            memory["distance"] = d
+            state.get_mutable_abstract_state(0).set_value(memory)
+            return
         count = memory["count"]
         if count >= self.CAPACITY:
             return
@@ -173,6 +182,9 @@ class ContactEstimator(LeafSystem):
 
     def _calc_estimate(self, context, output):
         output.SetFromVector(context.get_abstract_state(0).get_value()["estimate"])
+
+    def _calc_push(self, context, output):
+        output.SetFromVector(context.get_abstract_state(0).get_value()["push"])
 
     def _calc_distance(self, context, output):
         output.SetFromVector([context.get_abstract_state(0).get_value()["distance"]])

@@ -27,6 +27,15 @@ class DiscreteBlocksSystem(LeafSystem):
 
         return self.DeclareVectorOutputPort(port_name, part.stop - part.start, calc, {self.xd_ticket()})
 
+    def _declare_any_output(self, port_name: str, block: str):
+        """A 1-vector output: 1 when any entry of the flag block `block` is set."""
+        part = self._blocks[block]
+
+        def calc(context, output):
+            output.SetFromVector([float(context.get_discrete_state_vector().value()[part].any())])
+
+        return self.DeclareVectorOutputPort(port_name, 1, calc, {self.xd_ticket()})
+
     def _read_blocks(self, context) -> dict:
         x = context.get_discrete_state_vector().value()
         return {name: x[part].copy() for name, part in self._blocks.items()}

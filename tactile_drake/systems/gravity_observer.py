@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 
 from tactile_drake.arm_model import ArmModel
-from tactile_drake.contact_detection import hysteresis_flags, link_angles_from_spring, lowpass_gain
+from tactile_drake.contact_detection import hysteresis_flags, link_angles_from_spring, lowpass_gain, update_tare
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 
 
@@ -21,8 +21,12 @@ class DetectionParams:
     rate_time_constant_s: float = 0.01  # low-pass of the torque derivative (sensor noise)
 
 
+# Above the observer's largest error in 10 s of free motion at the probe example's speed
+# (0.048, 0.026, 0.011, 0.017 Nm: the sensors' noise, their non-linearity as the gravity torque
+# changes with the pose, and the inertial torques the reference leaves out); `tactile-drake
+# bench observers` measures it.
 TSETSERUKOU_DETECTION = DetectionParams(
-    on_threshold_nm=np.array([0.08, 0.08, 0.04, 0.04]),
+    on_threshold_nm=np.array([0.06, 0.06, 0.02, 0.02]),
     impact_rate_nm_per_s=np.array([12.5, 10.5, 4.5, 4.5]),
 )
 
@@ -37,7 +41,7 @@ class GravityObserver(DiscreteBlocksSystem):
     """Compares the measured joint torques with the model gravity torque (seed 000 eq. 1, from
     the model plant) to give the external torque; raises per-joint contact flags with hysteresis
     and an impact flag on the torque derivative (the seed's Fig. 5(f)). Valid when the arm moves
-    slowly: inertial torques are not in its reference. The first sample tares the sensors (their
+    slowly: inertial torques are not in its reference. The first 50 ms tare the sensors (their
     offset from the model at rest), as a real arm zeroes its sensors before it moves.
 
     Input ports:
@@ -74,10 +78,7 @@ class GravityObserver(DiscreteBlocksSystem):
         self._declare_block_output("impact", "impact")
         self._declare_block_output("model_gravity_torque_nm", "gravity")
         self._declare_block_output("link_angles_rad", "link")
-        self.DeclareVectorOutputPort("contact", 1, self._calc_contact, {self.xd_ticket()})
-
-    def _calc_contact(self, context, output):
-        output.SetFromVector([float(self._read_blocks(context)["flags"].any())])
+        self._declare_any_output("contact", "flags")
 
     def _update(self, context, discrete_state):
         d = self._detection
@@ -86,7 +87,9 @@ class GravityObserver(DiscreteBlocksSystem):
         link = link_angles_from_spring(self._angles_port.Eval(context), torque, self._k_s)
         gravity = self._model.torque_nm(link)
         if x["tared"][0] == 0.0:
-            x.update(tare=torque - gravity, previous=torque, tared=1.0)
+            x["previous"] = torque
+        tare, count = update_tare(x["tare"], int(x["tared"][0]), torque - gravity)
+        x.update(tare=tare, tared=float(count))
         external = gravity_external_torque_nm(torque, gravity, x["tare"])
         raw_rate = (torque - x["previous"]) / self._period_s
         rate = x["rate"] + self._rate_gain * (raw_rate - x["rate"])

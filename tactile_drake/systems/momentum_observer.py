@@ -3,9 +3,17 @@
 import numpy as np
 
 from tactile_drake.arm_model import ArmModel
-from tactile_drake.contact_detection import hysteresis_flags, link_angles_from_spring, lowpass_gain
+from tactile_drake.contact_detection import hysteresis_flags, link_angles_from_spring, lowpass_gain, update_tare
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
-from tactile_drake.systems.gravity_observer import TSETSERUKOU_DETECTION, DetectionParams
+from tactile_drake.systems.gravity_observer import DetectionParams
+
+# Above the residual's largest error in 10 s of free motion at three times the probe example's
+# speed (0.032, 0.020, 0.005, 0.011 Nm; mostly noise, about K M sigma_v, the momentum's noise
+# through the observer gain, so it hardly grows with speed).
+TSETSERUKOU_MOMENTUM_DETECTION = DetectionParams(
+    on_threshold_nm=np.array([0.04, 0.04, 0.015, 0.015]),
+    impact_rate_nm_per_s=np.array([12.5, 10.5, 4.5, 4.5]),
+)
 
 
 def momentum_residual_step(residual, integral, momentum, initial_momentum, spring_torque, gravity_torque, coriolis_transpose_v, gain, period_s):
@@ -43,9 +51,9 @@ class MomentumObserver(DiscreteBlocksSystem):
     def __init__(
         self,
         arm_model: ArmModel,
-        detection: DetectionParams = TSETSERUKOU_DETECTION,
-        gain_per_s: float = 40.0,
-        velocity_time_constant_s: float = 0.01,
+        detection: DetectionParams = TSETSERUKOU_MOMENTUM_DETECTION,
+        gain_per_s: float = 25.0,
+        velocity_time_constant_s: float = 0.03,
         period_s: float = 0.001,
     ):
         super().__init__()
@@ -69,16 +77,14 @@ class MomentumObserver(DiscreteBlocksSystem):
                 "mass_matrix": n * n,
                 "initial_momentum": n,
                 "tare": n,
+                "tare_count": 1,
                 "started": 1,
             }
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
         self._declare_block_output("external_torque_nm", "residual")
         self._declare_block_output("contact_flags", "flags")
-        self.DeclareVectorOutputPort("contact", 1, self._calc_contact, {self.xd_ticket()})
-
-    def _calc_contact(self, context, output):
-        output.SetFromVector([float(self._read_blocks(context)["flags"].any())])
+        self._declare_any_output("contact", "flags")
 
     def _update(self, context, discrete_state):
         d, n, T = self._detection, len(self._k_s), self._period_s
@@ -88,7 +94,9 @@ class MomentumObserver(DiscreteBlocksSystem):
         gravity = self._model.torque_nm(link)
         M = self._model.mass_matrix(link)
         if x["started"][0] == 0.0:
-            x.update(tare=torque - gravity, link=link, mass_matrix=M.ravel(), started=1.0)
+            x.update(link=link, mass_matrix=M.ravel(), started=1.0)
+        tare, count = update_tare(x["tare"], int(x["tare_count"][0]), torque - gravity)
+        x.update(tare=tare, tare_count=float(count))
         velocity = x["velocity"] + self._velocity_gain * ((link - x["link"]) / T - x["velocity"])
         M_dot = (M - x["mass_matrix"].reshape(n, n)) / T
         coriolis_transpose_v = M_dot @ velocity - self._model.coriolis_torque_nm(link, velocity)

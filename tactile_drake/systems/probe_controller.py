@@ -1,25 +1,63 @@
 """The `stiffness_probe` task's controller: constant joint velocity into the object (seed 000
 Fig. 3, high-gain position control), stopping once the estimate is made."""
 
+import functools
+
 import numpy as np
 
 from tactile_drake.arms import ElasticArm
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
-from tactile_drake.systems.press_controller import TSETSERUKOU_PRESS_GAINS, PressGains, motor_pd_torque_nm, smooth_start
+from tactile_drake.systems.press_controller import TSETSERUKOU_PRESS_GAINS, PressGains, motor_pd_torque_nm, press_reference_rate
+
+APPROACH, SLIDE, HOLD = 0, 1, 2
+
+
+def constant_velocity_reference(time_s, start_rad, velocity_rad_per_s, ramp_s):
+    """Motor references that start at rest and reach `velocity` after a (1 - cos)/2 ramp:
+    the integral of smooth_start(t) * velocity."""
+    start, velocity = np.asarray(start_rad), np.asarray(velocity_rad_per_s)
+    if ramp_s > 0 and time_s < ramp_s:
+        travelled = 0.5 * (time_s - ramp_s / np.pi * np.sin(np.pi * time_s / ramp_s))
+    else:
+        travelled = time_s - 0.5 * ramp_s
+    return start + velocity * travelled
+
+
+def sinusoid_reference(time_s, start_rad, amplitude_rad, period_s):
+    """Motor references swinging as start + A e(t) sin(2 pi t / P), with e rising as
+    (1 - cos(pi t / P)) / 2 over the first period: a sine that eases in without a jump in
+    acceleration; then peak speed A 2 pi / P and peak acceleration A (2 pi / P)^2."""
+    start, amplitude = np.asarray(start_rad), np.asarray(amplitude_rad)
+    ease = 0.5 * (1.0 - np.cos(np.pi * min(time_s / period_s, 1.0)))
+    return start + amplitude * ease * np.sin(2.0 * np.pi * time_s / period_s)
 
 
 class ProbeController(DiscreteBlocksSystem):
-    """Drives the motor references at constant joint velocities (after a smooth start) until the
-    contact estimator reports its estimate, or the external torque of any joint passes a safety
-    limit; then holds them. The motor loops add the model gravity torque as feed-forward.
+    """Drives the motor references along a given motion (constant joint velocities after a
+    smooth start, for the probe) until the contact estimator reports its estimate, or the
+    external torque of any joint passes a safety limit; then holds them. The motor loops add the
+    model gravity torque as feed-forward.
 
     Input ports:
         motor_angles_rad, motor_velocities_rad_per_s: from the encoders.
         external_torque_nm, model_gravity_torque_nm: from the gravity observer.
         estimate_done: 1 once the contact estimator is done.
+        contact_distance_m: the estimator's running P_C (for the slide's force loop).
     Output ports:
         motor_torque_command_nm: for the motor drive.
         motor_reference_rad: the references.
+        phase: 0 approach, 1 slide, 2 hold.
+        sliding: 1 in the slide phase.
+
+    Args:
+        start_angles_rad, velocity_rad_per_s: the constant-velocity motion (after `ramp_s`).
+        reference: instead, any motion: a function of time (s) giving motor references (rad).
+        hold_torque_nm: the command until the first sample (the start pose's gravity torque).
+        safety_torque_nm: per joint, the external torque that stops the motion.
+        slide_velocity_rad_per_s: after the estimate, move on at these joint velocities while
+            the pressing joint holds `slide_force_n` at the estimated contact (seed 000 III-C:
+            the forearm moves along the object); None holds still.
+        press_joint: the joint that presses (for the slide's force loop).
     """
 
     def __init__(
@@ -32,11 +70,22 @@ class ProbeController(DiscreteBlocksSystem):
         gains: PressGains = TSETSERUKOU_PRESS_GAINS,
         period_s: float = 0.001,
         ramp_s: float = 0.5,
+        reference=None,
+        slide_velocity_rad_per_s=None,
+        slide_force_n: float = 2.0,
+        press_joint: int = 3,
     ):
         super().__init__()
         n = arm.num_joints
-        self._velocity = np.asarray(velocity_rad_per_s, dtype=float)
+        self._reference = reference or functools.partial(
+            constant_velocity_reference, start_rad=np.asarray(start_angles_rad, dtype=float),
+            velocity_rad_per_s=np.asarray(velocity_rad_per_s, dtype=float), ramp_s=ramp_s,
+        )
         self._safety = np.asarray(safety_torque_nm, dtype=float)
+        self._slide = None if slide_velocity_rad_per_s is None else np.asarray(slide_velocity_rad_per_s, dtype=float)
+        self._slide_force_n = slide_force_n
+        self._joint = press_joint
+        self._direction = float(np.sign(np.asarray(velocity_rad_per_s)[press_joint]) or 1.0)
         self._gains = gains
         self._period_s = period_s
         self._ramp_s = ramp_s
@@ -45,24 +94,41 @@ class ProbeController(DiscreteBlocksSystem):
         self._external_port = self.DeclareVectorInputPort("external_torque_nm", n)
         self._gravity_port = self.DeclareVectorInputPort("model_gravity_torque_nm", n)
         self._done_port = self.DeclareVectorInputPort("estimate_done", 1)
+        self._distance_port = self.DeclareVectorInputPort("contact_distance_m", 1)
         self._declare_blocks(
-            {"reference": n, "moving": 1, "command": n},
-            initial={"reference": start_angles_rad, "moving": 1.0, "command": hold_torque_nm},
+            {"reference": n, "phase": 1, "command": n},
+            initial={"reference": self._reference(0.0), "phase": APPROACH, "command": hold_torque_nm},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
         self._declare_block_output("motor_torque_command_nm", "command")
         self._declare_block_output("motor_reference_rad", "reference")
+        self._declare_block_output("phase", "phase")
+        self.DeclareVectorOutputPort("sliding", 1, self._calc_sliding, {self.xd_ticket()})
+
+    def _calc_sliding(self, context, output):
+        output.SetFromVector([float(self._read_blocks(context)["phase"][0] == SLIDE)])
 
     def _update(self, context, discrete_state):
         if context.get_time() == 0.0:
             return  # the observers take their first sample now: hold until the next
         x = self._read_blocks(context)
-        moving = bool(x["moving"][0])
-        if moving and (self._done_port.Eval(context)[0] or np.any(np.abs(self._external_port.Eval(context)) > self._safety)):
-            moving = False
+        phase = int(x["phase"][0])
+        external = self._external_port.Eval(context)
+        if np.any(np.abs(external) > self._safety):
+            phase = HOLD
+        elif phase == APPROACH and self._done_port.Eval(context)[0]:
+            phase = HOLD if self._slide is None else SLIDE
         reference = x["reference"]
-        if moving:
-            reference = reference + smooth_start(context.get_time(), self._ramp_s) * self._velocity * self._period_s
+        if phase == APPROACH:
+            reference = self._reference(context.get_time())
+        elif phase == SLIDE:
+            j, T, g = self._joint, self._period_s, self._gains
+            resisting = -self._direction * external[j]
+            setpoint = self._slide_force_n * self._distance_port.Eval(context)[0]
+            reference = reference + self._slide * T
+            reference[j] += T * press_reference_rate(
+                resisting, setpoint, self._direction, g.force_gain_rad_per_nm_s, g.max_press_rate_rad_per_s
+            )
         command = motor_pd_torque_nm(
             reference,
             self._angles_port.Eval(context),
@@ -71,4 +137,4 @@ class ProbeController(DiscreteBlocksSystem):
             self._gains.motor_damping_nm_s_per_rad,
             self._gravity_port.Eval(context),
         )
-        self._write_blocks(discrete_state, {"reference": reference, "moving": float(moving), "command": command})
+        self._write_blocks(discrete_state, {"reference": reference, "phase": float(phase), "command": command})
