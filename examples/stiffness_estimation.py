@@ -50,10 +50,11 @@ def main():
         s = result.summary
         d_theta, d_tau, k_i_seed = SEED[material]
         k_o, k_true = s["stiffness_estimate_n_per_m"], s["stiffness_true_n_per_m"]
-        error = f"{100 * (k_o - k_true) / k_true:+5.1f}%" if k_o and k_true and k_o != float("inf") else "   -  "
+        error = f"{100 * (k_o - k_true) / k_true:+5.1f}%" if k_o and k_true else "   -  "
+        k_o_text = f"{k_o:8.0f}" if k_o is not None else f"{'rigid':>8}"
         print(
             f"{material:14} {1e4 * (s['delta_theta_rad'] or 0):9.2f} {d_theta:10.2f} {1e2 * (s['delta_tau_nm'] or 0):8.2f} {d_tau:8.2f} "
-            f"{s['total_stiffness_n_per_m'] or 0:8.1f} {k_i_seed:8.1f} {k_o or 0:8.0f} {k_true or 0:7.0f} {error} "
+            f"{s['total_stiffness_n_per_m'] or 0:8.1f} {k_i_seed:8.1f} {k_o_text} {k_true or 0:7.0f} {error} "
             f"{TABLE_II_STIFFNESS_N_PER_M.get(material, float('inf')):8.0f} {s['classification']!s:>9}/{s['classification_true']!s:<10}"
         )
     print(f"\ncontact point error (torque ratio): " + ", ".join(f"{m} {1000 * r.summary['contact_point_error_m']:.1f} mm" for m, r in results.items()))

@@ -253,7 +253,7 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
     builder.Connect(encoders.GetOutputPort("motor_velocities_rad_per_s"), controller.GetInputPort("motor_velocities_rad_per_s"))
     for port in ("external_torque_nm", "model_gravity_torque_nm"):
         builder.Connect(gravity_observer.GetOutputPort(port), controller.GetInputPort(port))
-    done = builder.AddNamedSystem("estimate_done", _Selector(len(ESTIMATE_FIELDS), ESTIMATE["done"]))
+    done = builder.AddNamedSystem("estimate_done", _selector(len(ESTIMATE_FIELDS), ESTIMATE["done"]))
     builder.Connect(estimator.GetOutputPort("estimate"), done.get_input_port())
     builder.Connect(done.get_output_port(), controller.GetInputPort("estimate_done"))
     builder.Connect(estimator.GetOutputPort("contact_distance_m"), controller.GetInputPort("contact_distance_m"))
@@ -279,7 +279,7 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
     return station
 
 
-def _Selector(size: int, index: int):
+def _selector(size: int, index: int):
     """A MatrixGain picking one entry of a vector."""
     gain = np.zeros((1, size))
     gain[0, index] = 1.0

@@ -85,7 +85,9 @@ def plot_stiffness_study(logs: dict, summaries: dict, out_dir) -> Path:
         angle = np.degrees(log["motor_angles_rad"][contact, 3])
         ax.plot(angle - angle[0] if len(angle) else angle, np.abs(log["external_torque_nm"][contact, 3]), "C1")
         s = summaries[material]
-        ax.set_title(f"{material}: k_o {s['stiffness_estimate_n_per_m'] or 0:.0f} (truth {s['stiffness_true_n_per_m'] or 0:.0f}) N/m", fontsize=9)
+        k_o = s["stiffness_estimate_n_per_m"]
+        k_o_text = f"{k_o:.0f}" if k_o is not None else "rigid"
+        ax.set_title(f"{material}: k_o {k_o_text} (truth {s['stiffness_true_n_per_m'] or 0:.0f}) N/m", fontsize=9)
         ax.set_xlabel("elbow angle from contact [deg]")
         ax.set_ylabel("torque [Nm]")
     if "aluminium" in logs:

@@ -247,6 +247,7 @@ def stiffness_probe_summary(scenario: Scenario, station: Station, log: dict, sta
         contact_points_true_m=[true_point.tolist()],
         contact_point_error_m=float(np.linalg.norm(point - true_point)),
         contact_centre_of_pressure_m=centre_of_pressure.tolist(),
+        object_rigid=bool(not np.isfinite(k_o)),
         contact_distance_m=e[ESTIMATE["contact_distance_m"]],
         total_stiffness_n_per_m=e[ESTIMATE["total_stiffness_n_per_m"]],
         arm_stiffness_n_per_m=e[ESTIMATE["arm_stiffness_n_per_m"]],
@@ -302,7 +303,9 @@ def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True
     sim_s = float(context.get_time())
     summary = SUMMARIES[scenario.task](scenario, station, log, status, sim_s / wall_s)
     summary.update(options)
-    (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    # Strict JSON: numbers rounded, an infinite stiffness (a rigid object) written as null.
+    summary = {k: (v if isinstance(v, (str, bool)) or v is None else _round(v)) for k, v in summary.items()}
+    (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
     np.savez_compressed(out_dir / "log.npz", **log)
     if plots:
         from tactile_drake.plotting import PLOTS

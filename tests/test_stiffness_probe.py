@@ -24,7 +24,9 @@ def test_probe_estimates_against_truth(tmp_path, material):
     assert summary["classification_true"] == CLASS[material]
     assert summary["contact_point_error_m"] <= 0.005
     assert 0.95 < summary["arm_stiffness_scale"] < 1.05  # the arm model's k_r is nearly right
-    if material != "aluminium":
+    if material == "aluminium":
+        assert summary["object_rigid"] and summary["stiffness_estimate_n_per_m"] is None  # k_o = inf
+    else:
         assert summary["stiffness_estimate_n_per_m"] == pytest.approx(summary["stiffness_true_n_per_m"], rel=0.15)
     # Detected after the true first contact: no false flag during the approach.
     assert summary["first_contact_time_s"] >= summary["first_contact_time_true_s"]
