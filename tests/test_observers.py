@@ -38,3 +38,17 @@ def test_momentum_residual_tracks_a_step_push_on_a_mass():
         v += T * (-0.1 + 0.3) / M
         r, integral = momentum_residual_step(r, integral, np.array([M * v]), np.zeros(1), np.array([-0.1]), np.zeros(1), np.zeros(1), K, T)
     assert r[0] == pytest.approx(0.3 * (1 - np.exp(-K * 0.2)), rel=0.02)
+
+
+def test_probe_references_hand_worked():
+    from tactile_drake.systems.probe_controller import constant_velocity_reference, sinusoid_reference
+
+    # The ramp's integral: half the distance of full speed over the ramp, then full speed.
+    assert constant_velocity_reference(0.5, 1.0, -0.1, 0.5) == pytest.approx(1.0 - 0.1 * 0.25)
+    assert constant_velocity_reference(2.0, 1.0, -0.1, 0.5) == pytest.approx(1.0 - 0.1 * 1.75)
+    # Speed just after the ramp is full speed.
+    dt = 1e-6
+    speed = (constant_velocity_reference(0.5 + dt, 0.0, 0.2, 0.5) - constant_velocity_reference(0.5, 0.0, 0.2, 0.5)) / dt
+    assert speed == pytest.approx(0.2, rel=1e-4)
+    # The sinusoid after its first period: start + A sin(2 pi t / P).
+    assert sinusoid_reference(12.5, 0.3, 0.1, 10.0) == pytest.approx(0.3 + 0.1)

@@ -88,7 +88,6 @@ class ProbeController(DiscreteBlocksSystem):
         self._direction = float(np.sign(np.asarray(velocity_rad_per_s)[press_joint]) or 1.0)
         self._gains = gains
         self._period_s = period_s
-        self._ramp_s = ramp_s
         self._angles_port = self.DeclareVectorInputPort("motor_angles_rad", n)
         self._rates_port = self.DeclareVectorInputPort("motor_velocities_rad_per_s", n)
         self._external_port = self.DeclareVectorInputPort("external_torque_nm", n)
