@@ -1,0 +1,67 @@
+"""Shape from contact points (seed 000 section III-C): linear, arc and quadratic B-spline
+interpolation (eq. 9) and vertex detection. Plain numpy; the system that gathers the points comes
+with the contour-following task."""
+
+import numpy as np
+
+# Seed 000 eq. (9): S_i(t) = [t^2 t 1] (1/2) M [p_{i-1}; p_i; p_{i+1}], t in [0, 1] - the uniform
+# quadratic B-spline, running from the midpoint of p_{i-1} p_i to the midpoint of p_i p_{i+1}.
+BSPLINE_MATRIX = 0.5 * np.array([[1.0, -2.0, 1.0], [-2.0, 2.0, 0.0], [1.0, 1.0, 0.0]])
+
+
+def quadratic_bspline(control_points, samples_per_segment: int = 10) -> np.ndarray:
+    """Eq. (9) over every triple of successive control points: the curve's points in order."""
+    p = np.asarray(control_points, dtype=float)
+    if len(p) < 3:
+        return p.copy()
+    t = np.linspace(0.0, 1.0, samples_per_segment, endpoint=False)
+    basis = np.column_stack([t**2, t, np.ones_like(t)]) @ BSPLINE_MATRIX  # samples x 3
+    segments = [basis @ p[i - 1 : i + 2] for i in range(1, len(p) - 1)]
+    last = (BSPLINE_MATRIX.sum(axis=0) @ p[-3:])[None]  # t = 1 of the last segment
+    return np.vstack(segments + [last])
+
+
+def linear_interpolation(points, samples_per_segment: int = 10) -> np.ndarray:
+    """The polyline through the points (seed Fig. 7 b)."""
+    p = np.asarray(points, dtype=float)
+    t = np.linspace(0.0, 1.0, samples_per_segment, endpoint=False)[:, None]
+    return np.vstack([p[i] + t * (p[i + 1] - p[i]) for i in range(len(p) - 1)] + [p[-1:]])
+
+
+def fit_circle(points_2d):
+    """The least-squares circle (algebraic fit) through 2-D points: (centre, radius)."""
+    p = np.asarray(points_2d, dtype=float)
+    A = np.column_stack([2 * p, np.ones(len(p))])
+    b = (p**2).sum(axis=1)
+    (cx, cy, c), *_ = np.linalg.lstsq(A, b, rcond=None)
+    return np.array([cx, cy]), float(np.sqrt(c + cx**2 + cy**2))
+
+
+def arc_interpolation(points_2d, samples: int = 50) -> np.ndarray:
+    """The arc of the fitted circle from the first point to the last, through the middle ones
+    (seed Fig. 7 c)."""
+    p = np.asarray(points_2d, dtype=float)
+    centre, radius = fit_circle(p)
+    angles = np.unwrap(np.arctan2(p[:, 1] - centre[1], p[:, 0] - centre[0]))
+    a = np.linspace(angles[0], angles[-1], samples)
+    return centre + radius * np.column_stack([np.cos(a), np.sin(a)])
+
+
+def detect_vertices(points, jump_m: float) -> list:
+    """Indices where successive contact points jump by more than `jump_m`: in the presence of a
+    vertex the forearm lines meet in one point, then the intersection moves drastically to the
+    next face (seed III-C)."""
+    p = np.asarray(points, dtype=float)
+    steps = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    return [int(i) + 1 for i in np.flatnonzero(steps > jump_m)]
+
+
+def distance_to_polyline(points, polyline) -> np.ndarray:
+    """Each point's distance to a polyline (the true outline, finely sampled)."""
+    p = np.asarray(points, dtype=float)
+    q = np.asarray(polyline, dtype=float)
+    a, b = q[:-1], q[1:]
+    ab = b - a
+    t = np.clip(np.einsum("pkd,kd->pk", p[:, None] - a[None], ab) / np.maximum((ab**2).sum(axis=1), 1e-300), 0.0, 1.0)
+    closest = a[None] + t[..., None] * ab[None]
+    return np.linalg.norm(p[:, None] - closest, axis=2).min(axis=1)

@@ -1,0 +1,58 @@
+"""Shape interpolation (seed 000 eq. 9), circle fit and vertex detection against constructed data."""
+
+import numpy as np
+import pytest
+
+from tactile_drake.shape import (
+    arc_interpolation,
+    detect_vertices,
+    distance_to_polyline,
+    fit_circle,
+    linear_interpolation,
+    quadratic_bspline,
+)
+
+
+def test_eq_9_runs_between_midpoints():
+    p = np.array([[0.0, 0.0], [1.0, 2.0], [2.0, 0.0]])
+    curve = quadratic_bspline(p, samples_per_segment=2)
+    np.testing.assert_allclose(curve[0], [0.5, 1.0])  # t = 0: (p0 + p1) / 2
+    np.testing.assert_allclose(curve[1], [1.0, 1.5])  # t = 1/2: p0/8 + 3 p1/4 + p2/8
+    np.testing.assert_allclose(curve[-1], [1.5, 1.0])  # t = 1: (p1 + p2) / 2
+
+
+def test_bspline_of_points_on_a_circle_stays_near_it():
+    a = np.radians(np.arange(0, 91, 10))
+    p = 0.1 * np.column_stack([np.cos(a), np.sin(a)])
+    curve = quadratic_bspline(p)
+    radius = np.linalg.norm(curve, axis=1)
+    # the control polygon's inside bias: below r (1 - cos(10 deg)) / 2 = 0.76 mm
+    assert np.all(np.abs(radius - 0.1) < 0.0008)
+
+
+def test_circle_fit_and_arc():
+    a = np.radians(np.linspace(10, 80, 8))
+    p = np.array([0.3, -0.2]) + 0.05 * np.column_stack([np.cos(a), np.sin(a)])
+    centre, radius = fit_circle(p)
+    np.testing.assert_allclose(centre, [0.3, -0.2], atol=1e-12)
+    assert radius == pytest.approx(0.05)
+    arc = arc_interpolation(p, samples=20)
+    np.testing.assert_allclose(np.linalg.norm(arc - centre, axis=1), 0.05)
+    np.testing.assert_allclose(arc[[0, -1]], p[[0, -1]], atol=1e-12)
+
+
+def test_linear_interpolation_passes_through_points():
+    p = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
+    line = linear_interpolation(p, samples_per_segment=4)
+    assert len(line) == 9
+    np.testing.assert_allclose(line[[0, 4, 8]], p)
+
+
+def test_vertex_detection_and_distance():
+    face_1 = np.column_stack([np.linspace(0, 0.1, 6), np.zeros(6)])
+    face_2 = np.column_stack([np.full(5, 0.1), np.linspace(0.03, 0.1, 5)])
+    points = np.vstack([face_1, face_2])
+    assert detect_vertices(points, jump_m=0.025) == [6]
+    outline = np.array([[0.0, 0.0], [0.1, 0.0], [0.1, 0.1]])
+    np.testing.assert_allclose(distance_to_polyline(points, outline), 0.0, atol=1e-12)
+    assert distance_to_polyline([[0.05, 0.01]], outline)[0] == pytest.approx(0.01)
