@@ -1,0 +1,68 @@
+"""The joint impedance controller in a small diagram: the arm pushes its forearm into a wooden post
+with a commanded elbow offset, and holds the force its stiffness gives (seed 000 eq. 10)."""
+
+import numpy as np
+import pytest
+from pydrake.common import RandomGenerator
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
+
+from tactile_drake.arm_model import ArmModel
+from tactile_drake.diagrams import _add_elastic_arm_plant, _add_observers, set_resting_start
+from tactile_drake.scenario import load_scenario
+from tactile_drake.systems.joint_impedance_controller import JointImpedanceController, stiffness_for_class
+
+from conftest import ROOT
+
+
+def test_stiffness_for_class():
+    np.testing.assert_allclose(stiffness_for_class([10.0, 4.0], dangerous=True), [3.0, 1.2])
+    np.testing.assert_allclose(stiffness_for_class([10.0, 4.0], dangerous=False), [10.0, 4.0])
+
+
+def _hold_force(elbow_stiffness, offset_deg=4.0):
+    scenario = load_scenario(ROOT / "examples" / "scenarios" / "stiffness_probe_wood.yaml")
+    builder = DiagramBuilder()
+    plant, _, arm, _, sensor, encoders, drive, truth = _add_elastic_arm_plant(builder, scenario)
+    start = np.radians([30.0, 0.0, 0.0, 30.5])
+    set_resting_start(plant, arm, start)
+    gravity_observer, _ = _add_observers(builder, scenario, arm, encoders, sensor)
+    desired = start - np.radians([0.0, 0.0, 0.0, 0.5 + offset_deg])
+    controller = builder.AddSystem(
+        JointImpedanceController(arm, inertia_kg_m2=0.05, hold_torque_nm=ArmModel().torque_nm(start))
+    )
+    # Hold still while the observers tare (50 ms), then move the elbow's goal into the post.
+    goal = PiecewisePolynomial.FirstOrderHold([0.0, 0.2, 1.2, 10.0], np.column_stack([start, start, desired, desired]))
+    builder.Connect(builder.AddSystem(TrajectorySource(goal)).get_output_port(), controller.GetInputPort("desired_angles_rad"))
+    stiffness = np.array([200.0, 200.0, 100.0, elbow_stiffness])
+    builder.Connect(builder.AddSystem(ConstantVectorSource(stiffness)).get_output_port(), controller.GetInputPort("stiffness_nm_per_rad"))
+    for port in ("external_torque_nm", "model_gravity_torque_nm"):
+        builder.Connect(gravity_observer.GetOutputPort(port), controller.GetInputPort(port))
+    builder.Connect(encoders.GetOutputPort("motor_angles_rad"), controller.GetInputPort("motor_angles_rad"))
+    builder.Connect(encoders.GetOutputPort("motor_velocities_rad_per_s"), controller.GetInputPort("motor_velocities_rad_per_s"))
+    builder.Connect(controller.GetOutputPort("motor_torque_command_nm"), drive.GetInputPort("motor_torque_command_nm"))
+    logs = {
+        "truth": LogVectorOutput(truth.GetOutputPort("truth"), builder, 0.01),
+        "external": LogVectorOutput(gravity_observer.GetOutputPort("external_torque_nm"), builder, 0.01),
+        "compliant": LogVectorOutput(controller.GetOutputPort("compliant_angles_rad"), builder, 0.01),
+    }
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    diagram.SetRandomContext(context, RandomGenerator(0))
+    simulator.AdvanceTo(4.0)
+    last = {k: v.FindLog(context).data()[:, -20:].mean(axis=1) for k, v in logs.items()}
+    return last, desired
+
+
+@pytest.mark.parametrize("elbow_stiffness", [2.0, 4.0])
+def test_impedance_holds_k_times_deflection(elbow_stiffness):
+    last, desired = _hold_force(elbow_stiffness)
+    deflection = last["compliant"][3] - desired[3]
+    # Eq. (10) at rest: K dtheta = tau_ext, with the forearm stopped by the post.
+    assert last["external"][3] == pytest.approx(elbow_stiffness * deflection, rel=0.02)
+    assert 0.0 < deflection < np.radians(4.5)
+    # The true force is the elbow torque over the contact's lever (0.12 m), within 10 %.
+    assert last["truth"][3] == pytest.approx(last["external"][3] / 0.12, rel=0.1)
