@@ -334,7 +334,7 @@ def write_diagrams(out_dir: Path) -> list:
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
     for name, path in shipped_scenarios().items():
-        station = build_station(load_scenario(path), arm_stiffness_scale=1.0) if name == "stiffness_probe" else build_station(load_scenario(path))
+        station = build_station(load_scenario(path))
         dot_path = out_dir / f"{name}.dot"
         dot_path.write_text(graphviz_string(station.diagram))
         written.append(dot_path)

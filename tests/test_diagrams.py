@@ -13,7 +13,6 @@ DIAGRAMS = models_dir().parent / "diagrams"
 def test_committed_dot_is_current(name, scenario):
     committed = DIAGRAMS / f"{name}.dot"
     assert committed.is_file(), f"diagrams/{name}.dot is missing: run `tactile-drake diagrams`"
-    options = {"arm_stiffness_scale": 1.0} if name == "stiffness_probe" else {}
-    current = graphviz_string(build_station(load_scenario(scenario), **options).diagram)
+    current = graphviz_string(build_station(load_scenario(scenario)).diagram)
     assert committed.read_text() == current, f"diagrams/{name}.dot is stale: run `tactile-drake diagrams`"
     assert (DIAGRAMS / f"{name}.svg").is_file()
