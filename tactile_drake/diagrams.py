@@ -291,6 +291,11 @@ BUILDERS = {"press": build_press, "stiffness_probe": build_stiffness_probe}
 
 def build_station(scenario: Scenario, meshcat=None, **options) -> Station:
     """The task's diagram; `options` go to its builder."""
+    if scenario.task == "tactile_avoidance":
+        # Its builder lives in its own module, which builds on the helpers here.
+        from tactile_drake.avoidance_diagram import build_tactile_avoidance
+
+        return build_tactile_avoidance(scenario, meshcat, **options)
     return BUILDERS[scenario.task](scenario, meshcat, **options)
 
 
@@ -322,7 +327,11 @@ def shipped_scenarios() -> dict:
     from tactile_drake.paths import examples_dir
 
     scenarios = examples_dir() / "scenarios"
-    return {"press": scenarios / "press_sponge.yaml", "stiffness_probe": scenarios / "stiffness_probe_wood.yaml"}
+    return {
+        "press": scenarios / "press_sponge.yaml",
+        "stiffness_probe": scenarios / "stiffness_probe_wood.yaml",
+        "tactile_avoidance": scenarios / "avoid_cylinder.yaml",
+    }
 
 
 def write_diagrams(out_dir: Path) -> list:

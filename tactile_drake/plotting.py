@@ -118,3 +118,66 @@ def plot_stiffness_study(logs: dict, summaries: dict, out_dir) -> Path:
 
 
 PLOTS["stiffness_probe"] = plot_stiffness_probe
+
+
+def plot_avoidance(log: dict, summary: dict, out_dir, outline_xz=None) -> list:
+    """Seed 000 Fig. 7 b-d: the contact points and their linear, arc and quadratic B-spline
+    interpolations over the true outline; and the contact force over time with the set value,
+    the stages shaded. Writes `contour.png` and `force.png`; returns their paths."""
+    from tactile_drake.avoidance_summary import gathered_points, reconstruct_contour
+    from tactile_drake.systems.contour_tracker import STAGE_NAMES
+
+    out_dir = Path(out_dir)
+    points = gathered_points(log)[:, [1, 3]]
+    contour = reconstruct_contour(points)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5), sharex=True, sharey=True)
+    for ax, kind, title in zip(axes, ("linear", "arc", "bspline"), ("linear (Fig. 7 b)", "arc (Fig. 7 c)", "quadratic B-spline, eq. 9 (Fig. 7 d)")):
+        if outline_xz is not None:
+            ax.plot(outline_xz[:, 0], outline_xz[:, 1], "k", lw=1, label="true outline")
+        ax.plot(points[:, 0], points[:, 1], ".", color="C7", ms=3, label="line intersections")
+        if contour:
+            ax.plot(contour["control"][:, 0], contour["control"][:, 1], "o", color="C1", ms=4, mfc="none", label="control points")
+            ax.plot(contour[kind][:, 0], contour[kind][:, 1], "C3", lw=2, label=kind)
+        vertex = summary.get("vertex_estimated_m")
+        if vertex:
+            ax.plot(vertex[0], vertex[2], "x", color="C2", ms=12, mew=2, label="vertex found")
+        ax.set_title(title)
+        ax.set_xlabel("x [m]")
+        ax.set_aspect("equal")
+        if len(points):
+            span = max(np.ptp(points[:, 0]), np.ptp(points[:, 1]), 0.05)
+            centre = points.mean(axis=0)
+            ax.set_xlim(centre[0] - span, centre[0] + span)
+            ax.set_ylim(centre[1] - span, centre[1] + span)
+    axes[0].set_ylabel("z [m]")
+    axes[0].legend(fontsize=8)
+    error = summary.get("contour_error_max_m")
+    fig.suptitle("contour from the forearm's lines" + (f": B-spline within {1e3 * error:.1f} mm of the surface" if error is not None else ""))
+    fig.tight_layout()
+    contour_path = out_dir / "contour.png"
+    fig.savefig(contour_path, dpi=90)
+    plt.close(fig)
+
+    t = log["time_s"]
+    stage = log["stage"][:, 0].astype(int)
+    fig, ax = plt.subplots(figsize=(10, 4))
+    ax.plot(t, log["contact_truth"][:, 3], "C3", label="contact force (truth)")
+    ax.plot(t, log["contact_force_estimate_n"][:, 0], "C0", lw=0.8, alpha=0.7, label="contact force (estimate)")
+    setpoint = summary.get("contact_force_setpoint_n")
+    if setpoint:
+        ax.axhline(setpoint, color="k", ls="--", lw=1, label="set force")
+    for index, name in enumerate(STAGE_NAMES):
+        on = stage == index
+        if on.any():
+            ax.fill_between(t, 0, 1, where=on, transform=ax.get_xaxis_transform(), alpha=0.08, color=f"C{index}", label=f"stage: {name}")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("force [N]")
+    ax.legend(fontsize=7, ncol=3)
+    fig.tight_layout()
+    force_path = out_dir / "force.png"
+    fig.savefig(force_path, dpi=90)
+    plt.close(fig)
+    return [contour_path, force_path]
+
+
+PLOTS["tactile_avoidance"] = plot_avoidance

@@ -109,6 +109,8 @@ def collect_log(station: Station, context) -> dict:
 def _round(x, digits=6):
     if x is None:
         return None
+    if isinstance(x, (str, bool)):
+        return x
     if isinstance(x, (list, tuple, np.ndarray)):
         return [_round(v, digits) for v in x]
     x = float(x)
@@ -206,16 +208,18 @@ def _common_contact_summary(scenario, station, log, status, rtf) -> dict:
     return summary
 
 
-def true_stiffness_at(station: Station, log: dict, index: int):
+def true_stiffness_at(station: Station, log: dict, index: int, along_force: bool = False):
     """The probe-measured stiffness of the touched object at the true contact of sample `index`
-    (ground truth, for scoring); None where the probe cannot bracket the window."""
+    (ground truth, for scoring), along the surface normal or, with `along_force`, along the true
+    contact force; None where the probe cannot bracket the window."""
     centroid = log["contact_truth"][index, 4:7]
     touched = _touched_object(station, centroid)
     if touched is None:
         return None
     axis = _forearm_axis_W(station, log["plant_state"][index])
     try:
-        return probe_true_stiffness_n_per_m(touched, centroid, axis)
+        push = log["contact_truth"][index, :3] if along_force else None
+        return probe_true_stiffness_n_per_m(touched, centroid, axis, push)
     except ValueError:
         return None
 
@@ -279,7 +283,13 @@ def line_contact_summary(station: Station, log: dict) -> dict:
     }
 
 
-SUMMARIES = {"press": press_summary, "stiffness_probe": stiffness_probe_summary}
+def _avoidance_summary(scenario, station, log, status, rtf):
+    from tactile_drake.avoidance_summary import avoidance_summary
+
+    return avoidance_summary(scenario, station, log, status, rtf)
+
+
+SUMMARIES = {"press": press_summary, "stiffness_probe": stiffness_probe_summary, "tactile_avoidance": _avoidance_summary}
 
 
 def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True, plots=True) -> RunResult:
@@ -310,7 +320,12 @@ def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True
     if plots:
         from tactile_drake.plotting import PLOTS
 
-        PLOTS[scenario.task](log, summary, out_dir)
+        if scenario.task == "tactile_avoidance":
+            from tactile_drake.outline import true_outline_xz
+
+            PLOTS[scenario.task](log, summary, out_dir, true_outline_xz(station.objects[0]) if station.objects else None)
+        else:
+            PLOTS[scenario.task](log, summary, out_dir)
     if html_path is not None and meshcat is not None:
         from tactile_drake.visualization import save_static_html
 

@@ -15,7 +15,7 @@ from pydrake.common.yaml import yaml_load_typed
 
 from tactile_drake.materials import custom_material, material_by_name
 
-TASKS = ("press", "stiffness_probe")
+TASKS = ("press", "stiffness_probe", "tactile_avoidance")
 SHAPES = ("box", "cylinder", "sphere", "table")
 
 
@@ -105,10 +105,38 @@ class ProbeSpec:
 
 
 @dataclasses.dataclass
+class AvoidanceSpec:
+    # Joint angles at t = 0 (joints 1-4), degrees.
+    start_angles_deg: typing.List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0, 30.0])
+    # The target as joint angles (joints 1-4), degrees; empty when `target_tip_m` gives it.
+    target_angles_deg: typing.List[float] = dataclasses.field(default_factory=list)
+    # Or the target as a tip position [x, y, z] in the arm's plane (y = 0), metres.
+    target_tip_m: typing.List[float] = dataclasses.field(default_factory=list)
+    # The elbow's branch for a tip target: 1 bent forward (theta_4 > 0), -1 backward.
+    elbow_sign: float = 1.0
+    # Joint-space speed of the free motion and of the following, degrees per second.
+    speed_deg_per_s: float = 8.0
+    # The elbow's speed while it probes the object's stiffness, degrees per second.
+    probe_speed_deg_per_s: float = 3.0
+    # The contact force magnitude held while following the outline, newtons.
+    force_setpoint_n: float = 2.0
+    # Joint impedance stiffness against safe objects (joints 1-4), Nm/rad; 0.3 times against
+    # dangerous ones.
+    stiffness_nm_per_rad: typing.List[float] = dataclasses.field(default_factory=lambda: [60.0, 60.0, 30.0, 30.0])
+    # Desired inertia of the joint impedance, kg m^2.
+    inertia_kg_m2: float = 0.05
+    # k_r = scale * the arm model's k_r (the stiffness_probe task's aluminium calibration of
+    # this arm gives 1.00-1.01).
+    arm_stiffness_scale: float = 1.0
+    # The tip this near the target counts as reached, metres.
+    target_tolerance_m: float = 0.01
+
+
+@dataclasses.dataclass
 class Scenario:
     # tsetserukou (more arms come with their tasks).
     arm: str = "tsetserukou"
-    # press (more tasks come with their issues).
+    # press | stiffness_probe | tactile_avoidance.
     task: str = "press"
     # Simulated time, seconds.
     duration_s: float = 6.0
@@ -124,6 +152,8 @@ class Scenario:
     press: PressSpec = dataclasses.field(default_factory=PressSpec)
     # The stiffness_probe task.
     probe: ProbeSpec = dataclasses.field(default_factory=ProbeSpec)
+    # The tactile_avoidance task.
+    avoidance: AvoidanceSpec = dataclasses.field(default_factory=AvoidanceSpec)
 
 
 def _type_name(t) -> str:
@@ -249,9 +279,34 @@ def validate(scenario: Scenario) -> Scenario:
         raise ScenarioError(f"probe.safety_torque_nm: must be positive, got {probe.safety_torque_nm!r}")
     if not probe.arm_stiffness_scale >= 0:
         raise ScenarioError("probe.arm_stiffness_scale: must be 0 (calibrate) or positive")
+    if scenario.task == "tactile_avoidance":
+        _validate_avoidance(scenario.avoidance)
     if not 0 < scenario.sensor.period_s <= 0.01:
         raise ScenarioError("sensor.period_s: must be in (0, 0.01] s")
     return scenario
+
+
+def _validate_avoidance(avoidance: AvoidanceSpec) -> None:
+    for key in ("start_angles_deg", "stiffness_nm_per_rad"):
+        if len(getattr(avoidance, key)) != 4:
+            raise ScenarioError(f"avoidance.{key}: expected 4 numbers, got {getattr(avoidance, key)}")
+    if bool(avoidance.target_angles_deg) == bool(avoidance.target_tip_m):
+        raise ScenarioError("avoidance: give the target as target_angles_deg or as target_tip_m, not both")
+    if avoidance.target_angles_deg and len(avoidance.target_angles_deg) != 4:
+        raise ScenarioError(f"avoidance.target_angles_deg: expected 4 numbers, got {avoidance.target_angles_deg}")
+    if avoidance.target_tip_m and (len(avoidance.target_tip_m) != 3 or avoidance.target_tip_m[1] != 0):
+        raise ScenarioError(f"avoidance.target_tip_m: expected [x, 0, z] in the arm's plane, got {avoidance.target_tip_m}")
+    if avoidance.elbow_sign not in (1.0, -1.0):
+        raise ScenarioError(f"avoidance.elbow_sign: expected 1 or -1, got {avoidance.elbow_sign!r}")
+    for key in ("speed_deg_per_s", "probe_speed_deg_per_s", "inertia_kg_m2", "target_tolerance_m"):
+        if not getattr(avoidance, key) > 0:
+            raise ScenarioError(f"avoidance.{key}: must be positive, got {getattr(avoidance, key)!r}")
+    if min(avoidance.stiffness_nm_per_rad) <= 0:
+        raise ScenarioError(f"avoidance.stiffness_nm_per_rad: must be positive, got {avoidance.stiffness_nm_per_rad}")
+    if not 0 < avoidance.force_setpoint_n <= 5.0:
+        raise ScenarioError(f"avoidance.force_setpoint_n: must be in (0, 5] N, got {avoidance.force_setpoint_n!r}")
+    if not avoidance.arm_stiffness_scale > 0:
+        raise ScenarioError(f"avoidance.arm_stiffness_scale: must be positive, got {avoidance.arm_stiffness_scale!r}")
 
 
 def resolve_material(material):

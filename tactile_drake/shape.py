@@ -65,3 +65,25 @@ def distance_to_polyline(points, polyline) -> np.ndarray:
     t = np.clip(np.einsum("pkd,kd->pk", p[:, None] - a[None], ab) / np.maximum((ab**2).sum(axis=1), 1e-300), 0.0, 1.0)
     closest = a[None] + t[..., None] * ab[None]
     return np.linalg.norm(p[:, None] - closest, axis=2).min(axis=1)
+
+
+def control_points(points, count: int) -> np.ndarray:
+    """`count` control points for eq. (9) from many noisy contact points in the order found:
+    the means of `count` consecutive groups of equal size."""
+    p = np.asarray(points, dtype=float)
+    count = max(1, min(count, len(p)))
+    return np.array([group.mean(axis=0) for group in np.array_split(p, count)])
+
+
+def find_vertex(points, radius_m: float, min_fraction: float = 0.3):
+    """Seed III-C: where the forearm pivots on a vertex, successive lines meet in one point, so
+    many successive contact points coincide. The vertex is the mean of the largest group of points
+    within `radius_m` of one of them, if it holds at least `min_fraction` of all; else None."""
+    p = np.asarray(points, dtype=float)
+    if len(p) == 0:
+        return None
+    near = np.linalg.norm(p[:, None] - p[None], axis=2) <= radius_m
+    best = int(np.argmax(near.sum(axis=1)))
+    if near[best].sum() < min_fraction * len(p):
+        return None
+    return p[near[best]].mean(axis=0)

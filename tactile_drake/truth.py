@@ -95,13 +95,18 @@ def centre_of_pressure(forces, moments, points, weights):
     return centroid + np.cross(total, moment) / norm2 if norm2 > 0 else centroid
 
 
-def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W):
+def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W, push_W=None):
     """The object's own stiffness where the arm touched it: the forearm probe at the contact
-    centroid, along the undeformed surface's normal there, with the forearm's axis (world frame).
+    centroid, along the undeformed surface's normal there (or, where given, along the true
+    contact force on the arm `push_W`: at a box's vertex the face normals do not say which way
+    the arm pushed), with the forearm's axis (world frame).
     """
     R_OW = obj.X_WO.rotation().inverse()
     centroid_O = obj.X_WO.inverse() @ np.asarray(centroid_W)
-    normal_O = outward_normal_O(obj.shape, obj.spec.size_m, centroid_O)
+    if push_W is None:
+        normal_O = outward_normal_O(obj.shape, obj.spec.size_m, centroid_O)
+    else:
+        normal_O = R_OW @ (np.asarray(push_W, dtype=float) / np.linalg.norm(push_W))
     # Start the probe 5 cm outside the (deformed) contact so the search brackets the first touch
     # (a soft object's contact lies centimetres inside its undeformed surface).
     start_O = centroid_O + 0.05 * normal_O

@@ -59,7 +59,7 @@ def test_surface_point_from_lines_rolling_round_a_post():
     """A forearm (radius 0.03) rolling round a post of radius 0.04 centred at c: its axis lines
     are tangent to the circle of radius 0.07; two of them 1 degree apart meet near the tangent
     points, and the surface point lies on the post (0.04 from c) within 0.1 mm."""
-    from tactile_drake.systems.line_contact_locator import surface_point_from_lines
+    from tactile_drake.systems.line_contact_locator import surface_line, surface_point_from_lines
 
     c = np.array([0.2, 0.0, -0.4])
     lines = []
@@ -68,8 +68,30 @@ def test_surface_point_from_lines_rolling_round_a_post():
         tangent = np.array([np.sin(phi), 0.0, -np.cos(phi)])
         touch = c + 0.07 * normal
         lines.append((touch - 0.1 * tangent, tangent, normal))
-    (e_a, u_a, _), (e_b, u_b, n_b) = lines
-    point = surface_point_from_lines(e_a, u_a, e_b, u_b, push_direction=n_b, radius_m=0.03, length_m=0.241)
+    (e_a, u_a, n_a), (e_b, u_b, n_b) = lines
+    line_a, line_b = (surface_line(e, u, n, radius_m=0.03) for e, u, n in lines)
+    point = surface_point_from_lines(line_a, line_b, length_m=0.241)
     assert np.linalg.norm(point - c) == pytest.approx(0.04, abs=1e-4)
     # lines that meet at the elbow (a swing about the joint) give no contact
-    assert surface_point_from_lines(e_b, u_a, e_b, u_b, push_direction=n_b, radius_m=0.03, length_m=0.241) is None
+    swing = surface_line(e_b, u_a, n_b, radius_m=0.03)
+    assert surface_point_from_lines(swing, line_b, length_m=0.241) is None
+
+
+def test_surface_lines_corrected_for_indentation():
+    """A soft post pressed in by 5 mm on the first line and 2 mm on the second: the raw axis
+    lines are tangent to circles 0.065 and 0.068 from the centre, so their intersection is off by
+    centimetres; moved onto the undeformed surface by radius less indentation, both are tangent to
+    the post (0.04) and meet on it."""
+    from tactile_drake.systems.line_contact_locator import surface_line, surface_point_from_lines
+
+    c = np.array([0.2, 0.0, -0.4])
+    lines, raw = [], []
+    for phi, indentation in zip(np.radians([60.0, 61.0]), (0.005, 0.002)):
+        normal = np.array([np.cos(phi), 0.0, np.sin(phi)])
+        tangent = np.array([np.sin(phi), 0.0, -np.cos(phi)])
+        elbow = c + (0.07 - indentation) * normal - 0.1 * tangent
+        lines.append(surface_line(elbow, tangent, normal, radius_m=0.03, indentation_m=indentation))
+        raw.append(surface_line(elbow, tangent, normal, radius_m=0.03))
+    assert np.linalg.norm(surface_point_from_lines(*lines, length_m=0.241) - c) == pytest.approx(0.04, abs=1e-4)
+    uncorrected = surface_point_from_lines(*raw, length_m=0.241)
+    assert uncorrected is None or abs(np.linalg.norm(uncorrected - c) - 0.04) > 0.01

@@ -56,3 +56,24 @@ def test_vertex_detection_and_distance():
     outline = np.array([[0.0, 0.0], [0.1, 0.0], [0.1, 0.1]])
     np.testing.assert_allclose(distance_to_polyline(points, outline), 0.0, atol=1e-12)
     assert distance_to_polyline([[0.05, 0.01]], outline)[0] == pytest.approx(0.01)
+
+
+def test_control_points_average_groups_in_order():
+    from tactile_drake.shape import control_points
+
+    points = np.array([[0.0, 0.0], [0.0, 2.0], [1.0, 0.0], [1.0, 2.0], [2.0, 0.0], [2.0, 2.0]])
+    np.testing.assert_allclose(control_points(points, 3), [[0, 1], [1, 1], [2, 1]])
+    assert len(control_points(points, 10)) == 6
+
+
+def test_find_vertex_in_a_cluster_of_points():
+    """Lines pivoting on a vertex at (0.3, -0.2) meet there (within 1 mm); a few points on the
+    faces either side are spread out: the vertex is the cluster's mean."""
+    from tactile_drake.shape import find_vertex
+
+    rng = np.random.default_rng(0)
+    cluster = np.array([0.3, -0.2]) + 0.001 * rng.standard_normal((20, 2))
+    faces = np.column_stack([np.linspace(0.2, 0.28, 8), np.full(8, -0.25)])
+    vertex = find_vertex(np.vstack([faces, cluster]), radius_m=0.005)
+    assert np.linalg.norm(vertex - [0.3, -0.2]) < 0.001
+    assert find_vertex(faces, radius_m=0.005) is None  # no cluster: no vertex

@@ -86,10 +86,13 @@ class ContactEstimator(LeafSystem):
         external_torque_nm: from the gravity observer.
         link_angles_rad: the observer's estimate theta_m - tau / k_s.
         contact: the observer's contact flag.
+        measure (optional, unconnected means always): 1 while the arm probes; samples for the
+            stiffness are kept only then, while the localisation runs whenever the flag is up.
     Output ports:
         estimate: the ESTIMATE_FIELDS vector (zeros until done).
         contact_distance_m: the running torque-ratio estimate of P_C (0 without contact).
         push_direction: the running direction of the contact force on the arm.
+        contact_force_n: the running magnitude of that force (0 without contact), newtons.
     """
 
     def __init__(self, arm_model: ArmModel, params: StiffnessProbeParams, period_s: float = 0.001):
@@ -105,11 +108,13 @@ class ContactEstimator(LeafSystem):
         self._external_port = self.DeclareVectorInputPort("external_torque_nm", n)
         self._link_port = self.DeclareVectorInputPort("link_angles_rad", n)
         self._contact_port = self.DeclareVectorInputPort("contact", 1)
+        self._measure_port = self.DeclareVectorInputPort("measure", 1)
         self._state = self.DeclareAbstractState(AbstractValue.Make(self._empty()))
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
         self.DeclareVectorOutputPort("estimate", len(ESTIMATE_FIELDS), self._calc_estimate, {self.abstract_state_ticket(self._state)})
         self.DeclareVectorOutputPort("contact_distance_m", 1, self._calc_distance, {self.abstract_state_ticket(self._state)})
         self.DeclareVectorOutputPort("push_direction", 3, self._calc_push, {self.abstract_state_ticket(self._state)})
+        self.DeclareVectorOutputPort("contact_force_n", 1, self._calc_force, {self.abstract_state_ticket(self._state)})
 
     # Samples kept from the first contact flag on (at 1 kHz, 20 s of contact).
     CAPACITY = 20000
@@ -124,6 +129,7 @@ class ContactEstimator(LeafSystem):
             "estimate": np.zeros(len(ESTIMATE_FIELDS)),
             "distance": 0.0,
             "push": np.zeros(3),
+            "force_n": 0.0,
         }
 
     def locate(self, external_torque_nm, link_angles_rad):
@@ -142,14 +148,18 @@ class ContactEstimator(LeafSystem):
     def _update(self, context, state):
         memory = dict(context.get_abstract_state(0).get_value())
         if not self._contact_port.Eval(context)[0]:
+            if memory["force_n"]:
+                memory["force_n"] = 0.0
+                state.get_mutable_abstract_state(0).set_value(memory)
             return
         j = self._params.joint
         external = self._external_port.Eval(context)
         link = self._link_port.Eval(context)
         d, force, point, J, residual = self.locate(external, link)
         memory["push"] = force / max(np.linalg.norm(force), 1e-12)
-        if memory["estimate"][ESTIMATE["done"]]:
-            # Done measuring: keep tracking the contact's distance and direction.
+        memory["force_n"] = float(np.linalg.norm(force))
+        if memory["estimate"][ESTIMATE["done"]] or not self._measuring(context):
+            # Done or not measuring: keep tracking the contact's distance and direction.
             memory["distance"] = d
             state.get_mutable_abstract_state(0).set_value(memory)
             return
@@ -185,6 +195,12 @@ class ContactEstimator(LeafSystem):
 
     def _calc_push(self, context, output):
         output.SetFromVector(context.get_abstract_state(0).get_value()["push"])
+
+    def _measuring(self, context) -> bool:
+        return not self._measure_port.HasValue(context) or bool(self._measure_port.Eval(context)[0])
+
+    def _calc_force(self, context, output):
+        output.SetFromVector([context.get_abstract_state(0).get_value()["force_n"]])
 
     def _calc_distance(self, context, output):
         output.SetFromVector([context.get_abstract_state(0).get_value()["distance"]])

@@ -16,31 +16,41 @@ MIN_DISTANCE_FROM_JOINT_M = 0.02
 CAPACITY = 2000
 
 
-def surface_point_from_lines(elbow_a, axis_a, elbow_b, axis_b, push_direction, radius_m, length_m, max_gap_m=0.005):
-    """Seed 000 III-C: while the forearm moves along an object, its successive axis lines meet at
-    the contact (the forearm rolls around it). The point where two axis lines meet, moved by the
-    forearm's radius against the push the arm feels (the object is on that side), is the contact
-    on the surface. None for lines that do not meet (skew by more than `max_gap_m`) or meet off
-    the forearm."""
-    met = line_intersection(elbow_a, axis_a, elbow_b, axis_b)
+def surface_line(elbow, axis, push_direction, radius_m, indentation_m=0.0):
+    """The forearm's axis line moved onto the object's undeformed surface: against the push (the
+    object is on that side) by the forearm's radius less the indentation F / k_o by which the
+    surface is pressed in. (point, axis), or None without a push across the forearm."""
+    axis = np.asarray(axis, dtype=float)
+    push = np.asarray(push_direction, dtype=float)
+    push = push - (push @ axis) * axis
+    if np.linalg.norm(push) < 1e-9:
+        return None
+    return np.asarray(elbow, dtype=float) - (radius_m - indentation_m) * push / np.linalg.norm(push), axis
+
+
+def surface_point_from_lines(line_a, line_b, length_m, max_gap_m=0.005):
+    """Seed 000 III-C: while the forearm moves along an object, its successive lines meet at the
+    contact (the forearm rolls round it). `line_a` and `line_b` are `surface_line`s, each starting
+    at the elbow's foot: where they meet is a point of the object's surface. None for lines that
+    do not meet (skew by more than `max_gap_m`) or meet off the forearm."""
+    if line_a is None or line_b is None:
+        return None
+    (origin_a, axis_a), (origin_b, axis_b) = line_a, line_b
+    met = line_intersection(origin_a, axis_a, origin_b, axis_b)
     if met is None or met[1] > max_gap_m:
         return None
     point, _ = met
     # Lines that turn about the elbow (the forearm swinging free or pressing, not moving along
     # an object) meet at the joint: that is no contact.
-    if not MIN_DISTANCE_FROM_JOINT_M <= (point - elbow_b) @ axis_b <= length_m:
+    if not MIN_DISTANCE_FROM_JOINT_M <= (point - origin_b) @ axis_b <= length_m:
         return None
-    push = np.asarray(push_direction, dtype=float)
-    push = push - (push @ axis_b) * axis_b
-    if np.linalg.norm(push) < 1e-9:
-        return None
-    return point - radius_m * push / np.linalg.norm(push)
+    return point
 
 
 class LineContactLocator(LeafSystem):
     """Collects contact points while the arm moves along an object: every time the
     forearm has turned by MIN_TURN_RAD since the last stored line, the two lines' intersection
-    gives a point (`surface_point_from_lines`). The lines come from the model's kinematics at
+    gives a point (`surface_point_from_lines` of the two `surface_line`s). The lines come from the model's kinematics at
     the observer's link angles (seed 000 eqs. 7-8). Sees encoder-derived angles only.
 
     Input ports:
@@ -48,6 +58,7 @@ class LineContactLocator(LeafSystem):
         contact: 1 while the arm moves along an object in contact (the controller's slide phase
             with the observer's contact flag); lines are collected only then.
         push_direction: the direction of the contact force on the arm (the contact estimator's).
+        indentation_m (optional, unconnected means 0): how far the surface is pressed in.
     Output ports:
         points: [count, t1, x1, y1, z1, t2, ...]: the points found so far (s, m, world frame).
     """
@@ -60,6 +71,7 @@ class LineContactLocator(LeafSystem):
         self._link_port = self.DeclareVectorInputPort("link_angles_rad", n)
         self._contact_port = self.DeclareVectorInputPort("contact", 1)
         self._push_port = self.DeclareVectorInputPort("push_direction", 3)
+        self._indentation_port = self.DeclareVectorInputPort("indentation_m", 1)
         self._length = arm_model.arm.params.forearm_length_m
         self.DeclareAbstractState(AbstractValue.Make({"line": None, "points": np.zeros((CAPACITY, 4)), "count": 0}))
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
@@ -74,21 +86,23 @@ class LineContactLocator(LeafSystem):
             return
         elbow, tip = self._model.forearm_line_m(self._link_port.Eval(context))
         axis = (tip - elbow) / np.linalg.norm(tip - elbow)
+        indentation = self._indentation_port.Eval(context)[0] if self._indentation_port.HasValue(context) else 0.0
+        line = surface_line(elbow, axis, self._push_port.Eval(context), self._radius, indentation)
+        if line is None:
+            return
         if memory["line"] is None:
-            memory["line"] = (elbow, axis)
+            memory["line"] = line
         else:
-            elbow_a, axis_a = memory["line"]
-            if np.arccos(np.clip(axis_a @ axis, -1.0, 1.0)) >= MIN_TURN_RAD:
-                point = surface_point_from_lines(
-                    elbow_a, axis_a, elbow, axis, self._push_port.Eval(context), self._radius, self._length
-                )
+            if np.arccos(np.clip(memory["line"][1] @ axis, -1.0, 1.0)) >= MIN_TURN_RAD:
+                point = surface_point_from_lines(memory["line"], line, self._length)
                 if point is not None and memory["count"] < CAPACITY:
                     points = memory["points"].copy()
                     points[memory["count"]] = (context.get_time(), *point)
                     memory.update(points=points, count=memory["count"] + 1)
-                memory["line"] = (elbow, axis)
+                memory["line"] = line
         state.get_mutable_abstract_state(0).set_value(memory)
 
     def _calc_points(self, context, output):
         memory = context.get_abstract_state(0).get_value()
         output.SetFromVector(np.concatenate([[memory["count"]], memory["points"].ravel()]))
+

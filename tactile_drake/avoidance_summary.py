@@ -1,0 +1,133 @@
+"""The summary of a `tactile_avoidance` run: the estimates against the truth (scoring only)."""
+
+import numpy as np
+
+from tactile_drake.arm_model import ArmModel
+from tactile_drake.materials import danger_class
+from tactile_drake.outline import true_outline_xz, true_vertices_xz
+from tactile_drake.scenario import Scenario
+from tactile_drake.shape import (
+    arc_interpolation,
+    control_points,
+    distance_to_polyline,
+    find_vertex,
+    linear_interpolation,
+    quadratic_bspline,
+)
+from tactile_drake.systems.contact_estimator import ESTIMATE
+from tactile_drake.systems.contour_tracker import FAULT, FOLLOW, REACHED, STAGE_NAMES
+
+# Contact points are averaged into about one control point per this much of the traced outline.
+CONTROL_POINT_SPACING_M = 0.01
+# Points of a vertex lie within this of one another.
+VERTEX_RADIUS_M = 0.005
+
+
+def gathered_points(log: dict) -> np.ndarray:
+    """The shape gatherer's points as rows [t, x, y, z]."""
+    packed = log.get("line_points")
+    if packed is None:
+        return np.zeros((0, 4))
+    return packed[1:].reshape(-1, 4)[: int(packed[0])]
+
+
+def reconstruct_contour(points_xz) -> dict:
+    """Seed 000 Fig. 7 b-d from the contact points (x, z) in the order found: control points,
+    then the linear, arc and quadratic B-spline (eq. 9) interpolations."""
+    p = np.asarray(points_xz, dtype=float)
+    if len(p) < 3:
+        return {}
+    length = float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
+    span = float(np.linalg.norm(p[-1] - p[0]))
+    # Scattered points walk back and forth: space the control points along the span traced.
+    count = int(np.clip(round(max(span, 1e-9) / CONTROL_POINT_SPACING_M) + 1, 3, len(p)))
+    controls = control_points(p, count)
+    return {
+        "control": controls,
+        "linear": linear_interpolation(controls),
+        "arc": arc_interpolation(controls),
+        "bspline": quadratic_bspline(controls),
+        "path_length_m": length,
+    }
+
+
+def _to_3d(points_xz) -> list:
+    return [[float(x), 0.0, float(z)] for x, z in points_xz]
+
+
+def avoidance_summary(scenario: Scenario, station, log: dict, status: str, rtf: float) -> dict:
+    """The DESIGN.md keys of an avoidance run, and the figures behind them."""
+    from tactile_drake.runner import _common_contact_summary, true_stiffness_at, true_surface_contact_point
+
+    summary = _common_contact_summary(scenario, station, log, status, rtf)
+    t = log["time_s"]
+    stage = log["stage"][:, 0].astype(int)
+    truth = log["contact_truth"]
+    force = truth[:, 3]
+    if (stage == FAULT).any():
+        summary["status"] = "fault_stop" if status == "ok" else status
+    estimate = log["estimate"][-1]
+    if estimate[ESTIMATE["done"]]:
+        done = int(np.argmax(log["estimate"][:, ESTIMATE["done"]] > 0))
+        touching = np.flatnonzero(force[: done + 1] > 0)
+        k_true = true_stiffness_at(station, log, int(touching[-1]), along_force=True) if len(touching) else None
+        k_o = float(estimate[ESTIMATE["object_stiffness_n_per_m"]])
+        summary.update(
+            stiffness_estimate_n_per_m=k_o,
+            stiffness_true_n_per_m=k_true,
+            classification="dangerous" if estimate[ESTIMATE["dangerous"]] else "safe",
+            classification_true=danger_class(k_true) if k_true is not None else None,
+            stiffness_estimate_time_s=float(t[done]),
+        )
+
+    # Contact points from successive forearm lines, and the truth at their times.
+    points = gathered_points(log)
+    true_points = []
+    for time_s, *_ in points:
+        i = min(int(np.searchsorted(t, time_s)), len(t) - 1)
+        if truth[i, 3] > 0:
+            true_points.append(true_surface_contact_point(station, log["plant_state"][i], truth[i, 4:7], truth[i, :3]).tolist())
+    summary["contact_points_estimated_m"] = points[:, 1:].tolist()
+    summary["contact_points_true_m"] = true_points
+
+    obj = station.objects[0] if station.objects else None
+    outline = true_outline_xz(obj) if obj is not None else None
+    contour = reconstruct_contour(points[:, [1, 3]]) if len(points) else {}
+    if contour and outline is not None:
+        errors = distance_to_polyline(contour["bspline"], outline)
+        summary.update(
+            contour_estimated_m=_to_3d(contour["bspline"]),
+            contour_error_max_m=float(errors.max()),
+            contour_error_rms_m=float(np.sqrt(np.mean(errors**2))),
+            contour_points_error_rms_m=float(np.sqrt(np.mean(distance_to_polyline(points[:, [1, 3]], outline) ** 2))),
+            contour_traced_span_m=float(np.linalg.norm(contour["control"][-1] - contour["control"][0])),
+        )
+    if obj is not None and obj.spec.shape == "box" and len(points):
+        vertex = find_vertex(points[:, [1, 3]], VERTEX_RADIUS_M)
+        corners = true_vertices_xz(obj)
+        summary["vertex_estimated_m"] = None if vertex is None else _to_3d([vertex])[0]
+        if vertex is not None:
+            nearest = corners[int(np.argmin(np.linalg.norm(corners - vertex, axis=1)))]
+            summary["vertex_true_m"] = _to_3d([nearest])[0]
+            summary["vertex_error_m"] = float(np.linalg.norm(nearest - vertex))
+
+    # The target, and how near the tip came to it (truth: the plant's link angles).
+    model = ArmModel(station.arm.name)
+    from tactile_drake.avoidance_diagram import target_angles_rad
+
+    target = target_angles_rad(station.arm, scenario.avoidance)
+    target_tip = model.forearm_line_m(target)[1]
+    final_tip = model.forearm_line_m(log["plant_state"][-1][station.arm.link_q])[1]
+    error = float(np.linalg.norm(final_tip - target_tip))
+    following = (stage == FOLLOW) & (force > 0)
+    summary.update(
+        target_reached=bool(error <= scenario.avoidance.target_tolerance_m),
+        final_position_error_m=error,
+        target_tip_m=target_tip.tolist(),
+        contact_force_setpoint_n=scenario.avoidance.force_setpoint_n,
+        mean_contact_force_n=float(force[following].mean()) if following.any() else None,
+        following_time_s=float(following.sum() * (t[1] - t[0])) if len(t) > 1 else 0.0,
+        stages_reached=[STAGE_NAMES[s] for s in sorted(set(stage.tolist()))],
+        reached_time_s=float(t[np.argmax(stage == REACHED)]) if (stage == REACHED).any() else None,
+    )
+    return summary

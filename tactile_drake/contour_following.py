@@ -1,0 +1,91 @@
+"""Following an obstacle's outline at constant force (seed 000 section IV), as plain math.
+
+The arm moves toward its target in joint space. Once its link touches an object, the contact's
+joint-space normal is g = J_c(d)^T n, with J_c the Jacobian of the contact point (distance d along
+the link) and n the direction of the contact force on the arm (away from the object): moving the
+joints along +g moves the contact point away from the object at |g|^2 per unit rate, and the
+contact force produces the external torque tau_ext = g F. Following the outline is then the
+target's motion with its component into the object removed (`tangential_rate`), plus a force loop
+along g that holds |F| at its set value (`force_correction_rate`), the desired angles of the joint
+impedance being the integral of both.
+"""
+
+import numpy as np
+
+
+def toward_target_rate(desired_rad, target_rad, speed_rad_per_s, slow_down_rad: float = 0.05):
+    """A joint-space rate toward the target at `speed`, easing in linearly over the last
+    `slow_down_rad` so that the motion stops at the target without overshoot."""
+    error = np.asarray(target_rad, dtype=float) - np.asarray(desired_rad, dtype=float)
+    distance = np.linalg.norm(error)
+    if distance < 1e-12:
+        return np.zeros_like(error)
+    return speed_rad_per_s * min(1.0, distance / slow_down_rad) * error / distance
+
+
+def contact_normal_in_joint_space(contact_jacobian, push_direction):
+    """g = J_c^T n: the external torque per newton of contact force, and the joint direction
+    that moves the contact point away from the object."""
+    return np.asarray(contact_jacobian, dtype=float).T @ np.asarray(push_direction, dtype=float)
+
+
+def tangential_rate(rate, normal):
+    """`rate` with its component into the object (along -g) removed, and scaled back to its
+    speed: the motion along the outline. A rate that leaves the object is kept as it is."""
+    rate, g = np.asarray(rate, dtype=float), np.asarray(normal, dtype=float)
+    into = rate @ g
+    if into >= 0.0 or g @ g < 1e-18:
+        return rate.copy()
+    along = rate - into / (g @ g) * g
+    size = np.linalg.norm(along)
+    if size < 1e-3 * np.linalg.norm(rate):
+        return np.zeros_like(rate)  # the target lies straight through the object: stuck
+    return along * np.linalg.norm(rate) / size
+
+
+def series_contact_stiffness_n_per_m(object_stiffness_n_per_m, normal, joint_stiffness_nm_per_rad):
+    """The stiffness that the force loop pushes against: the object's in series with the joint
+    impedance seen at the contact along n, 1/k = 1/k_o + g^T K^-1 g."""
+    g = np.asarray(normal, dtype=float)
+    arm_compliance = float(np.sum(g**2 / np.asarray(joint_stiffness_nm_per_rad, dtype=float)))
+    object_compliance = 0.0 if not np.isfinite(object_stiffness_n_per_m) else 1.0 / object_stiffness_n_per_m
+    return 1.0 / (object_compliance + arm_compliance)
+
+
+def force_correction_rate(force_n, setpoint_n, normal, stiffness_n_per_m, time_constant_s, max_rate_rad_per_s):
+    """The force loop: a desired-angle rate along g/|g| proportional to the force error, with
+    the gain that makes |F| settle with `time_constant_s` against the series stiffness k:
+    moving the desired angles at rate r along g/|g| changes the force at -k |g| r, so
+    r = (F - F_set) / (time_constant k |g|). Clipped to `max_rate`."""
+    g = np.asarray(normal, dtype=float)
+    size = np.linalg.norm(g)
+    if size < 1e-12:
+        return np.zeros_like(g)
+    rate = (force_n - setpoint_n) / (time_constant_s * stiffness_n_per_m * size)
+    return np.clip(rate, -max_rate_rad_per_s, max_rate_rad_per_s) * g / size
+
+
+def force_from_joint_torque_n(external_torque_nm, normal, joint: int, min_lever_m: float = 0.02):
+    """|F| = tau_j / g_j from one joint's torque and its lever g_j (the contact's joint-space
+    normal): the elbow's sensor carries a small gravity load, so its non-linearity stays small
+    as the arm moves far from where the sensors were tared. None for a lever under `min_lever_m`."""
+    lever = float(np.asarray(normal, dtype=float)[joint])
+    if abs(lever) < min_lever_m:
+        return None
+    return max(0.0, float(external_torque_nm[joint]) / lever)
+
+
+def planar_inverse_kinematics(tip_x_m, tip_z_m, upper_arm_m, forearm_m, elbow_sign: float = 1.0):
+    """Shoulder and elbow angles (theta_1, theta_4) that put the tip of a two-link arm hanging
+    from the origin at (x, z) in its plane: with theta_2 = theta_3 = 0 the forearm points at
+    theta_1 + theta_4 from straight down (seed 000 eqs. 7-8). `elbow_sign` picks the branch
+    (+1: elbow bent forward, theta_4 > 0). Raises ValueError out of reach."""
+    reach = np.hypot(tip_x_m, tip_z_m)
+    cos_elbow = (reach**2 - upper_arm_m**2 - forearm_m**2) / (2.0 * upper_arm_m * forearm_m)
+    if not -1.0 <= cos_elbow <= 1.0:
+        raise ValueError(f"tip ({tip_x_m:.3f}, {tip_z_m:.3f}) m is out of reach ({reach:.3f} m from the shoulder)")
+    theta4 = elbow_sign * np.arccos(cos_elbow)
+    # The tip's direction from straight down, less the forearm's share of it.
+    direction = np.arctan2(tip_x_m, -tip_z_m)
+    theta1 = direction - np.arctan2(forearm_m * np.sin(theta4), upper_arm_m + forearm_m * np.cos(theta4))
+    return float(theta1), float(theta4)

@@ -1,0 +1,243 @@
+"""The stage machine of tactile obstacle avoidance (seed 000 section IV, Figs. 8-9)."""
+
+import dataclasses
+
+import numpy as np
+
+from tactile_drake.arm_model import ArmModel
+from tactile_drake.contour_following import (
+    contact_normal_in_joint_space,
+    force_from_joint_torque_n,
+    force_correction_rate,
+    series_contact_stiffness_n_per_m,
+    tangential_rate,
+    toward_target_rate,
+)
+from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
+from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
+from tactile_drake.systems.joint_impedance_controller import stiffness_for_class
+
+# The stages, in the order a run passes them.
+FREE, BACK_OFF, PROBE, FOLLOW, REACHED, FAULT = range(6)
+STAGE_NAMES = ("free", "back_off", "probe", "follow", "reached", "fault")
+
+
+@dataclasses.dataclass(frozen=True)
+class ContourTrackerParams:
+    """How the tracker moves (all angles in radians)."""
+
+    target_rad: np.ndarray  # link angles to reach, per joint
+    moving_joints: np.ndarray  # 1 for the joints that move (others hold their start), per joint
+    speed_rad_per_s: float  # joint-space speed of the free motion and of the following
+    force_setpoint_n: float  # |F| held while following the outline
+    nominal_stiffness_nm_per_rad: np.ndarray  # joint impedance before and against safe objects
+    start_s: float = 0.1  # hold still this long first (the observers tare)
+    start_ramp_s: float = 0.5  # then ease the free motion's speed in over this long
+    probe_speed_rad_per_s: float = np.radians(3.0)  # the stiffness probe's elbow speed (seed Fig. 3)
+    probe_joint: int = 3  # the joint that probes (the elbow)
+    # The impedance while probing: stiff, so that the arm's compliance is its springs' and motor
+    # loops' (the estimator's k_r model), Nm/rad.
+    probe_stiffness_nm_per_rad: float = 5000.0
+    # The desired angles' rate follows each stage's rate through a first-order lag of this time
+    # constant: an elastic-joint arm rings on its springs after a step in velocity.
+    rate_time_constant_s: float = 0.1
+    back_off_clear_s: float = 0.3  # after the first contact, back off this long past its release
+    release_s: float = 0.1  # the contact lost this long ends the following
+    # While following, the contact is lost where |F| falls below this fraction of the set value:
+    # after a large motion the sensors' non-linearity leaves offsets of a few hundredths of a
+    # newton-metre that can hold the observer's flag up in free space.
+    release_force_fraction: float = 0.2
+    force_time_constant_s: float = 0.3  # of the force loop, against the estimated stiffness
+    max_correction_rate_rad_per_s: float = 0.2
+    # Where the forearm stands within this of square to the upper arm (|cos| of their angle),
+    # tau_1 / tau_4 hardly depends on the contact's place: the last distance found is kept.
+    min_localization_cos: float = 0.4
+    stiffness_blend_s: float = 0.5  # after the probe, the stiffness moves to the class's over this long
+    # Contact points are gathered while |F| is within this fraction of the set value (a point
+    # from two lines at different indentations is off along the line).
+    steady_force_fraction: float = 0.2
+    safety_torque_nm: float = 2.5  # a larger external torque at any joint stops the arm (fault)
+    target_tolerance_rad: float = 0.01  # desired and measured angles this near the target: reached
+
+
+class ContourTracker(DiscreteBlocksSystem):
+    """Reaches for a target, and when the arm meets an unknown obstacle, follows its outline at
+    a constant contact force until the target is free (seed 000 section IV). Stages:
+
+    free      the desired angles move toward the target at constant joint-space speed;
+    back_off  on the first contact (the observer's flag) the elbow turns back until the flag has
+              been down for `back_off_clear_s`;
+    probe     the elbow alone turns back into the object at the probe speed, the impedance stiff,
+              while the contact estimator measures the object's stiffness (seed eqs. 2-6);
+    follow    with the joint stiffness set from the object's class (softer against dangerous
+              ones), the desired angles move along the outline: the target's rate with its part
+              into the object removed, plus a force loop along the contact's joint-space normal
+              that holds |F| at the set value (tactile_drake.contour_following); once the
+              target's rate leaves the object the force loop lets go, and when |F| has stayed
+              under `release_force_fraction` of the set value for `release_s` the arm is free;
+    reached   the target is reached: hold;
+    fault     an external torque passed the safety limit: hold.
+
+    A contact after the stiffness is known goes straight to `follow`. The tracker sees the
+    observer's link angles, contact flag and external torques and the estimator's outputs only.
+
+    Input ports:
+        link_angles_rad: the observer's link angles.
+        contact: the observer's contact flag.
+        external_torque_nm: the observer's external torques.
+        estimate: the contact estimator's ESTIMATE vector.
+        contact_distance_m: the estimator's running contact distance from the elbow.
+        push_direction: the estimator's running direction of the force on the arm.
+        contact_force_n: the estimator's running force magnitude, newtons.
+    Output ports:
+        desired_angles_rad: theta_d for the joint impedance.
+        stiffness_nm_per_rad: K for the joint impedance.
+        stage: the stage index (STAGE_NAMES).
+        measure: 1 while probing (for the estimator).
+        following: 1 while following the outline in contact (for the shape gatherer).
+        indentation_m: F / k_o, how far the object's surface is pressed in (0 before the estimate).
+        contact_force_n: the force magnitude the tracker holds, newtons.
+
+    While following, |F| is read from the elbow's torque at the estimator's torque-ratio contact
+    distance: the shoulder's sensor carries the arm's weight, so its non-linearity shifts its
+    reading by up to 0.1-0.2 Nm as the arm moves far from where it was tared.
+    """
+
+    def __init__(self, arm_model: ArmModel, start_angles_rad, params: ContourTrackerParams, period_s: float = 0.001):
+        super().__init__()
+        n = arm_model.arm.num_joints
+        self._model = arm_model
+        self._params = params
+        self._period_s = period_s
+        self._link_port = self.DeclareVectorInputPort("link_angles_rad", n)
+        self._contact_port = self.DeclareVectorInputPort("contact", 1)
+        self._external_port = self.DeclareVectorInputPort("external_torque_nm", n)
+        self._estimate_port = self.DeclareVectorInputPort("estimate", len(ESTIMATE_FIELDS))
+        self._distance_port = self.DeclareVectorInputPort("contact_distance_m", 1)
+        self._push_port = self.DeclareVectorInputPort("push_direction", 3)
+        self._force_port = self.DeclareVectorInputPort("contact_force_n", 1)
+        self._declare_blocks(
+            {"desired": n, "rate": n, "stiffness": n, "stage": 1, "press_sign": 1, "since": 1,
+             "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1},
+            initial={"desired": start_angles_rad, "stiffness": params.nominal_stiffness_nm_per_rad, "stage": FREE},
+        )
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+        for port, block in (
+            ("desired_angles_rad", "desired"),
+            ("stiffness_nm_per_rad", "stiffness"),
+            ("stage", "stage"),
+            ("measure", "measure"),
+            ("following", "following"),
+            ("indentation_m", "indentation"),
+            ("contact_force_n", "force"),
+        ):
+            self._declare_block_output(port, block)
+
+    def _class_stiffness(self, estimate, seconds_since_probe):
+        """The class's stiffness, reached from the probe's by a geometric blend."""
+        p = self._params
+        target = stiffness_for_class(p.nominal_stiffness_nm_per_rad, bool(estimate[ESTIMATE["dangerous"]]))
+        blend = np.clip(seconds_since_probe / p.stiffness_blend_s, 0.0, 1.0) if p.stiffness_blend_s > 0 else 1.0
+        return p.probe_stiffness_nm_per_rad ** (1.0 - blend) * target**blend
+
+    def _update(self, context, discrete_state):
+        t = context.get_time()
+        if t == 0.0:
+            return  # the observers take their first sample now: hold until the next
+        p, T = self._params, self._period_s
+        x = self._read_blocks(context)
+        stage, desired, since = int(x["stage"][0]), x["desired"], float(x["since"][0])
+        contact = bool(self._contact_port.Eval(context)[0])
+        estimate = self._estimate_port.Eval(context)
+        known = bool(estimate[ESTIMATE["done"]])
+        force = float(self._force_port.Eval(context)[0])
+        link = self._link_port.Eval(context)
+        stiffness = x["stiffness"]
+
+        wanted = np.zeros_like(desired)  # this stage's rate of the desired angles
+        correction = np.zeros_like(desired)  # the force loop's, outside the lag
+        elbow = np.zeros_like(desired)
+        elbow[p.probe_joint] = x["press_sign"][0]
+        touching = contact and force >= p.release_force_fraction * p.force_setpoint_n
+        if stage == FREE:
+            if touching and known:
+                stage, since = FOLLOW, t
+                stiffness = self._class_stiffness(estimate, t - x["probe_end"][0])
+            elif contact and not known:
+                stage, since = BACK_OFF, -1.0
+                press = -np.sign(self._external_port.Eval(context)[p.probe_joint])
+                x["press_sign"][0] = press or 1.0
+                elbow[p.probe_joint] = x["press_sign"][0]
+            else:
+                ease = np.clip((t - p.start_s) / p.start_ramp_s, 0.0, 1.0) if p.start_ramp_s > 0 else float(t >= p.start_s)
+                wanted = toward_target_rate(desired, p.target_rad, p.speed_rad_per_s * ease)
+        if stage == BACK_OFF:
+            wanted = -p.speed_rad_per_s * elbow
+            if contact:
+                since = -1.0
+            elif since < 0:
+                since = t
+            elif t - since >= p.back_off_clear_s:
+                stage, since = PROBE, t
+                stiffness = np.full_like(stiffness, p.probe_stiffness_nm_per_rad)
+        elif stage == PROBE:
+            if known:
+                stage, since = FOLLOW, t
+                x["probe_end"][0] = t
+            else:
+                wanted = p.probe_speed_rad_per_s * elbow
+        elif stage == FOLLOW:
+            stiffness = self._class_stiffness(estimate, t - x["probe_end"][0])
+            if contact and (touching or t - since < p.release_s):
+                if touching:
+                    since = t
+                distance = float(self._distance_port.Eval(context)[0])
+                if abs(np.cos(link[p.probe_joint])) < p.min_localization_cos and x["distance"][0] > 0:
+                    distance = float(x["distance"][0])
+                x["distance"][0] = distance
+                _, J = self._model.forearm_point_jacobian(link, distance)
+                g = contact_normal_in_joint_space(J, self._push_port.Eval(context)) * p.moving_joints
+                elbow_force = force_from_joint_torque_n(self._external_port.Eval(context), g, p.probe_joint)
+                force = force if elbow_force is None else elbow_force
+                toward = toward_target_rate(desired, p.target_rad, p.speed_rad_per_s)
+                wanted = tangential_rate(toward, g)
+                if toward @ g <= 0.0:  # the target lies beyond the object: hold the force on it
+                    k = series_contact_stiffness_n_per_m(estimate[ESTIMATE["object_stiffness_n_per_m"]], g, stiffness)
+                    correction = force_correction_rate(
+                        force, p.force_setpoint_n, g, k, p.force_time_constant_s, p.max_correction_rate_rad_per_s
+                    )
+            elif t - since >= p.release_s:
+                stage = FREE
+        if stage in (FREE, FOLLOW) and np.all(np.abs(desired - p.target_rad) < p.target_tolerance_rad) and np.all(
+            np.abs(link - p.target_rad) < p.target_tolerance_rad
+        ):
+            stage = REACHED
+        lag = min(1.0, T / p.rate_time_constant_s) if p.rate_time_constant_s > 0 else 1.0
+        rate = x["rate"] + lag * (wanted - x["rate"])
+        desired = desired + T * (rate + correction)
+        if not contact or stage not in (PROBE, FOLLOW):
+            force = 0.0
+        if np.max(np.abs(self._external_port.Eval(context))) > p.safety_torque_nm and stage != REACHED:
+            stage = FAULT
+        if known:
+            k_o = estimate[ESTIMATE["object_stiffness_n_per_m"]]
+            x["indentation"][0] = force / k_o if np.isfinite(k_o) and k_o > 0 else 0.0
+        self._write_blocks(
+            discrete_state,
+            {
+                "desired": desired,
+                "rate": rate,
+                "stiffness": stiffness,
+                "stage": float(stage),
+                "press_sign": x["press_sign"],
+                "since": since,
+                "measure": float(stage == PROBE),
+                "following": float(
+                    stage == FOLLOW and contact and abs(force - p.force_setpoint_n) <= p.steady_force_fraction * p.force_setpoint_n
+                ),
+                "indentation": x["indentation"],
+                "force": force,
+                "distance": x["distance"],
+                "probe_end": x["probe_end"],
+            },
+        )

@@ -1,0 +1,76 @@
+"""The contour-following formulas (tactile_drake.contour_following) against hand-worked numbers."""
+
+import numpy as np
+import pytest
+
+from tactile_drake.contour_following import (
+    contact_normal_in_joint_space,
+    force_correction_rate,
+    force_from_joint_torque_n,
+    planar_inverse_kinematics,
+    series_contact_stiffness_n_per_m,
+    tangential_rate,
+    toward_target_rate,
+)
+
+
+def test_toward_target_rate_has_the_speed_and_eases_into_the_target():
+    rate = toward_target_rate([0.0, 0.0], [0.3, 0.4], 0.2)
+    np.testing.assert_allclose(rate, [0.12, 0.16])  # 0.2 along (0.6, 0.8)
+    # 0.01 rad away, inside the 0.05 rad slow-down: a fifth of the speed
+    np.testing.assert_allclose(toward_target_rate([0.0], [0.01], 0.2), [0.04])
+    np.testing.assert_allclose(toward_target_rate([1.0], [1.0], 0.2), [0.0])
+
+
+def test_contact_normal_is_the_torque_per_newton():
+    """A planar two-link arm, contact on link 2 at (1, 1) with the push along +y from the
+    shoulder frame: J^T n is the y-row of the Jacobian."""
+    J = np.array([[-1.0, -0.5], [1.5, 0.5]])
+    np.testing.assert_allclose(contact_normal_in_joint_space(J, [0.0, 1.0]), [1.5, 0.5])
+
+
+def test_tangential_rate_removes_the_part_into_the_object_and_keeps_the_speed():
+    g = np.array([1.0, 0.0])  # +x moves away from the object
+    into = np.array([-0.3, 0.4])
+    along = tangential_rate(into, g)
+    np.testing.assert_allclose(along, [0.0, 0.5])  # the y part, scaled back to |rate| = 0.5
+    leaving = np.array([0.3, 0.4])
+    np.testing.assert_allclose(tangential_rate(leaving, g), leaving)
+    np.testing.assert_allclose(tangential_rate([-1.0, 0.0], g), [0.0, 0.0])  # straight into it: stuck
+
+
+def test_series_stiffness_of_object_and_joint_impedance():
+    """g = (0.3, 0.1) m, K = (60, 20) Nm/rad: the arm's compliance is 0.09/60 + 0.01/20 = 0.002
+    m/N (500 N/m); in series with a 500 N/m object, 250 N/m; a rigid one leaves the arm's 500."""
+    g = [0.3, 0.1]
+    assert series_contact_stiffness_n_per_m(500.0, g, [60.0, 20.0]) == pytest.approx(250.0)
+    assert series_contact_stiffness_n_per_m(np.inf, g, [60.0, 20.0]) == pytest.approx(500.0)
+
+
+def test_force_correction_settles_with_the_time_constant():
+    """F = 3 N against a set 2 N, k = 250 N/m, |g| = 0.5 m, time constant 0.2 s: the rate along
+    g/|g| is 1 / (0.2 * 250 * 0.5) = 0.04 rad/s, moving away from the object (+g)."""
+    g = np.array([0.3, 0.4])
+    rate = force_correction_rate(3.0, 2.0, g, 250.0, 0.2, 1.0)
+    np.testing.assert_allclose(rate, 0.04 * g / 0.5)
+    # and the loop it closes: dF/dt = -k |g| r = -250 * 0.5 * 0.04 = -5 N/s = -(F - F_set) / 0.2
+    assert -250.0 * 0.5 * np.linalg.norm(rate) == pytest.approx(-(3.0 - 2.0) / 0.2)
+    np.testing.assert_allclose(np.linalg.norm(force_correction_rate(30.0, 2.0, g, 250.0, 0.2, 0.1)), 0.1)
+
+
+def test_force_from_the_elbow_torque():
+    assert force_from_joint_torque_n([0.5, 0.0, 0.0, 0.24], [0.3, 0.0, 0.0, 0.12], 3) == pytest.approx(2.0)
+    assert force_from_joint_torque_n([0.5, 0.0, 0.0, 0.001], [0.3, 0.0, 0.0, 0.01], 3) is None
+
+
+def test_planar_inverse_kinematics_inverts_the_seed_kinematics():
+    """Seed eqs. 7-8 with theta_2 = theta_3 = 0: tip = L1 (s1, -c1) + L2 (sin(t1 + t4), -cos(t1 + t4))."""
+    L1, L2 = 0.308, 0.241
+    for t1, t4 in ((0.3, 0.9), (1.0, 0.2), (-0.2, 1.5)):
+        x = L1 * np.sin(t1) + L2 * np.sin(t1 + t4)
+        z = -L1 * np.cos(t1) - L2 * np.cos(t1 + t4)
+        np.testing.assert_allclose(planar_inverse_kinematics(x, z, L1, L2), (t1, t4), atol=1e-12)
+    # straight down, fully stretched
+    np.testing.assert_allclose(planar_inverse_kinematics(0.0, -(L1 + L2), L1, L2), (0.0, 0.0), atol=1e-7)
+    with pytest.raises(ValueError, match="out of reach"):
+        planar_inverse_kinematics(0.6, 0.0, L1, L2)
