@@ -59,6 +59,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         target_rad=target,
         moving_joints=(np.abs(target - link_start) > 1e-9).astype(float),
         speed_rad_per_s=np.radians(avoidance.speed_deg_per_s),
+        approach_speed_rad_per_s=np.radians(avoidance.approach_speed_deg_per_s),
         force_setpoint_n=avoidance.force_setpoint_n,
         nominal_stiffness_nm_per_rad=np.asarray(avoidance.stiffness_nm_per_rad, dtype=float),
         probe_speed_rad_per_s=np.radians(avoidance.probe_speed_deg_per_s),

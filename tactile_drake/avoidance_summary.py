@@ -19,8 +19,9 @@ from tactile_drake.systems.contour_tracker import FAULT, FOLLOW, REACHED, STAGE_
 
 # Contact points are averaged into about one control point per this much of the traced outline.
 CONTROL_POINT_SPACING_M = 0.01
-# Points of a vertex lie within this of one another.
-VERTEX_RADIUS_M = 0.005
+# Points of a vertex lie within this of one another, and at least this fraction of all points.
+VERTEX_RADIUS_M = 0.008
+VERTEX_MIN_FRACTION = 0.2
 
 
 def gathered_points(log: dict) -> np.ndarray:
@@ -103,7 +104,7 @@ def avoidance_summary(scenario: Scenario, station, log: dict, status: str, rtf: 
             contour_traced_span_m=float(np.linalg.norm(contour["control"][-1] - contour["control"][0])),
         )
     if obj is not None and obj.spec.shape == "box" and len(points):
-        vertex = find_vertex(points[:, [1, 3]], VERTEX_RADIUS_M)
+        vertex = find_vertex(points[:, [1, 3]], VERTEX_RADIUS_M, VERTEX_MIN_FRACTION)
         corners = true_vertices_xz(obj)
         summary["vertex_estimated_m"] = None if vertex is None else _to_3d([vertex])[0]
         if vertex is not None:

@@ -114,8 +114,11 @@ class AvoidanceSpec:
     target_tip_m: typing.List[float] = dataclasses.field(default_factory=list)
     # The elbow's branch for a tip target: 1 bent forward (theta_4 > 0), -1 backward.
     elbow_sign: float = 1.0
-    # Joint-space speed of the free motion and of the following, degrees per second.
-    speed_deg_per_s: float = 8.0
+    # Joint-space speed of the free motion until the first contact, degrees per second: the
+    # impact's force grows with it (about 8 N on aluminium at 6 deg/s, 15 N at 12).
+    approach_speed_deg_per_s: float = 6.0
+    # Joint-space speed of the following and of the free motion after it, degrees per second.
+    speed_deg_per_s: float = 12.0
     # The elbow's speed while it probes the object's stiffness, degrees per second.
     probe_speed_deg_per_s: float = 3.0
     # The contact force magnitude held while following the outline, newtons.
@@ -123,8 +126,10 @@ class AvoidanceSpec:
     # Joint impedance stiffness against safe objects (joints 1-4), Nm/rad; 0.3 times against
     # dangerous ones.
     stiffness_nm_per_rad: typing.List[float] = dataclasses.field(default_factory=lambda: [60.0, 60.0, 30.0, 30.0])
-    # Desired inertia of the joint impedance, kg m^2.
-    inertia_kg_m2: float = 0.05
+    # Desired inertia of the joint impedance (joints 1-4), kg m^2: no less than the links' own
+    # (about 0.3 about the shoulder, 0.05 about the elbow), or the inertial torques that the
+    # gravity observer reads as external drive the arm into chatter on a rigid object.
+    inertia_kg_m2: typing.List[float] = dataclasses.field(default_factory=lambda: [0.4, 0.4, 0.1, 0.1])
     # k_r = scale * the arm model's k_r (the stiffness_probe task's aluminium calibration of
     # this arm gives 1.00-1.01).
     arm_stiffness_scale: float = 1.0
@@ -287,9 +292,12 @@ def validate(scenario: Scenario) -> Scenario:
 
 
 def _validate_avoidance(avoidance: AvoidanceSpec) -> None:
-    for key in ("start_angles_deg", "stiffness_nm_per_rad"):
+    for key in ("start_angles_deg", "stiffness_nm_per_rad", "inertia_kg_m2"):
         if len(getattr(avoidance, key)) != 4:
             raise ScenarioError(f"avoidance.{key}: expected 4 numbers, got {getattr(avoidance, key)}")
+    for key in ("stiffness_nm_per_rad", "inertia_kg_m2"):
+        if min(getattr(avoidance, key)) <= 0:
+            raise ScenarioError(f"avoidance.{key}: must be positive, got {getattr(avoidance, key)}")
     if bool(avoidance.target_angles_deg) == bool(avoidance.target_tip_m):
         raise ScenarioError("avoidance: give the target as target_angles_deg or as target_tip_m, not both")
     if avoidance.target_angles_deg and len(avoidance.target_angles_deg) != 4:
@@ -298,11 +306,9 @@ def _validate_avoidance(avoidance: AvoidanceSpec) -> None:
         raise ScenarioError(f"avoidance.target_tip_m: expected [x, 0, z] in the arm's plane, got {avoidance.target_tip_m}")
     if avoidance.elbow_sign not in (1.0, -1.0):
         raise ScenarioError(f"avoidance.elbow_sign: expected 1 or -1, got {avoidance.elbow_sign!r}")
-    for key in ("speed_deg_per_s", "probe_speed_deg_per_s", "inertia_kg_m2", "target_tolerance_m"):
+    for key in ("approach_speed_deg_per_s", "speed_deg_per_s", "probe_speed_deg_per_s", "target_tolerance_m"):
         if not getattr(avoidance, key) > 0:
             raise ScenarioError(f"avoidance.{key}: must be positive, got {getattr(avoidance, key)!r}")
-    if min(avoidance.stiffness_nm_per_rad) <= 0:
-        raise ScenarioError(f"avoidance.stiffness_nm_per_rad: must be positive, got {avoidance.stiffness_nm_per_rad}")
     if not 0 < avoidance.force_setpoint_n <= 5.0:
         raise ScenarioError(f"avoidance.force_setpoint_n: must be in (0, 5] N, got {avoidance.force_setpoint_n!r}")
     if not avoidance.arm_stiffness_scale > 0:

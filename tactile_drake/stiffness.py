@@ -78,3 +78,52 @@ def arm_contact_stiffness_n_per_m(moment_arms_m, joint_stiffness_nm_per_rad):
     their motor's position loop."""
     arms = np.asarray(moment_arms_m, dtype=float)
     return 1.0 / np.sum(arms**2 / np.asarray(joint_stiffness_nm_per_rad, dtype=float))
+
+
+def fit_contact_law(motor_angle_rad, force_n, lever_m, arm_stiffness_n_per_m, min_force_n: float = 0.2):
+    """The object's force-indentation law F = c delta^n from one rise of force at constant
+    joint velocity, for the indentation at forces other than the two levels (a hydroelastic
+    contact stiffens as it deepens: n = 1.5-2, so F / k_o misjudges it). The joint angle is
+    theta = theta_0 + (delta(F) + F / k_r) / lever, with delta(F) = (F / c)^(1/n): theta_0 (the
+    first touch), c and n by least squares on the samples above `min_force_n`, with n kept within
+    the elastic contact laws' range, 1 (a flat punch) through 1.5 (Hertz) to 2 (a cone or wedge):
+    from the flag on, the samples seldom hold the first touch, and n trades off against theta_0.
+
+    Returns (c in N/m^n, n); None with too few samples or no fit."""
+    from scipy.optimize import least_squares
+
+    theta, force = np.asarray(motor_angle_rad, dtype=float), np.asarray(force_n, dtype=float)
+    use = force >= min_force_n
+    if use.sum() < 10 or not np.isfinite(arm_stiffness_n_per_m):
+        return None
+    theta, force = theta[use], force[use]
+    sign = np.sign(theta[-1] - theta[0]) or 1.0
+    compliance = 1.0 / arm_stiffness_n_per_m
+
+    def residual(x):
+        theta0, log_c, n = x
+        delta = (force / np.exp(log_c)) ** (1.0 / n)
+        return (theta0 + sign * (delta + force * compliance) / lever_m - theta) * lever_m * 1e3  # mm
+
+    # Start from a linear law through the secant.
+    k0 = max((force[-1] - force[0]) / max(abs(theta[-1] - theta[0]) * lever_m - (force[-1] - force[0]) * compliance, 1e-6), 1.0)
+    x0 = [theta[0] - sign * (force[0] / k0 + force[0] * compliance) / lever_m, np.log(k0), 1.5]
+    fit = least_squares(residual, x0, bounds=([-np.inf, -50.0, 1.0], [np.inf, 50.0, 2.0]))
+    if not fit.success:
+        return None
+    return float(np.exp(fit.x[1])), float(fit.x[2])
+
+
+def law_through_secant(secant_stiffness_n_per_m, exponent, window_n=(1.0, 3.0)):
+    """The c of F = c delta^n whose secant between the window's forces is the measured k_o:
+    delta(F_hi) - delta(F_lo) = (F_hi - F_lo) / k_o with delta = (F / c)^(1/n). The fit's c is
+    poorly pinned where the arm's own compliance dominates (a stiff object) and n trades off
+    against the first touch; the secant is what the probe measures best."""
+    lo, hi = window_n
+    n = float(exponent)
+    return ((hi ** (1.0 / n) - lo ** (1.0 / n)) * secant_stiffness_n_per_m / (hi - lo)) ** n
+
+
+def indentation_m(force_n, coefficient, exponent):
+    """delta = (F / c)^(1/n): the indentation of the contact law at force F."""
+    return (max(force_n, 0.0) / coefficient) ** (1.0 / exponent)

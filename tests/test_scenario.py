@@ -29,6 +29,9 @@ def _cli(*args, cwd=None):
         ("objects: [{name: a, shape: cone}]", "objects[0].shape"),
         ("objects: [{name: a, shape: box, size_m: [0.1, 0.1]}]", "objects[0].size_m"),
         ("press: {force_setpoint_n: -1}", "press.force_setpoint_n"),
+        ("task: tactile_avoidance\navoidance: {target_angles_deg: [0, 0, 0]}", "avoidance.target_angles_deg"),
+        ("task: tactile_avoidance\navoidance: {target_angles_deg: [0, 0, 0, 90], inertia_kg_m2: [0.1, 0, 0.1, 0.1]}", "avoidance.inertia_kg_m2"),
+        ("task: tactile_avoidance\navoidance: {target_tip_m: [0.3, 0.1, -0.2]}", "avoidance.target_tip_m"),
     ],
 )
 def test_bad_input_names_the_key(tmp_path, text, key):

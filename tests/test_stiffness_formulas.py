@@ -48,3 +48,33 @@ def test_wood_row_of_table_i_disagrees_with_table_ii():
     assert total_stiffness_n_per_m(2.92e-2, 3.84e-4, 0.170, H) == pytest.approx(2631.2, rel=1e-3)
     assert total_stiffness_n_per_m(2.92e-2, 4.092e-4, 0.170, H) == pytest.approx(2469.04, rel=1e-3)
     assert object_stiffness_n_per_m(2469.04, 3468.6) == pytest.approx(8562.90, rel=1e-3)
+
+
+def test_contact_law_fit_recovers_a_stiffening_contact():
+    """F = c delta^1.7 with 2 N at 10 mm, pressed through a lever of 0.1 m by an arm of 1000 N/m
+    (theta = theta_0 + (delta + F / k_r) / lever), with 20 urad of angle noise: the fit gives
+    n = 1.70 and the indentation at 2 N within 0.1 mm, where F / k_secant (1-3 N) is 4 mm off."""
+    from tactile_drake.stiffness import fit_contact_law, indentation_m
+
+    c, n, lever, k_r = 2.0 / 0.01**1.7, 1.7, 0.1, 1000.0
+    force = np.linspace(0.05, 3.0, 300)
+    delta = (force / c) ** (1.0 / n)
+    theta = -0.3 - (delta + force / k_r) / lever + 2e-5 * np.random.default_rng(0).standard_normal(300)
+    fitted_c, fitted_n = fit_contact_law(theta, force, lever, k_r)
+    assert fitted_n == pytest.approx(1.7, abs=0.02)
+    assert indentation_m(2.0, fitted_c, fitted_n) == pytest.approx(0.01, abs=1e-4)
+    secant = 2.0 / (((3.0 / c) ** (1 / n)) - ((1.0 / c) ** (1 / n)))
+    assert abs(2.0 / secant - 0.01) > 0.003
+    assert fit_contact_law(theta[:5], force[:5], lever, k_r) is None
+
+
+def test_law_through_the_secant():
+    """n = 1: c is k_o itself; n = 2 with k_o = 200 N/m: delta(3) - delta(1) = 0.01 m with
+    delta = sqrt(F / c), so sqrt(c) = (sqrt(3) - 1) / 0.01 and delta(2 N) = 19.3 mm (3.86 / k_o)."""
+    from tactile_drake.stiffness import indentation_m, law_through_secant
+
+    assert law_through_secant(500.0, 1.0) == pytest.approx(500.0)
+    c = law_through_secant(200.0, 2.0)
+    assert c == pytest.approx(((np.sqrt(3.0) - 1.0) / 0.01) ** 2)
+    assert indentation_m(3.0, c, 2.0) - indentation_m(1.0, c, 2.0) == pytest.approx(0.01)
+    assert indentation_m(2.0, c, 2.0) == pytest.approx(0.0193, abs=1e-4)

@@ -3,7 +3,7 @@
 # forearm lines meet in one point there, which locates the vertex (seed III-C).
 arm: tsetserukou
 task: tactile_avoidance
-duration_s: 20.0
+duration_s: 24.0
 seed: 0
 objects:
   - name: box
@@ -15,5 +15,6 @@ objects:
 avoidance:
   start_angles_deg: [55, 0, 0, 0]
   target_angles_deg: [10, 0, 0, 100]
+  approach_speed_deg_per_s: 6.0
   speed_deg_per_s: 12.0
   force_setpoint_n: 2.0

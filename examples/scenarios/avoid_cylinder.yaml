@@ -4,7 +4,7 @@
 # target is free, and reaches it; the forearm's successive lines trace the log's outline.
 arm: tsetserukou
 task: tactile_avoidance
-duration_s: 20.0
+duration_s: 24.0
 seed: 0
 objects:
   - name: log
@@ -16,5 +16,6 @@ objects:
 avoidance:
   start_angles_deg: [55, 0, 0, 0]
   target_angles_deg: [10, 0, 0, 100]
+  approach_speed_deg_per_s: 6.0
   speed_deg_per_s: 12.0
   force_setpoint_n: 2.0

@@ -13,6 +13,8 @@ from tactile_drake.materials import DANGER_THRESHOLD_N_PER_M
 from tactile_drake.stiffness import (
     angle_at_torque,
     arm_contact_stiffness_n_per_m,
+    fit_contact_law,
+    law_through_secant,
     object_stiffness_n_per_m,
     total_stiffness_n_per_m,
 )
@@ -30,6 +32,8 @@ ESTIMATE_FIELDS = (
     "dangerous",  # 1 if k_o >= the danger threshold
     "delta_theta_rad",
     "delta_tau_nm",
+    "contact_law_coefficient",  # c of F = c delta^n (N/m^n), 0 without a fit
+    "contact_law_exponent",  # n
 )
 ESTIMATE = {name: i for i, name in enumerate(ESTIMATE_FIELDS)}
 
@@ -60,7 +64,12 @@ def estimate_from_samples(motor_angle_rad, resisting_torque_nm, distance_m, mome
     k_i = total_stiffness_n_per_m(delta_tau, delta_theta, distance_m, half_thickness_m)
     k_r = params.arm_stiffness_scale * arm_contact_stiffness_n_per_m(moment_arms_m, params.joint_stiffness_nm_per_rad)
     k_o = float(object_stiffness_n_per_m(k_i, k_r))
+    # The contact law's exponent from the whole rise, its coefficient through the secant k_o.
+    law = fit_contact_law(motor_angle_rad, np.asarray(resisting_torque_nm) / distance_m, distance_m, k_r)
+    exponent = law[1] if law and np.isfinite(k_o) else 0.0
     return {
+        "contact_law_coefficient": law_through_secant(k_o, exponent, params.force_window_n) if exponent else 0.0,
+        "contact_law_exponent": exponent,
         "contact_distance_m": distance_m,
         "total_stiffness_n_per_m": k_i,
         "arm_stiffness_n_per_m": k_r,

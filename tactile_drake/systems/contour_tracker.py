@@ -13,6 +13,7 @@ from tactile_drake.contour_following import (
     tangential_rate,
     toward_target_rate,
 )
+from tactile_drake.stiffness import indentation_m
 from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.systems.joint_impedance_controller import stiffness_for_class
@@ -28,7 +29,8 @@ class ContourTrackerParams:
 
     target_rad: np.ndarray  # link angles to reach, per joint
     moving_joints: np.ndarray  # 1 for the joints that move (others hold their start), per joint
-    speed_rad_per_s: float  # joint-space speed of the free motion and of the following
+    speed_rad_per_s: float  # joint-space speed of the following and of the free motion after it
+    approach_speed_rad_per_s: float  # joint-space speed of the free motion until the first contact
     force_setpoint_n: float  # |F| held while following the outline
     nominal_stiffness_nm_per_rad: np.ndarray  # joint impedance before and against safe objects
     start_s: float = 0.1  # hold still this long first (the observers tare)
@@ -56,7 +58,8 @@ class ContourTrackerParams:
     # Contact points are gathered while |F| is within this fraction of the set value (a point
     # from two lines at different indentations is off along the line).
     steady_force_fraction: float = 0.2
-    safety_torque_nm: float = 2.5  # a larger external torque at any joint stops the arm (fault)
+    safety_torque_nm: float = 2.5  # a larger external torque at any joint stops the arm (fault) ...
+    safety_time_s: float = 0.02  # ... when it lasts this long (an impact's spike does not)
     target_tolerance_rad: float = 0.01  # desired and measured angles this near the target: reached
 
 
@@ -64,7 +67,8 @@ class ContourTracker(DiscreteBlocksSystem):
     """Reaches for a target, and when the arm meets an unknown obstacle, follows its outline at
     a constant contact force until the target is free (seed 000 section IV). Stages:
 
-    free      the desired angles move toward the target at constant joint-space speed;
+    free      the desired angles move toward the target at constant joint-space speed (slower
+              until the first contact: the impact's force grows with the speed);
     back_off  on the first contact (the observer's flag) the elbow turns back until the flag has
               been down for `back_off_clear_s`;
     probe     the elbow alone turns back into the object at the probe speed, the impedance stiff,
@@ -76,7 +80,7 @@ class ContourTracker(DiscreteBlocksSystem):
               target's rate leaves the object the force loop lets go, and when |F| has stayed
               under `release_force_fraction` of the set value for `release_s` the arm is free;
     reached   the target is reached: hold;
-    fault     an external torque passed the safety limit: hold.
+    fault     an external torque stayed over the safety limit: hold.
 
     A contact after the stiffness is known goes straight to `follow`. The tracker sees the
     observer's link angles, contact flag and external torques and the estimator's outputs only.
@@ -95,7 +99,8 @@ class ContourTracker(DiscreteBlocksSystem):
         stage: the stage index (STAGE_NAMES).
         measure: 1 while probing (for the estimator).
         following: 1 while following the outline in contact (for the shape gatherer).
-        indentation_m: F / k_o, how far the object's surface is pressed in (0 before the estimate).
+        indentation_m: how far the object's surface is pressed in at the present force, by the
+            estimator's fitted contact law F = c delta^n (0 before the estimate).
         contact_force_n: the force magnitude the tracker holds, newtons.
 
     While following, |F| is read from the elbow's torque at the estimator's torque-ratio contact
@@ -118,7 +123,7 @@ class ContourTracker(DiscreteBlocksSystem):
         self._force_port = self.DeclareVectorInputPort("contact_force_n", 1)
         self._declare_blocks(
             {"desired": n, "rate": n, "stiffness": n, "stage": 1, "press_sign": 1, "since": 1,
-             "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1},
+             "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1, "over_limit": 1},
             initial={"desired": start_angles_rad, "stiffness": params.nominal_stiffness_nm_per_rad, "stage": FREE},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
@@ -139,6 +144,37 @@ class ContourTracker(DiscreteBlocksSystem):
         target = stiffness_for_class(p.nominal_stiffness_nm_per_rad, bool(estimate[ESTIMATE["dangerous"]]))
         blend = np.clip(seconds_since_probe / p.stiffness_blend_s, 0.0, 1.0) if p.stiffness_blend_s > 0 else 1.0
         return p.probe_stiffness_nm_per_rad ** (1.0 - blend) * target**blend
+
+    @staticmethod
+    def _indentation_m(force_n, estimate):
+        """How far the object is pressed in at `force_n`: by its fitted contact law, else F / k_o."""
+        c, n = estimate[ESTIMATE["contact_law_coefficient"]], estimate[ESTIMATE["contact_law_exponent"]]
+        if c > 0 and n > 0:
+            return indentation_m(force_n, c, n)
+        k_o = estimate[ESTIMATE["object_stiffness_n_per_m"]]
+        return force_n / k_o if np.isfinite(k_o) and k_o > 0 else 0.0
+
+    def _follow(self, context, link, desired, estimate, stiffness, force, last_distance):
+        """One step of following the outline: (the rate along it, the force loop's rate, |F|).
+        `last_distance` (a 1-vector, updated) keeps the contact's distance where the torque
+        ratio cannot tell it."""
+        p = self._params
+        distance = float(self._distance_port.Eval(context)[0])
+        if abs(np.cos(link[p.probe_joint])) < p.min_localization_cos and last_distance[0] > 0:
+            distance = float(last_distance[0])
+        last_distance[0] = distance
+        _, J = self._model.forearm_point_jacobian(link, distance)
+        g = contact_normal_in_joint_space(J, self._push_port.Eval(context)) * p.moving_joints
+        elbow_force = force_from_joint_torque_n(self._external_port.Eval(context), g, p.probe_joint)
+        force = force if elbow_force is None else elbow_force
+        toward = toward_target_rate(desired, p.target_rad, p.speed_rad_per_s)
+        correction = np.zeros_like(desired)
+        if toward @ g <= 0.0:  # the target lies beyond the object: hold the force on it
+            k = series_contact_stiffness_n_per_m(estimate[ESTIMATE["object_stiffness_n_per_m"]], g, stiffness)
+            correction = force_correction_rate(
+                force, p.force_setpoint_n, g, k, p.force_time_constant_s, p.max_correction_rate_rad_per_s
+            )
+        return tangential_rate(toward, g), correction, force
 
     def _update(self, context, discrete_state):
         t = context.get_time()
@@ -170,7 +206,8 @@ class ContourTracker(DiscreteBlocksSystem):
                 elbow[p.probe_joint] = x["press_sign"][0]
             else:
                 ease = np.clip((t - p.start_s) / p.start_ramp_s, 0.0, 1.0) if p.start_ramp_s > 0 else float(t >= p.start_s)
-                wanted = toward_target_rate(desired, p.target_rad, p.speed_rad_per_s * ease)
+                speed = p.speed_rad_per_s if known else p.approach_speed_rad_per_s
+                wanted = toward_target_rate(desired, p.target_rad, speed * ease)
         if stage == BACK_OFF:
             wanted = -p.speed_rad_per_s * elbow
             if contact:
@@ -191,21 +228,7 @@ class ContourTracker(DiscreteBlocksSystem):
             if contact and (touching or t - since < p.release_s):
                 if touching:
                     since = t
-                distance = float(self._distance_port.Eval(context)[0])
-                if abs(np.cos(link[p.probe_joint])) < p.min_localization_cos and x["distance"][0] > 0:
-                    distance = float(x["distance"][0])
-                x["distance"][0] = distance
-                _, J = self._model.forearm_point_jacobian(link, distance)
-                g = contact_normal_in_joint_space(J, self._push_port.Eval(context)) * p.moving_joints
-                elbow_force = force_from_joint_torque_n(self._external_port.Eval(context), g, p.probe_joint)
-                force = force if elbow_force is None else elbow_force
-                toward = toward_target_rate(desired, p.target_rad, p.speed_rad_per_s)
-                wanted = tangential_rate(toward, g)
-                if toward @ g <= 0.0:  # the target lies beyond the object: hold the force on it
-                    k = series_contact_stiffness_n_per_m(estimate[ESTIMATE["object_stiffness_n_per_m"]], g, stiffness)
-                    correction = force_correction_rate(
-                        force, p.force_setpoint_n, g, k, p.force_time_constant_s, p.max_correction_rate_rad_per_s
-                    )
+                wanted, correction, force = self._follow(context, link, desired, estimate, stiffness, force, x["distance"])
             elif t - since >= p.release_s:
                 stage = FREE
         if stage in (FREE, FOLLOW) and np.all(np.abs(desired - p.target_rad) < p.target_tolerance_rad) and np.all(
@@ -217,11 +240,14 @@ class ContourTracker(DiscreteBlocksSystem):
         desired = desired + T * (rate + correction)
         if not contact or stage not in (PROBE, FOLLOW):
             force = 0.0
-        if np.max(np.abs(self._external_port.Eval(context))) > p.safety_torque_nm and stage != REACHED:
-            stage = FAULT
+        if np.max(np.abs(self._external_port.Eval(context))) > p.safety_torque_nm:
+            x["over_limit"][0] += T
+            if x["over_limit"][0] >= p.safety_time_s and stage != REACHED:
+                stage = FAULT
+        else:
+            x["over_limit"][0] = 0.0
         if known:
-            k_o = estimate[ESTIMATE["object_stiffness_n_per_m"]]
-            x["indentation"][0] = force / k_o if np.isfinite(k_o) and k_o > 0 else 0.0
+            x["indentation"][0] = self._indentation_m(force, estimate)
         self._write_blocks(
             discrete_state,
             {
@@ -239,5 +265,6 @@ class ContourTracker(DiscreteBlocksSystem):
                 "force": force,
                 "distance": x["distance"],
                 "probe_end": x["probe_end"],
+                "over_limit": x["over_limit"],
             },
         )

@@ -1,0 +1,84 @@
+"""The ContourTracker in a small diagram: its stages from given observer and estimator signals."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from tactile_drake.arm_model import ArmModel
+from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
+from tactile_drake.systems.contour_tracker import BACK_OFF, FOLLOW, FREE, REACHED, ContourTracker, ContourTrackerParams
+
+START = np.radians([55.0, 0.0, 0.0, 0.0])
+TARGET = np.radians([45.0, 0.0, 0.0, 20.0])
+
+
+def run_tracker(duration_s, contact=0.0, external=(0.0, 0.0, 0.0, 0.0), estimate=None, link=START, params=None, force_n=0.0):
+    params = params or ContourTrackerParams(
+        target_rad=TARGET,
+        moving_joints=np.array([1.0, 0.0, 0.0, 1.0]),
+        speed_rad_per_s=np.radians(20.0),
+        approach_speed_rad_per_s=np.radians(10.0),
+        force_setpoint_n=2.0,
+        nominal_stiffness_nm_per_rad=np.array([60.0, 60.0, 30.0, 30.0]),
+    )
+    builder = DiagramBuilder()
+    tracker = builder.AddSystem(ContourTracker(ArmModel("tsetserukou"), START, params))
+    inputs = {
+        "link_angles_rad": link,
+        "contact": [contact],
+        "external_torque_nm": external,
+        "estimate": np.zeros(len(ESTIMATE_FIELDS)) if estimate is None else estimate,
+        "contact_distance_m": [0.1],
+        "push_direction": [0.0, 0.0, 1.0],
+        "contact_force_n": [force_n],
+    }
+    for name, value in inputs.items():
+        source = builder.AddSystem(ConstantVectorSource(np.asarray(value, dtype=float)))
+        builder.Connect(source.get_output_port(), tracker.GetInputPort(name))
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(duration_s)
+    context = tracker.GetMyContextFromRoot(simulator.get_context())
+    return {name: tracker.GetOutputPort(name).Eval(context) for name in ("desired_angles_rad", "stage", "stiffness_nm_per_rad", "measure")}
+
+
+def test_free_motion_heads_for_the_target_at_the_set_speed():
+    """No contact: after the 0.1 s hold, a 0.5 s ramp and the 0.1 s rate lag, the desired angles
+    move at 10 deg/s along the straight line to the target: by 1.5 s about 10 * (1.5 - 0.1 - 0.25
+    - 0.1) = 10.5 degrees of the 22.4 to go."""
+    out = run_tracker(1.5)
+    moved = np.degrees(out["desired_angles_rad"] - START)
+    direction = (TARGET - START) / np.linalg.norm(TARGET - START)
+    np.testing.assert_allclose(moved / np.linalg.norm(moved), direction, atol=1e-6)
+    assert np.linalg.norm(moved) == pytest.approx(10.5, abs=0.3)
+    assert out["stage"][0] == FREE
+    np.testing.assert_allclose(out["stiffness_nm_per_rad"], [60.0, 60.0, 30.0, 30.0])
+
+
+def test_reaches_the_target_and_holds():
+    out = run_tracker(4.0, link=TARGET)
+    assert out["stage"][0] == REACHED
+    np.testing.assert_allclose(out["desired_angles_rad"], TARGET, atol=np.radians(0.6))
+
+
+def test_first_contact_backs_the_elbow_off_then_probes_stiffly():
+    """A contact flag with the elbow pushed positive (the object resists a negative turn): the
+    tracker backs the elbow off (positive) while the flag is up and does not measure."""
+    out = run_tracker(1.0, contact=1.0, external=(0.0, 0.0, 0.0, 0.2))
+    assert out["stage"][0] == BACK_OFF
+    assert out["measure"][0] == 0.0
+    assert out["desired_angles_rad"][3] > START[3]
+
+
+def test_known_dangerous_object_is_followed_softly():
+    """Once the estimate is known, a contact (flag up, 1 N) goes straight to following, with
+    the dangerous class's stiffness, 0.3 times the nominal."""
+    estimate = np.zeros(len(ESTIMATE_FIELDS))
+    estimate[ESTIMATE["done"]] = 1.0
+    estimate[ESTIMATE["object_stiffness_n_per_m"]] = 3000.0
+    estimate[ESTIMATE["dangerous"]] = 1.0
+    out = run_tracker(0.7, contact=1.0, estimate=estimate, force_n=1.0, external=(0.3, 0.0, 0.0, 0.1))
+    assert out["stage"][0] == FOLLOW
+    np.testing.assert_allclose(out["stiffness_nm_per_rad"], [18.0, 18.0, 9.0, 9.0])
