@@ -18,8 +18,8 @@ CAPACITY = 2000
 
 def surface_line(elbow, axis, push_direction, radius_m, indentation_m=0.0):
     """The forearm's axis line moved onto the object's undeformed surface: against the push (the
-    object is on that side) by the forearm's radius less the indentation F / k_o by which the
-    surface is pressed in. (point, axis), or None without a push across the forearm."""
+    object is on that side) by the forearm's radius less the indentation by which the surface is
+    pressed in. (point, axis), or None without a push across the forearm."""
     axis = np.asarray(axis, dtype=float)
     push = np.asarray(push_direction, dtype=float)
     push = push - (push @ axis) * axis
