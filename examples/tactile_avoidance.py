@@ -22,9 +22,10 @@ def _mm(value):
     return "-" if value is None else f"{1e3 * value:.1f} mm"
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("scenario", nargs="?", default=HERE / "scenarios" / "avoid_cylinder.yaml")
+def main(default_scenario: str = "avoid_cylinder.yaml", description: str = __doc__):
+    """Runs the scenario given on the command line, else `default_scenario` (in scenarios/)."""
+    parser = argparse.ArgumentParser(description=description, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("scenario", nargs="?", default=HERE / "scenarios" / default_scenario)
     parser.add_argument("--out", help="output directory (default out/avoidance/<scenario name>)")
     parser.add_argument("--meshcat", action="store_true", help="print the live Meshcat URL")
     args = parser.parse_args()

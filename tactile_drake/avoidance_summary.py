@@ -4,7 +4,7 @@ import numpy as np
 
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.materials import danger_class
-from tactile_drake.outline import true_outline_xz, true_vertices_xz
+from tactile_drake.outline import true_outlines_xz, true_vertices_xz
 from tactile_drake.scenario import Scenario
 from tactile_drake.shape import (
     arc_interpolation,
@@ -52,6 +52,11 @@ def reconstruct_contour(points_xz) -> dict:
     }
 
 
+def distance_to_outlines(points_xz, outlines) -> np.ndarray:
+    """Each point's distance to the nearest of several true outlines (one per object)."""
+    return np.min([distance_to_polyline(points_xz, outline) for outline in outlines], axis=0)
+
+
 def _to_3d(points_xz) -> list:
     return [[float(x), 0.0, float(z)] for x, z in points_xz]
 
@@ -91,21 +96,21 @@ def avoidance_summary(scenario: Scenario, station, log: dict, status: str, rtf: 
     summary["contact_points_estimated_m"] = points[:, 1:].tolist()
     summary["contact_points_true_m"] = true_points
 
-    obj = station.objects[0] if station.objects else None
-    outline = true_outline_xz(obj) if obj is not None else None
+    outlines = true_outlines_xz(station.objects)
     contour = reconstruct_contour(points[:, [1, 3]]) if len(points) else {}
-    if contour and outline is not None:
-        errors = distance_to_polyline(contour["bspline"], outline)
+    if contour and outlines:
+        errors = distance_to_outlines(contour["bspline"], outlines)
         summary.update(
             contour_estimated_m=_to_3d(contour["bspline"]),
             contour_error_max_m=float(errors.max()),
             contour_error_rms_m=float(np.sqrt(np.mean(errors**2))),
-            contour_points_error_rms_m=float(np.sqrt(np.mean(distance_to_polyline(points[:, [1, 3]], outline) ** 2))),
+            contour_points_error_rms_m=float(np.sqrt(np.mean(distance_to_outlines(points[:, [1, 3]], outlines) ** 2))),
             contour_traced_span_m=float(np.linalg.norm(contour["control"][-1] - contour["control"][0])),
         )
-    if obj is not None and obj.spec.shape == "box" and len(points):
+    boxes = [obj for obj in station.objects if obj.spec.shape in ("box", "table")]
+    if boxes and len(points):
         vertex = find_vertex(points[:, [1, 3]], VERTEX_RADIUS_M, VERTEX_MIN_FRACTION)
-        corners = true_vertices_xz(obj)
+        corners = np.vstack([true_vertices_xz(obj) for obj in boxes])
         summary["vertex_estimated_m"] = None if vertex is None else _to_3d([vertex])[0]
         if vertex is not None:
             nearest = corners[int(np.argmin(np.linalg.norm(corners - vertex, axis=1)))]

@@ -29,18 +29,30 @@ def contact_normal_in_joint_space(contact_jacobian, push_direction):
     return np.asarray(contact_jacobian, dtype=float).T @ np.asarray(push_direction, dtype=float)
 
 
-def tangential_rate(rate, normal):
+def tangential_rate(rate, normal, heading=None):
     """`rate` with its component into the object (along -g) removed, and scaled back to its
-    speed: the motion along the outline. A rate that leaves the object is kept as it is."""
+    speed: the motion along the outline. A rate that leaves the object is kept as it is.
+
+    `heading`, the motion along the outline so far, keeps the direction of travel (as a bug
+    algorithm does): where the target lies straight through the object the projection turns
+    round, and without a heading the arm would dither about that point for ever. With a heading
+    whose own motion along the outline is opposite to the projection's (or the projection
+    vanishes), the arm goes on along the heading's direction at the same speed."""
     rate, g = np.asarray(rate, dtype=float), np.asarray(normal, dtype=float)
     into = rate @ g
     if into >= 0.0 or g @ g < 1e-18:
         return rate.copy()
     along = rate - into / (g @ g) * g
+    speed = np.linalg.norm(rate)
+    if heading is not None:
+        heading = np.asarray(heading, dtype=float)
+        onward = heading - (heading @ g) / (g @ g) * g
+        if np.linalg.norm(onward) > 1e-3 * speed and onward @ along <= 0.0:
+            along = onward
     size = np.linalg.norm(along)
-    if size < 1e-3 * np.linalg.norm(rate):
+    if size < 1e-3 * speed:
         return np.zeros_like(rate)  # the target lies straight through the object: stuck
-    return along * np.linalg.norm(rate) / size
+    return along * speed / size
 
 
 def series_contact_stiffness_n_per_m(object_stiffness_n_per_m, normal, joint_stiffness_nm_per_rad):

@@ -35,6 +35,19 @@ def true_outline_xz(obj: PlacedObject, samples: int = 720) -> np.ndarray:
     raise ValueError(f"{spec.name}: no outline for a {spec.shape}")
 
 
+def true_outlines_xz(objects) -> list:
+    """The outlines in the plane (see true_outline_xz) of the objects that have one, in the
+    scenario's order; an object the plane does not cut in a circle or a polygon (a sphere, a
+    tilted box) is left out, so that a run with one still gets its summary."""
+    outlines = []
+    for obj in objects:
+        try:
+            outlines.append(true_outline_xz(obj))
+        except ValueError:
+            continue
+    return outlines
+
+
 def true_vertices_xz(obj: PlacedObject) -> np.ndarray:
     """A box's four corners in the plane, (x, z)."""
     hx, _, hz = np.asarray(obj.spec.size_m) / 2.0

@@ -120,20 +120,25 @@ def plot_stiffness_study(logs: dict, summaries: dict, out_dir) -> Path:
 PLOTS["stiffness_probe"] = plot_stiffness_probe
 
 
-def plot_avoidance(log: dict, summary: dict, out_dir, outline_xz=None) -> list:
-    """Seed 000 Fig. 7 b-d: the contact points and their linear, arc and quadratic B-spline
-    interpolations over the true outline; and the contact force over time with the set value,
-    the stages shaded. Writes `contour.png` and `force.png`; returns their paths."""
+def plot_avoidance(log: dict, summary: dict, out_dir, outlines_xz=()) -> list:
+    """Seed 000 Fig. 7 b-d: the whole scene, then the contact points and their linear, arc and
+    quadratic B-spline interpolations over the true outlines (one per object); and the contact
+    force over time with the set value, the stages shaded. Writes `contour.png` and
+    `force.png`; returns their paths."""
     from tactile_drake.avoidance_summary import gathered_points, reconstruct_contour
     from tactile_drake.systems.contour_tracker import STAGE_NAMES
 
     out_dir = Path(out_dir)
     points = gathered_points(log)[:, [1, 3]]
     contour = reconstruct_contour(points)
-    fig, axes = plt.subplots(1, 3, figsize=(15, 5), sharex=True, sharey=True)
+    fig = plt.figure(figsize=(20, 5))
+    scene = fig.add_subplot(1, 4, 1)
+    _plot_scene(scene, log, summary, outlines_xz, points)
+    first = fig.add_subplot(1, 4, 2)
+    axes = [first] + [fig.add_subplot(1, 4, i, sharex=first, sharey=first) for i in (3, 4)]
     for ax, kind, title in zip(axes, ("linear", "arc", "bspline"), ("linear (Fig. 7 b)", "arc (Fig. 7 c)", "quadratic B-spline, eq. 9 (Fig. 7 d)")):
-        if outline_xz is not None:
-            ax.plot(outline_xz[:, 0], outline_xz[:, 1], "k", lw=1, label="true outline")
+        for index, outline in enumerate(outlines_xz):
+            ax.plot(outline[:, 0], outline[:, 1], "k", lw=1, label="true outline" if index == 0 else None)
         ax.plot(points[:, 0], points[:, 1], ".", color="C7", ms=3, label="line intersections")
         if contour:
             ax.plot(contour["control"][:, 0], contour["control"][:, 1], "o", color="C1", ms=4, mfc="none", label="control points")
@@ -149,7 +154,6 @@ def plot_avoidance(log: dict, summary: dict, out_dir, outline_xz=None) -> list:
             centre = points.mean(axis=0)
             ax.set_xlim(centre[0] - span, centre[0] + span)
             ax.set_ylim(centre[1] - span, centre[1] + span)
-    axes[0].set_ylabel("z [m]")
     axes[0].legend(fontsize=8)
     error = summary.get("contour_error_max_m")
     fig.suptitle("contour from the forearm's lines" + (f": B-spline within {1e3 * error:.1f} mm of the surface" if error is not None else ""))
@@ -178,6 +182,31 @@ def plot_avoidance(log: dict, summary: dict, out_dir, outline_xz=None) -> list:
     fig.savefig(force_path, dpi=90)
     plt.close(fig)
     return [contour_path, force_path]
+
+
+def _plot_scene(ax, log, summary, outlines_xz, points):
+    """The whole scene in the arm's plane: every object's outline, the arm at the start and at
+    the end, the tip's path (the plant's angles: truth, for the picture) and the contact points."""
+    from tactile_drake.arm_model import ArmModel
+
+    model = ArmModel(summary["arm"])
+    angles = log["plant_state"][:, model.arm.link_q]
+    for outline in outlines_xz:
+        ax.fill(outline[:, 0], outline[:, 1], color="0.85", ec="k", lw=1)
+    tips = np.array([model.forearm_line_m(q)[1][[0, 2]] for q in angles[:: max(1, len(angles) // 400)]])
+    ax.plot(tips[:, 0], tips[:, 1], "C0", lw=1, label="tip's path")
+    for q, style, label in ((angles[0], "C7", "arm at the start"), (angles[-1], "C0", "arm at the end")):
+        elbow, tip = model.forearm_line_m(q)
+        ax.plot([0.0, elbow[0], tip[0]], [0.0, elbow[2], tip[2]], style, lw=4, alpha=0.6, solid_capstyle="round", label=label)
+    ax.plot(points[:, 0], points[:, 1], ".", color="C3", ms=3, label="contact points")
+    target = summary.get("target_tip_m")
+    if target:
+        ax.plot(target[0], target[2], "*", color="C2", ms=12, label="target")
+    ax.set_title("the scene")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("z [m]")
+    ax.set_aspect("equal")
+    ax.legend(fontsize=7, loc="upper right")
 
 
 PLOTS["tactile_avoidance"] = plot_avoidance

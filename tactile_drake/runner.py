@@ -321,9 +321,9 @@ def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True
         from tactile_drake.plotting import PLOTS
 
         if scenario.task == "tactile_avoidance":
-            from tactile_drake.outline import true_outline_xz
+            from tactile_drake.outline import true_outlines_xz
 
-            PLOTS[scenario.task](log, summary, out_dir, true_outline_xz(station.objects[0]) if station.objects else None)
+            PLOTS[scenario.task](log, summary, out_dir, true_outlines_xz(station.objects))
         else:
             PLOTS[scenario.task](log, summary, out_dir)
     if html_path is not None and meshcat is not None:

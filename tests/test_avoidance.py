@@ -102,3 +102,29 @@ def test_moved_and_resized_obstacle(shape, variation, out_dir):
         assert summary["contour_error_max_m"] <= 0.005
     else:
         assert summary["vertex_error_m"] <= 0.01
+
+
+@functools.lru_cache(maxsize=None)
+def reach_into_box(material: str, out_dir: str):
+    """The summary of the example reach into an open box, with its far wall's material."""
+    scenario = load_scenario(SCENARIOS / "reach_into_box.yaml")
+    far_wall = next(obj for obj in scenario.objects if obj.name == "far_wall")
+    far_wall.material = material
+    return run(scenario, out_dir, progress=False, plots=False).summary
+
+
+# Not sponge: while the elbow probes, the forearm presses the soft corner in and slides off it
+# down the wall's outer face, and the force never reaches the probe's upper level.
+@pytest.mark.parametrize("material", [m for m in MATERIALS if m != "sponge"])
+def test_reach_into_a_box(material, out_dir):
+    """(d) A cramped case: over the far wall's top and down into the box to a tip target, the
+    wall's top traced within 5 mm; the near wall and the floor are not touched on the way. (The
+    top is 3 cm wide and flat: the forearm slides across it, so there is no one vertex to find.)"""
+    summary = reach_into_box(material, f"{out_dir}/box_opening_{material}")
+    check_reach_and_force(summary)
+    assert len(summary["contact_points_estimated_m"]) >= 10
+    assert summary["contour_error_max_m"] <= 0.005
+    # every true contact is on the far wall's top (x 0.31-0.34 m, z -0.30 m, pressed in up to a
+    # centimetre), none on the near wall (x < 0.10 m) or the floor (z < -0.53 m)
+    assert summary["contact_points_true_m"]
+    assert all(x >= 0.30 and z >= -0.32 for x, _, z in summary["contact_points_true_m"])

@@ -39,6 +39,21 @@ def test_tangential_rate_removes_the_part_into_the_object_and_keeps_the_speed():
     np.testing.assert_allclose(tangential_rate([-1.0, 0.0], g), [0.0, 0.0])  # straight into it: stuck
 
 
+
+def test_a_heading_keeps_the_direction_of_travel_where_the_projection_turns_round():
+    """The target straight through the object, or a little to the other side: without a heading
+    the arm would stop, or turn back; with one moving along -y it goes on along -y at full speed."""
+    g = np.array([1.0, 0.0])
+    heading = np.array([0.05, -0.2])  # its part along the outline is -y
+    np.testing.assert_allclose(tangential_rate([-1.0, 0.0], g, heading), [0.0, -1.0])
+    np.testing.assert_allclose(tangential_rate([-0.3, 0.4], g, heading), [0.0, -0.5])
+    # a heading that agrees with the projection changes nothing
+    np.testing.assert_allclose(tangential_rate([-0.3, -0.4], g, heading), [0.0, -0.5])
+    # nor does one across the outline only (no direction of travel along it yet)
+    np.testing.assert_allclose(tangential_rate([-0.3, 0.4], g, [0.2, 0.0]), [0.0, 0.5])
+    # a rate that leaves the object is kept, whatever the heading
+    np.testing.assert_allclose(tangential_rate([0.3, 0.4], g, heading), [0.3, 0.4])
+
 def test_series_stiffness_of_object_and_joint_impedance():
     """g = (0.3, 0.1) m, K = (60, 20) Nm/rad: the arm's compliance is 0.09/60 + 0.01/20 = 0.002
     m/N (500 N/m); in series with a 500 N/m object, 250 N/m; a rigid one leaves the arm's 500."""

@@ -77,3 +77,13 @@ def test_find_vertex_in_a_cluster_of_points():
     vertex = find_vertex(np.vstack([faces, cluster]), radius_m=0.005)
     assert np.linalg.norm(vertex - [0.3, -0.2]) < 0.001
     assert find_vertex(faces, radius_m=0.005) is None  # no cluster: no vertex
+
+
+def test_distance_to_several_outlines_is_to_the_nearest():
+    """Two unit squares side by side, 3 apart: a point 0.1 outside the second's left side is
+    0.1 from the outlines, though 1.9 from the first's."""
+    from tactile_drake.avoidance_summary import distance_to_outlines
+
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]])
+    points = [[2.9, 0.5], [0.5, 0.5]]
+    np.testing.assert_allclose(distance_to_outlines(points, [square, square + [3.0, 0.0]]), [0.1, 0.5])

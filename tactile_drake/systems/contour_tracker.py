@@ -55,6 +55,9 @@ class ContourTrackerParams:
     # tau_1 / tau_4 hardly depends on the contact's place: the last distance found is kept.
     min_localization_cos: float = 0.4
     stiffness_blend_s: float = 0.5  # after the probe, the stiffness moves to the class's over this long
+    # After following this long the direction of travel along the outline is kept (a bug
+    # algorithm's heading): where the target lies straight through the object, the arm goes on.
+    heading_after_s: float = 0.5
     # Contact points are gathered while |F| is within this fraction of the set value (a point
     # from two lines at different indentations is off along the line).
     steady_force_fraction: float = 0.2
@@ -76,7 +79,10 @@ class ContourTracker(DiscreteBlocksSystem):
     follow    with the joint stiffness set from the object's class (softer against dangerous
               ones), the desired angles move along the outline: the target's rate with its part
               into the object removed, plus a force loop along the contact's joint-space normal
-              that holds |F| at the set value (tactile_drake.contour_following); once the
+              that holds |F| at the set value (tactile_drake.contour_following). After
+              `heading_after_s` the direction of travel along the outline is kept (a bug
+              algorithm's heading), so that where the target lies straight through the object
+              the arm goes on round it rather than dithering. Once the
               target's rate leaves the object the force loop lets go, and when |F| has stayed
               under `release_force_fraction` of the set value for `release_s` the arm is free;
     reached   the target is reached: hold;
@@ -123,7 +129,7 @@ class ContourTracker(DiscreteBlocksSystem):
         self._force_port = self.DeclareVectorInputPort("contact_force_n", 1)
         self._declare_blocks(
             {"desired": n, "rate": n, "stiffness": n, "stage": 1, "press_sign": 1, "since": 1,
-             "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1, "over_limit": 1},
+             "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1, "follow_start": 1, "over_limit": 1},
             initial={"desired": start_angles_rad, "stiffness": params.nominal_stiffness_nm_per_rad, "stage": FREE},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
@@ -154,10 +160,10 @@ class ContourTracker(DiscreteBlocksSystem):
         k_o = estimate[ESTIMATE["object_stiffness_n_per_m"]]
         return force_n / k_o if np.isfinite(k_o) and k_o > 0 else 0.0
 
-    def _follow(self, context, link, desired, estimate, stiffness, force, last_distance):
+    def _follow(self, context, link, desired, estimate, stiffness, force, last_distance, heading):
         """One step of following the outline: (the rate along it, the force loop's rate, |F|).
         `last_distance` (a 1-vector, updated) keeps the contact's distance where the torque
-        ratio cannot tell it."""
+        ratio cannot tell it; `heading` (or None) is the motion along the outline so far."""
         p = self._params
         distance = float(self._distance_port.Eval(context)[0])
         if abs(np.cos(link[p.probe_joint])) < p.min_localization_cos and last_distance[0] > 0:
@@ -174,7 +180,7 @@ class ContourTracker(DiscreteBlocksSystem):
             correction = force_correction_rate(
                 force, p.force_setpoint_n, g, k, p.force_time_constant_s, p.max_correction_rate_rad_per_s
             )
-        return tangential_rate(toward, g), correction, force
+        return tangential_rate(toward, g, heading), correction, force
 
     def _update(self, context, discrete_state):
         t = context.get_time()
@@ -198,6 +204,7 @@ class ContourTracker(DiscreteBlocksSystem):
         if stage == FREE:
             if touching and known:
                 stage, since = FOLLOW, t
+                x["follow_start"][0] = t
                 stiffness = self._class_stiffness(estimate, t - x["probe_end"][0])
             elif contact and not known:
                 stage, since = BACK_OFF, -1.0
@@ -220,7 +227,7 @@ class ContourTracker(DiscreteBlocksSystem):
         elif stage == PROBE:
             if known:
                 stage, since = FOLLOW, t
-                x["probe_end"][0] = t
+                x["probe_end"][0] = x["follow_start"][0] = t
             else:
                 wanted = p.probe_speed_rad_per_s * elbow
         elif stage == FOLLOW:
@@ -228,7 +235,8 @@ class ContourTracker(DiscreteBlocksSystem):
             if contact and (touching or t - since < p.release_s):
                 if touching:
                     since = t
-                wanted, correction, force = self._follow(context, link, desired, estimate, stiffness, force, x["distance"])
+                heading = x["rate"] if t - x["follow_start"][0] >= p.heading_after_s else None
+                wanted, correction, force = self._follow(context, link, desired, estimate, stiffness, force, x["distance"], heading)
             elif t - since >= p.release_s:
                 stage = FREE
         if stage in (FREE, FOLLOW) and np.all(np.abs(desired - p.target_rad) < p.target_tolerance_rad) and np.all(
@@ -265,6 +273,7 @@ class ContourTracker(DiscreteBlocksSystem):
                 "force": force,
                 "distance": x["distance"],
                 "probe_end": x["probe_end"],
+                "follow_start": x["follow_start"],
                 "over_limit": x["over_limit"],
             },
         )
