@@ -104,6 +104,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
     builder.Connect(tracker.GetOutputPort("following"), lines.GetInputPort("contact"))
     builder.Connect(estimator.GetOutputPort("push_direction"), lines.GetInputPort("push_direction"))
     builder.Connect(tracker.GetOutputPort("indentation_m"), lines.GetInputPort("indentation_m"))
+    builder.Connect(tracker.GetOutputPort("contact_distance_m"), lines.GetInputPort("contact_distance_m"))
 
     loggers = _log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer)
     _log_ports(

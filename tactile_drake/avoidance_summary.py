@@ -107,7 +107,7 @@ def avoidance_summary(scenario: Scenario, station, log: dict, status: str, rtf: 
             contour_points_error_rms_m=float(np.sqrt(np.mean(distance_to_outlines(points[:, [1, 3]], outlines) ** 2))),
             contour_traced_span_m=float(np.linalg.norm(contour["control"][-1] - contour["control"][0])),
         )
-    boxes = [obj for obj in station.objects if obj.spec.shape in ("box", "table")]
+    boxes = [obj for obj in station.objects if obj.spec.shape == "box"]  # a table top has no vertex in reach
     if boxes and len(points):
         vertex = find_vertex(points[:, [1, 3]], VERTEX_RADIUS_M, VERTEX_MIN_FRACTION)
         corners = np.vstack([true_vertices_xz(obj) for obj in boxes])

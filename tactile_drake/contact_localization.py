@@ -50,6 +50,44 @@ def locate_on_link(external_torque_nm, jacobian_at_0, jacobian_at_1, axis_W, len
     return float(d[best]), force, float(residual[best] / max(np.linalg.norm(b), 1e-12))
 
 
+def force_at_point(external_torque_nm, jacobian, weights=None):
+    """The force at a known point (a rounded tip's centre) that best explains the external
+    torques, tau_ext = J^T F, by weighted least squares: (F in N as a 3-vector, relative residual).
+
+    With two joints in the plane of motion and two unknowns in it, a force at the tip and a force
+    normal to the link further in explain the same torques (both fit exactly): which one is true
+    is a modelling choice (see is_tip_contact)."""
+    tau = np.asarray(external_torque_nm, dtype=float)
+    w = np.ones_like(tau) if weights is None else np.asarray(weights, dtype=float)
+    A = np.asarray(jacobian, dtype=float).T * w[:, None]
+    # A direction the joints hardly feel (out of a planar arm's plane) is left at zero rather
+    # than read from the sensors' noise: singular values under 5 % of the largest are cut.
+    force = np.linalg.lstsq(A, tau * w, rcond=0.05)[0]
+    return force, float(np.linalg.norm(A @ force - tau * w) / max(np.linalg.norm(tau * w), 1e-12))
+
+
+def is_tip_contact(side_distance_m, tip_force_n, axis_W, length_m, margin_m: float = 1e-3) -> bool:
+    """Whether a contact is on the link's rounded tip rather than its side: the side model
+    (force normal to the link, `locate_on_link`) puts it at the link's end, where it stops
+    (within `margin_m`), and the force the tip model finds pushes the tip back or across, not
+    pulls it on (F . axis <= 0).
+
+    A force F at the tip (distance d = the link's length) reads, on the side model, as a normal
+    force at d' = d F_n / (F_n - F_a tan(theta_4)), with F_n its part along y x axis, F_a its part
+    along the axis and theta_4 the elbow angle (`side_reading_of_tip_force_m`). For many poses
+    with the forearm pointing down, d' lies beyond the end (or behind the elbow), and the side
+    model stops at the end: the tip is recognised. Where 0 < d' < d the same torques are those of
+    a normal force at d', and it is not: two joint torques cannot tell the two apart.
+    """
+    return side_distance_m >= length_m - margin_m and float(np.asarray(tip_force_n) @ np.asarray(axis_W)) <= 0.0
+
+
+def side_reading_of_tip_force_m(length_m, normal_force_n, axial_force_n, elbow_angle_rad):
+    """Where the side model (a normal force on the forearm's axis) puts a force at the forearm's
+    tip in the planar case: d' = L F_n / (F_n - F_a tan(theta_4)) (see is_tip_contact)."""
+    return length_m * normal_force_n / (normal_force_n - axial_force_n * np.tan(elbow_angle_rad))
+
+
 def planar_contact_distance_m(tau_shoulder_nm, tau_elbow_nm, elbow_angle_rad, upper_arm_length_m):
     """The planar special case (joints 1 and 4 in one plane, force normal to the forearm):
     tau_4 = F d and tau_1 = F (d + L1 cos(theta_4)), so d = L1 cos(theta_4) tau_4 / (tau_1 - tau_4)."""

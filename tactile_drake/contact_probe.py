@@ -94,6 +94,7 @@ class ContactProbe:
         normal: the face's outward unit normal, in the object's frame.
         probe_axis: the forearm's axis, perpendicular to `normal`.
         max_depth_m: how deep below `surface_point_m` the force search goes.
+        tip: probe with the forearm's rounded tip (a sphere of its radius) instead of its side.
     """
 
     def __init__(
@@ -105,6 +106,7 @@ class ContactProbe:
         normal,
         probe_axis,
         max_depth_m: float = _MAX_PROBE_DEPTH_M,
+        tip: bool = False,
     ):
         builder = DiagramBuilder()
         plant, _ = AddMultibodyPlantSceneGraph(builder, 0.0)
@@ -122,13 +124,9 @@ class ContactProbe:
         )
         rigid = ProximityProperties()
         AddRigidHydroelasticProperties(FOREARM_MESH_RESOLUTION_M, rigid)
-        plant.RegisterCollisionGeometry(
-            self._body,
-            RigidTransform(),
-            Cylinder(FOREARM_RADIUS_M, FOREARM_LENGTH_M),
-            "forearm",
-            rigid,
-        )
+        # The forearm's side, or its rounded tip (a sphere of its radius) for a contact there.
+        geometry = Sphere(FOREARM_RADIUS_M) if tip else Cylinder(FOREARM_RADIUS_M, FOREARM_LENGTH_M)
+        plant.RegisterCollisionGeometry(self._body, RigidTransform(), geometry, "forearm", rigid)
         plant.Finalize()
         self._plant = plant
         self._diagram = builder.Build()

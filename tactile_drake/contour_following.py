@@ -55,6 +55,15 @@ def tangential_rate(rate, normal, heading=None):
     return along * speed / size
 
 
+def low_pass_direction(previous, new, fraction):
+    """One step of a first-order lag on a unit direction: `fraction` (the period over the time
+    constant, at most 1) of the way from `previous` toward `new`, normalised again."""
+    previous, new = np.asarray(previous, dtype=float), np.asarray(new, dtype=float)
+    blended = previous + min(1.0, fraction) * (new - previous)
+    size = np.linalg.norm(blended)
+    return new.copy() if size < 1e-12 else blended / size
+
+
 def series_contact_stiffness_n_per_m(object_stiffness_n_per_m, normal, joint_stiffness_nm_per_rad):
     """The stiffness that the force loop pushes against: the object's in series with the joint
     impedance seen at the contact along n, 1/k = 1/k_o + g^T K^-1 g."""
@@ -64,16 +73,23 @@ def series_contact_stiffness_n_per_m(object_stiffness_n_per_m, normal, joint_sti
     return 1.0 / (object_compliance + arm_compliance)
 
 
-def force_correction_rate(force_n, setpoint_n, normal, stiffness_n_per_m, time_constant_s, max_rate_rad_per_s):
-    """The force loop: a desired-angle rate along g/|g| proportional to the force error, with
-    the gain that makes |F| settle with `time_constant_s` against the series stiffness k:
-    moving the desired angles at rate r along g/|g| changes the force at -k |g| r, so
-    r = (F - F_set) / (time_constant k |g|). Clipped to `max_rate`."""
+def force_correction_rate(force_n, setpoint_n, normal, stiffness_n_per_m, time_constant_s, max_rate_rad_per_s, integral_n_s=0.0):
+    """The force loop: a desired-angle rate along g/|g| from the force error e = F - F_set and
+    its integral, with gains set against the series stiffness k: moving the desired angles at
+    rate r along g/|g| changes the force at -k |g| r, so
+
+        r = (e + integral(e dt) / (4 T)) / (T k |g|),   T = `time_constant_s`,
+
+    gives de/dt = -e/T - integral(e)/(4 T^2) + drift: critically damped, both poles at -1/(2 T).
+    The integral takes out a steady drift, such as a tip sliding along a surface whose normal is
+    estimated a little off: a proportional loop alone would stand off it by drift T k.
+    Clipped to `max_rate`."""
     g = np.asarray(normal, dtype=float)
     size = np.linalg.norm(g)
     if size < 1e-12:
         return np.zeros_like(g)
-    rate = (force_n - setpoint_n) / (time_constant_s * stiffness_n_per_m * size)
+    error = force_n - setpoint_n + integral_n_s / (4.0 * time_constant_s)
+    rate = error / (time_constant_s * stiffness_n_per_m * size)
     return np.clip(rate, -max_rate_rad_per_s, max_rate_rad_per_s) * g / size
 
 

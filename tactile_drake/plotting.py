@@ -139,7 +139,7 @@ def plot_avoidance(log: dict, summary: dict, out_dir, outlines_xz=()) -> list:
     for ax, kind, title in zip(axes, ("linear", "arc", "bspline"), ("linear (Fig. 7 b)", "arc (Fig. 7 c)", "quadratic B-spline, eq. 9 (Fig. 7 d)")):
         for index, outline in enumerate(outlines_xz):
             ax.plot(outline[:, 0], outline[:, 1], "k", lw=1, label="true outline" if index == 0 else None)
-        ax.plot(points[:, 0], points[:, 1], ".", color="C7", ms=3, label="line intersections")
+        ax.plot(points[:, 0], points[:, 1], ".", color="C7", ms=3, label="contact points")
         if contour:
             ax.plot(contour["control"][:, 0], contour["control"][:, 1], "o", color="C1", ms=4, mfc="none", label="control points")
             ax.plot(contour[kind][:, 0], contour[kind][:, 1], "C3", lw=2, label=kind)
@@ -156,7 +156,7 @@ def plot_avoidance(log: dict, summary: dict, out_dir, outlines_xz=()) -> list:
             ax.set_ylim(centre[1] - span, centre[1] + span)
     axes[0].legend(fontsize=8)
     error = summary.get("contour_error_max_m")
-    fig.suptitle("contour from the forearm's lines" + (f": B-spline within {1e3 * error:.1f} mm of the surface" if error is not None else ""))
+    fig.suptitle("contour from the forearm's contact points" + (f": B-spline within {1e3 * error:.1f} mm of the surface" if error is not None else ""))
     fig.tight_layout()
     contour_path = out_dir / "contour.png"
     fig.savefig(contour_path, dpi=90)

@@ -174,6 +174,16 @@ def _forearm_axis_W(station: Station, plant_state) -> np.ndarray:
     return plant.EvalBodyPoseInWorld(context, forearm).rotation().col(2)
 
 
+def _on_forearm_tip(station: Station, plant_state, point_W) -> bool:
+    """Whether a (true) contact point lies past the end of the forearm's side, on its rounded tip."""
+    plant = station.plant
+    context = plant.CreateDefaultContext()
+    plant.SetPositionsAndVelocities(context, plant_state)
+    X_WF = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName("forearm", station.arm.model_instance))
+    along = -(X_WF.inverse() @ np.asarray(point_W, dtype=float))[2]  # the forearm points along -z
+    return bool(along > station.arm.params.forearm_length_m)
+
+
 def _first_time(t, mask):
     return float(t[np.argmax(mask)]) if mask.any() else None
 
@@ -219,7 +229,8 @@ def true_stiffness_at(station: Station, log: dict, index: int, along_force: bool
     axis = _forearm_axis_W(station, log["plant_state"][index])
     try:
         push = log["contact_truth"][index, :3] if along_force else None
-        return probe_true_stiffness_n_per_m(touched, centroid, axis, push)
+        tip = _on_forearm_tip(station, log["plant_state"][index], centroid)
+        return probe_true_stiffness_n_per_m(touched, centroid, axis, push, tip=tip)
     except ValueError:
         return None
 

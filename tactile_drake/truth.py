@@ -95,11 +95,12 @@ def centre_of_pressure(forces, moments, points, weights):
     return centroid + np.cross(total, moment) / norm2 if norm2 > 0 else centroid
 
 
-def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W, push_W=None):
+def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W, push_W=None, tip: bool = False):
     """The object's own stiffness where the arm touched it: the forearm probe at the contact
     centroid, along the undeformed surface's normal there (or, where given, along the true
     contact force on the arm `push_W`: at a box's vertex the face normals do not say which way
-    the arm pushed), with the forearm's axis (world frame).
+    the arm pushed), with the forearm's axis (world frame); with `tip`, the probe is the
+    forearm's rounded tip, for a contact there.
     """
     R_OW = obj.X_WO.rotation().inverse()
     centroid_O = obj.X_WO.inverse() @ np.asarray(centroid_W)
@@ -118,5 +119,6 @@ def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W, 
         normal=normal_O,
         probe_axis=R_OW @ np.asarray(forearm_axis_W),
         max_depth_m=0.095,
+        tip=tip,
     )
     return probe.secant_stiffness().stiffness_n_per_m

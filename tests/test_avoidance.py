@@ -1,8 +1,9 @@
 """Tactile obstacle avoidance end to end (seed 000 section IV), against the truth.
 
-Tolerances are those of issue 4: the tip within 1 cm of the target, the contact force never over
-10 N and its mean while following within 25 % of the set value, the B-spline contour of the traced
-arc within 5 mm of the true surface, a box's vertex within 1 cm.
+Tolerances are those of issue 4 for (a) and (b): the tip within 1 cm of the target, the contact
+force never over 10 N and its mean while following within 25 % of the set value, the B-spline
+contour of the traced arc within 5 mm of the true surface, a box's vertex within 1 cm. The same
+hold for (c), the table top, and (d), the reach into a box, where the issue sets none.
 """
 
 import functools
@@ -128,3 +129,23 @@ def test_reach_into_a_box(material, out_dir):
     # centimetre), none on the near wall (x < 0.10 m) or the floor (z < -0.53 m)
     assert summary["contact_points_true_m"]
     assert all(x >= 0.30 and z >= -0.32 for x, _, z in summary["contact_points_true_m"])
+
+
+@functools.lru_cache(maxsize=None)
+def table_top(material: str, out_dir: str):
+    """The summary of the example slide along a table top, with the table's material."""
+    scenario = load_scenario(SCENARIOS / "table_top.yaml")
+    scenario.objects[0].material = material
+    return run(scenario, out_dir, progress=False, plots=False).summary
+
+
+@pytest.mark.parametrize("material", MATERIALS)
+def test_table_top(material, out_dir):
+    """(c) The forearm's rounded tip slides along a table top (seed Fig. 8): reached, the force
+    held, the top traced within 5 mm over at least 8 cm (the slide at force is 10-14 cm), the
+    table's class right."""
+    summary = table_top(material, f"{out_dir}/table_{material}")
+    check_reach_and_force(summary)
+    assert summary["contour_error_max_m"] <= 0.005
+    assert summary["contour_traced_span_m"] >= 0.08
+    assert summary["classification"] == summary["classification_true"]

@@ -4,7 +4,15 @@ import numpy as np
 import pytest
 
 from tactile_drake.arm_model import ArmModel
-from tactile_drake.contact_localization import line_intersection, locate_on_link, perpendicular_basis, planar_contact_distance_m
+from tactile_drake.contact_localization import (
+    force_at_point,
+    is_tip_contact,
+    line_intersection,
+    locate_on_link,
+    perpendicular_basis,
+    planar_contact_distance_m,
+    side_reading_of_tip_force_m,
+)
 
 
 @pytest.fixture(scope="module")
@@ -95,3 +103,66 @@ def test_surface_lines_corrected_for_indentation():
     assert np.linalg.norm(surface_point_from_lines(*lines, length_m=0.241) - c) == pytest.approx(0.04, abs=1e-4)
     uncorrected = surface_point_from_lines(*raw, length_m=0.241)
     assert uncorrected is None or abs(np.linalg.norm(uncorrected - c) - 0.04) > 0.01
+
+
+def _forearm(model, angles):
+    _, J0 = model.forearm_point_jacobian(angles, 0.0)
+    _, J1 = model.forearm_point_jacobian(angles, 1.0)
+    elbow, tip = model.forearm_line_m(angles)
+    return J0, J1, (tip - elbow) / np.linalg.norm(tip - elbow)
+
+
+def test_force_at_a_known_point_is_recovered(model):
+    """A push on the tip's centre with a part along the forearm: the tip model finds it."""
+    angles = np.radians([10.0, 0.0, 0.0, 60.0])
+    J0, J1, axis = _forearm(model, angles)
+    force = np.array([0.3, 0.0, 2.0])
+    tau = (J0 + 0.241 * (J1 - J0)).T @ force
+    found, residual = force_at_point(tau, J0 + 0.241 * (J1 - J0))
+    np.testing.assert_allclose(found, force, atol=1e-9)
+    assert residual < 1e-9
+
+
+def test_side_reading_of_a_tip_force_hand_worked():
+    """L = 0.241 m, theta_4 = 60 deg (tan = 1.732), F_n = 1 N: F_a = 0 reads at the tip itself;
+    F_a = -0.5 N at 0.241 / (1 + 0.866) = 0.1292 m, inside; F_a = +0.5 N at 0.241 / 0.134 =
+    1.798 m, past the end."""
+    assert side_reading_of_tip_force_m(0.241, 1.0, 0.0, np.radians(60)) == pytest.approx(0.241)
+    assert side_reading_of_tip_force_m(0.241, 1.0, -0.5, np.radians(60)) == pytest.approx(0.12915, abs=1e-4)
+    assert side_reading_of_tip_force_m(0.241, 1.0, 0.5, np.radians(60)) == pytest.approx(1.7985, abs=1e-3)
+
+
+@pytest.mark.parametrize("normal_n, axial_n", [(1.0, -0.5), (-1.0, -0.5)])
+def test_a_tip_force_reads_where_the_formula_says_and_is_recognised_past_the_end(model, normal_n, axial_n):
+    """A push on the tip, back toward the elbow (F_a < 0), at theta_4 = 60 deg. With F_n = +1 N
+    the side model reads it at d' = 0.129 m, inside: it is taken for a side contact there (two
+    torques cannot tell the two apart). With F_n = -1 N, d' = 1.80 m lies past the end: the side
+    model stops at the end, and the tip is recognised."""
+    angles = np.radians([30.0, 0.0, 0.0, 60.0])
+    J0, J1, axis = _forearm(model, angles)
+    force = normal_n * np.cross([0.0, 1.0, 0.0], axis) + axial_n * axis
+    J_tip = J0 + 0.241 * (J1 - J0)
+    tau = J_tip.T @ force
+    d, _, _ = locate_on_link(tau, J0, J1, axis, 0.241)
+    tip_force, _ = force_at_point(tau, J_tip)
+    expected = side_reading_of_tip_force_m(0.241, normal_n, axial_n, angles[3])
+    if normal_n > 0:
+        assert expected == pytest.approx(0.1292, abs=1e-3)
+        assert d == pytest.approx(expected, abs=2e-4)
+        assert not is_tip_contact(d, tip_force, axis, 0.241)
+    else:
+        assert expected == pytest.approx(1.80, abs=0.01)
+        assert d == pytest.approx(0.241)
+        assert is_tip_contact(d, tip_force, axis, 0.241)
+        np.testing.assert_allclose(tip_force, force, atol=1e-9)
+    # a pull on the tip (outward along the forearm) is never a tip contact
+    assert not is_tip_contact(0.241, -axial_n * axis, axis, 0.241)
+
+
+def test_tip_surface_point_hand_worked():
+    """A tip of radius 0.03 m centred at (0.2, 0, -0.37), pushed straight up (+z) and pressed 4 mm
+    in: the undeformed surface lies 0.026 m below the centre."""
+    from tactile_drake.systems.line_contact_locator import tip_surface_point
+
+    point = tip_surface_point([0.2, 0.0, -0.37], [0.0, 0.0, 2.0], radius_m=0.03, indentation_m=0.004)
+    np.testing.assert_allclose(point, [0.2, 0.0, -0.396])

@@ -7,6 +7,7 @@ from tactile_drake.contour_following import (
     contact_normal_in_joint_space,
     force_correction_rate,
     force_from_joint_torque_n,
+    low_pass_direction,
     planar_inverse_kinematics,
     series_contact_stiffness_n_per_m,
     tangential_rate,
@@ -71,6 +72,28 @@ def test_force_correction_settles_with_the_time_constant():
     # and the loop it closes: dF/dt = -k |g| r = -250 * 0.5 * 0.04 = -5 N/s = -(F - F_set) / 0.2
     assert -250.0 * 0.5 * np.linalg.norm(rate) == pytest.approx(-(3.0 - 2.0) / 0.2)
     np.testing.assert_allclose(np.linalg.norm(force_correction_rate(30.0, 2.0, g, 250.0, 0.2, 0.1)), 0.1)
+
+
+def test_force_loop_integral_takes_out_a_steady_drift():
+    """With the integral of the error, the rate is (e + I / (4 T)) / (T k |g|): e = 0, I = 0.4 N s,
+    T = 0.2 s, k = 250 N/m, |g| = 0.5 m gives 0.5 / 25 = 0.02 rad/s. Simulated against a drift
+    into the object of 5 N/s, the force settles on the set value (a proportional loop alone
+    would stand off by drift * T = 1 N)."""
+    g = np.array([0.3, 0.4])
+    np.testing.assert_allclose(np.linalg.norm(force_correction_rate(2.0, 2.0, g, 250.0, 0.2, 1.0, 0.4)), 0.02)
+    dt, force, integral = 0.001, 2.0, 0.0
+    for _ in range(5000):  # 5 s, 25 time constants
+        rate = force_correction_rate(force, 2.0, g, 250.0, 0.2, 1.0, integral) @ g / np.linalg.norm(g)
+        force += dt * (5.0 - 250.0 * 0.5 * rate)
+        integral += dt * (force - 2.0)
+    assert force == pytest.approx(2.0, abs=1e-3)
+
+
+def test_low_pass_direction_moves_a_fraction_of_the_way_and_stays_unit():
+    """From +x toward +z with a fraction 0.1: (0.9, 0, 0.1) normalised."""
+    step = low_pass_direction([1.0, 0.0, 0.0], [0.0, 0.0, 1.0], 0.1)
+    np.testing.assert_allclose(step, np.array([0.9, 0.0, 0.1]) / np.hypot(0.9, 0.1))
+    np.testing.assert_allclose(low_pass_direction([1.0, 0.0, 0.0], [0.0, 0.0, 1.0], 5.0), [0.0, 0.0, 1.0])
 
 
 def test_force_from_the_elbow_torque():

@@ -7,7 +7,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from tactile_drake.arm_model import ArmModel
-from tactile_drake.contact_localization import locate_on_link
+from tactile_drake.contact_localization import force_at_point, is_tip_contact, locate_on_link
 from tactile_drake.contact_probe import STIFFNESS_WINDOW_N
 from tactile_drake.materials import DANGER_THRESHOLD_N_PER_M
 from tactile_drake.stiffness import (
@@ -53,19 +53,24 @@ class StiffnessProbeParams:
 def estimate_from_samples(motor_angle_rad, resisting_torque_nm, distance_m, moment_arms_m, params: StiffnessProbeParams, half_thickness_m):
     """Eqs. (2)-(6) on one rise of torque: d_theta and d_tau between the torque levels F * P_C,
     k_i (eq. 4), k_r from the arm's model scaled by its aluminium calibration, k_o (eq. 6).
+
+    The measuring joint's lever is its moment arm along the force, |J_j^T n|: P_C for a force
+    normal to the link (the seed's case), less for an oblique force on the rounded tip, where
+    the joint's turn moves the contact along n by lever * d_theta and d_tau = lever * d_F.
     Returns a dict of ESTIMATE fields (without the contact point), or None if a level is missed."""
-    lo, hi = (f * distance_m for f in params.force_window_n)
+    lever = abs(float(moment_arms_m[params.joint]))
+    lo, hi = (f * lever for f in params.force_window_n)
     half_width = params.level_half_width_fraction * (hi - lo)
     theta_lo = angle_at_torque(motor_angle_rad, resisting_torque_nm, lo, half_width)
     theta_hi = angle_at_torque(motor_angle_rad, resisting_torque_nm, hi, half_width)
     if theta_lo is None or theta_hi is None:
         return None
     delta_theta, delta_tau = abs(theta_hi - theta_lo), hi - lo
-    k_i = total_stiffness_n_per_m(delta_tau, delta_theta, distance_m, half_thickness_m)
+    k_i = total_stiffness_n_per_m(delta_tau, delta_theta, lever, half_thickness_m)
     k_r = params.arm_stiffness_scale * arm_contact_stiffness_n_per_m(moment_arms_m, params.joint_stiffness_nm_per_rad)
     k_o = float(object_stiffness_n_per_m(k_i, k_r))
     # The contact law's exponent from the whole rise, its coefficient through the secant k_o.
-    law = fit_contact_law(motor_angle_rad, np.asarray(resisting_torque_nm) / distance_m, distance_m, k_r)
+    law = fit_contact_law(motor_angle_rad, np.asarray(resisting_torque_nm) / lever, lever, k_r)
     exponent = law[1] if law and np.isfinite(k_o) else 0.0
     return {
         "contact_law_coefficient": law_through_secant(k_o, exponent, params.force_window_n) if exponent else 0.0,
@@ -81,12 +86,14 @@ def estimate_from_samples(motor_angle_rad, resisting_torque_nm, distance_m, mome
 
 
 class ContactEstimator(LeafSystem):
-    """Locates a forearm contact by torque ratio and measures the object's stiffness while the
-    arm pushes into it at constant velocity (seed 000 section III-B, eqs. 2-6), then classes it
-    safe or dangerous. From the gravity observer's contact flag on, it records the motor angle of
-    the measuring joint and the external torques; once the resisting torque passes the upper level
-    F_hi * P_C it localises the contact (`locate_on_link`), reads d_theta and d_tau between the two
-    levels and computes k_i, k_r and k_o. P_C is the median of the running estimates while the
+    """Locates a forearm contact by torque ratio (on its side, or on its rounded tip where
+    `is_tip_contact` says so) and measures the object's stiffness while the arm pushes into it
+    at constant velocity (seed 000 section III-B, eqs. 2-6), then classes it safe or dangerous.
+    From the gravity observer's contact flag on, it records the motor angle of the measuring
+    joint and the external torques; once the resisting torque passes the upper level
+    F_hi * lever (P_C for a force normal to the link) it localises the contact
+    (`locate_on_link`), reads d_theta and d_tau between the two levels and computes k_i, k_r and
+    k_o. P_C is the median of the running estimates while the
     torque is inside the window (robust against the impact's transient). It sees encoder angles and
     observer estimates only.
 
@@ -99,7 +106,8 @@ class ContactEstimator(LeafSystem):
             stiffness are kept only then, while the localisation runs whenever the flag is up.
     Output ports:
         estimate: the ESTIMATE_FIELDS vector (zeros until done).
-        contact_distance_m: the running torque-ratio estimate of P_C (0 without contact).
+        contact_distance_m: the running torque-ratio estimate of P_C (0 without contact; the
+            forearm's length for a contact on its rounded tip, whose centre is the axis's end).
         push_direction: the running direction of the contact force on the arm.
         contact_force_n: the running magnitude of that force (0 without contact), newtons.
     """
@@ -132,7 +140,7 @@ class ContactEstimator(LeafSystem):
     def _empty(cls):
         # numpy buffers, not lists: Drake copies abstract state at every update.
         return {
-            "samples": np.zeros((cls.CAPACITY, 3)),  # motor angle, resisting torque, P_C estimate
+            "samples": np.zeros((cls.CAPACITY, 4)),  # motor angle, resisting torque, P_C, the joint's lever
             "count": 0,
             "above": 0,
             "estimate": np.zeros(len(ESTIMATE_FIELDS)),
@@ -142,17 +150,24 @@ class ContactEstimator(LeafSystem):
         }
 
     def locate(self, external_torque_nm, link_angles_rad):
-        """(P_C, force on the arm, contact point on the surface, J at P_C, relative residual) from
-        the external torques."""
+        """(P_C, force on the arm, contact point on the surface, J at P_C, relative residual,
+        whether on the rounded tip) from the external torques. On the tip (`is_tip_contact`) P_C
+        is the forearm's length, the tip's centre, and the force is free in direction."""
         _, J0 = self._model.forearm_point_jacobian(link_angles_rad, 0.0)
         _, J1 = self._model.forearm_point_jacobian(link_angles_rad, 1.0)
         elbow, tip = self._model.forearm_line_m(link_angles_rad)
         axis = (tip - elbow) / np.linalg.norm(tip - elbow)
         d, force, residual = locate_on_link(external_torque_nm, J0, J1, axis, self._length, self._weights)
+        on_tip = False
+        if d >= self._length - 1e-3:
+            J_tip = J0 + self._length * (J1 - J0)
+            tip_force, tip_residual = force_at_point(external_torque_nm, J_tip, self._weights)
+            if is_tip_contact(d, tip_force, axis, self._length):
+                d, force, residual, on_tip = self._length, tip_force, tip_residual, True
         direction = force / max(np.linalg.norm(force), 1e-12)
         # The force pushes the arm away from the object: the object lies on the other side.
         point = elbow + d * axis - self._radius * direction
-        return d, force, point, J0 + d * (J1 - J0), residual
+        return d, force, point, J0 + d * (J1 - J0), residual, on_tip
 
     def _update(self, context, state):
         memory = dict(context.get_abstract_state(0).get_value())
@@ -164,7 +179,7 @@ class ContactEstimator(LeafSystem):
         j = self._params.joint
         external = self._external_port.Eval(context)
         link = self._link_port.Eval(context)
-        d, force, point, J, residual = self.locate(external, link)
+        d, force, point, J, residual, on_tip = self.locate(external, link)
         memory["push"] = force / max(np.linalg.norm(force), 1e-12)
         memory["force_n"] = float(np.linalg.norm(force))
         if memory["estimate"][ESTIMATE["done"]] or not self._measuring(context):
@@ -177,15 +192,16 @@ class ContactEstimator(LeafSystem):
             return
         samples = memory["samples"].copy()
         # The push on the measuring joint resists its motion: its size is |tau_ext,j|.
-        samples[count] = (self._angles_port.Eval(context)[j], abs(external[j]), d)
+        lever = abs(float(J[:, j] @ memory["push"]))  # P_C for a force normal to the link
+        samples[count] = (self._angles_port.Eval(context)[j], abs(external[j]), d, lever)
         memory.update(samples=samples, count=count + 1, distance=d)
         lo, hi = self._params.force_window_n
         # Past the upper level for a few samples in a row, with a plausible, well-fitting contact.
-        plausible = 0.01 < d < self._length - 0.005 and residual < 0.2
-        memory["above"] = memory["above"] + 1 if plausible and samples[count, 1] >= hi * d else 0
+        plausible = (0.01 < d < self._length - 0.005 or on_tip) and residual < 0.2
+        memory["above"] = memory["above"] + 1 if plausible and samples[count, 1] >= hi * lever else 0
         if memory["above"] >= 5:
-            angles, resisting, distances = samples[: count + 1].T
-            window = (resisting >= lo * distances) & (resisting <= hi * distances)
+            angles, resisting, distances, levers = samples[: count + 1].T
+            window = (resisting >= lo * levers) & (resisting <= hi * levers)
             d = float(np.median(distances[window])) if window.any() else d
             _, J = self._model.forearm_point_jacobian(link, d)
             moment_arms = J.T @ (force / max(np.linalg.norm(force), 1e-12))

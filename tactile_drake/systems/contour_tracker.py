@@ -9,6 +9,7 @@ from tactile_drake.contour_following import (
     contact_normal_in_joint_space,
     force_from_joint_torque_n,
     force_correction_rate,
+    low_pass_direction,
     series_contact_stiffness_n_per_m,
     tangential_rate,
     toward_target_rate,
@@ -58,6 +59,11 @@ class ContourTrackerParams:
     # After following this long the direction of travel along the outline is kept (a bug
     # algorithm's heading): where the target lies straight through the object, the arm goes on.
     heading_after_s: float = 0.5
+    # The contact's direction, read from the torques, goes through a first-order lag of this
+    # time constant: the torques carry the arm's own inertial torques too, and fed straight into
+    # the directions of motion and of the force loop they close a loop that rings at 4-7 Hz
+    # against a stiff surface under a sliding tip. An outline turns the direction far slower.
+    normal_time_constant_s: float = 0.1
     # Contact points are gathered while |F| is within this fraction of the set value (a point
     # from two lines at different indentations is off along the line).
     steady_force_fraction: float = 0.2
@@ -78,13 +84,16 @@ class ContourTracker(DiscreteBlocksSystem):
               while the contact estimator measures the object's stiffness (seed eqs. 2-6);
     follow    with the joint stiffness set from the object's class (softer against dangerous
               ones), the desired angles move along the outline: the target's rate with its part
-              into the object removed, plus a force loop along the contact's joint-space normal
-              that holds |F| at the set value (tactile_drake.contour_following). After
-              `heading_after_s` the direction of travel along the outline is kept (a bug
-              algorithm's heading), so that where the target lies straight through the object
-              the arm goes on round it rather than dithering. Once the
-              target's rate leaves the object the force loop lets go, and when |F| has stayed
-              under `release_force_fraction` of the set value for `release_s` the arm is free;
+              into the object removed, plus a force loop (proportional and integral) along the
+              contact's joint-space normal that holds |F| at the set value
+              (tactile_drake.contour_following). The contact may be on the forearm's side or
+              on its rounded tip, as the estimator tells; its direction goes through a short
+              lag (`normal_time_constant_s`). After `heading_after_s` the direction of travel
+              along the outline is kept (a bug algorithm's heading), so that where the target
+              lies straight through the object the arm goes on round it rather than dithering.
+              Once the target's rate leaves the object the force loop lets go, and when |F| has
+              stayed under `release_force_fraction` of the set value for `release_s` the arm
+              is free;
     reached   the target is reached: hold;
     fault     an external torque stayed over the safety limit: hold.
 
@@ -108,6 +117,9 @@ class ContourTracker(DiscreteBlocksSystem):
         indentation_m: how far the object's surface is pressed in at the present force, by the
             estimator's fitted contact law F = c delta^n (0 before the estimate).
         contact_force_n: the force magnitude the tracker holds, newtons.
+        contact_distance_m: the contact's distance from the elbow that the following uses (the
+            estimator's, or the last one where the torques cannot tell it); the forearm's length
+            means its rounded tip. For the shape gatherer, so that both agree on the place.
 
     While following, |F| is read from the elbow's torque at the estimator's torque-ratio contact
     distance: the shoulder's sensor carries the arm's weight, so its non-linearity shifts its
@@ -129,7 +141,7 @@ class ContourTracker(DiscreteBlocksSystem):
         self._force_port = self.DeclareVectorInputPort("contact_force_n", 1)
         self._declare_blocks(
             {"desired": n, "rate": n, "stiffness": n, "stage": 1, "press_sign": 1, "since": 1,
-             "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1, "follow_start": 1, "over_limit": 1},
+             "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1, "follow_start": 1, "force_integral": 1, "push": 3, "over_limit": 1},
             initial={"desired": start_angles_rad, "stiffness": params.nominal_stiffness_nm_per_rad, "stage": FREE},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
@@ -141,6 +153,7 @@ class ContourTracker(DiscreteBlocksSystem):
             ("following", "following"),
             ("indentation_m", "indentation"),
             ("contact_force_n", "force"),
+            ("contact_distance_m", "distance"),
         ):
             self._declare_block_output(port, block)
 
@@ -160,17 +173,27 @@ class ContourTracker(DiscreteBlocksSystem):
         k_o = estimate[ESTIMATE["object_stiffness_n_per_m"]]
         return force_n / k_o if np.isfinite(k_o) and k_o > 0 else 0.0
 
-    def _follow(self, context, link, desired, estimate, stiffness, force, last_distance, heading):
+    def _follow(self, context, link, desired, estimate, stiffness, force, x, heading):
         """One step of following the outline: (the rate along it, the force loop's rate, |F|).
-        `last_distance` (a 1-vector, updated) keeps the contact's distance where the torque
-        ratio cannot tell it; `heading` (or None) is the motion along the outline so far."""
+        Of the blocks `x` (updated), "distance" and "push" keep the contact's place and
+        direction where the torques cannot tell them (the torque ratio near square, or a force
+        too small for its direction to stand out of the sensors' errors), and "force_integral"
+        the force loop's integral of its error; `heading` (or None) is the motion along the
+        outline so far."""
         p = self._params
         distance = float(self._distance_port.Eval(context)[0])
-        if abs(np.cos(link[p.probe_joint])) < p.min_localization_cos and last_distance[0] > 0:
-            distance = float(last_distance[0])
-        last_distance[0] = distance
+        push = self._push_port.Eval(context)
+        if p.normal_time_constant_s > 0 and np.linalg.norm(x["push"]) > 0:
+            push = low_pass_direction(x["push"], push, self._period_s / p.normal_time_constant_s)
+        known_place = x["distance"][0] > 0
+        if known_place and abs(np.cos(link[p.probe_joint])) < p.min_localization_cos:
+            distance = float(x["distance"][0])
+        if known_place and float(self._force_port.Eval(context)[0]) < p.release_force_fraction * p.force_setpoint_n:
+            distance, push = float(x["distance"][0]), x["push"]
+        x["distance"][0] = distance
+        x["push"][:] = push
         _, J = self._model.forearm_point_jacobian(link, distance)
-        g = contact_normal_in_joint_space(J, self._push_port.Eval(context)) * p.moving_joints
+        g = contact_normal_in_joint_space(J, push) * p.moving_joints
         elbow_force = force_from_joint_torque_n(self._external_port.Eval(context), g, p.probe_joint)
         force = force if elbow_force is None else elbow_force
         toward = toward_target_rate(desired, p.target_rad, p.speed_rad_per_s)
@@ -178,8 +201,13 @@ class ContourTracker(DiscreteBlocksSystem):
         if toward @ g <= 0.0:  # the target lies beyond the object: hold the force on it
             k = series_contact_stiffness_n_per_m(estimate[ESTIMATE["object_stiffness_n_per_m"]], g, stiffness)
             correction = force_correction_rate(
-                force, p.force_setpoint_n, g, k, p.force_time_constant_s, p.max_correction_rate_rad_per_s
+                force, p.force_setpoint_n, g, k, p.force_time_constant_s, p.max_correction_rate_rad_per_s, x["force_integral"][0]
             )
+            if np.linalg.norm(correction) < p.max_correction_rate_rad_per_s:  # no wind-up while clipped
+                bound = 4.0 * p.force_time_constant_s * p.force_setpoint_n  # its term at most F_set
+                x["force_integral"][0] = np.clip(x["force_integral"][0] + self._period_s * (force - p.force_setpoint_n), -bound, bound)
+        else:
+            x["force_integral"][0] = 0.0
         return tangential_rate(toward, g, heading), correction, force
 
     def _update(self, context, discrete_state):
@@ -236,7 +264,7 @@ class ContourTracker(DiscreteBlocksSystem):
                 if touching:
                     since = t
                 heading = x["rate"] if t - x["follow_start"][0] >= p.heading_after_s else None
-                wanted, correction, force = self._follow(context, link, desired, estimate, stiffness, force, x["distance"], heading)
+                wanted, correction, force = self._follow(context, link, desired, estimate, stiffness, force, x, heading)
             elif t - since >= p.release_s:
                 stage = FREE
         if stage in (FREE, FOLLOW) and np.all(np.abs(desired - p.target_rad) < p.target_tolerance_rad) and np.all(
@@ -274,6 +302,8 @@ class ContourTracker(DiscreteBlocksSystem):
                 "distance": x["distance"],
                 "probe_end": x["probe_end"],
                 "follow_start": x["follow_start"],
+                "force_integral": x["force_integral"] if stage == FOLLOW else 0.0,
+                "push": x["push"],
                 "over_limit": x["over_limit"],
             },
         )

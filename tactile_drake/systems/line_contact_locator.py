@@ -1,4 +1,5 @@
-"""Contact points from the intersection of successive forearm lines (seed 000 section III-C)."""
+"""Contact points from the intersection of successive forearm lines (seed 000 section III-C), or
+from the rounded tip's centre where the contact is on the tip."""
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -14,6 +15,8 @@ MIN_TURN_RAD = np.radians(0.5)
 MIN_DISTANCE_FROM_JOINT_M = 0.02
 # At most this many points are kept.
 CAPACITY = 2000
+# On the tip, a point is kept each time the tip has moved this far along the surface.
+TIP_SPACING_M = 0.001
 
 
 def surface_line(elbow, axis, push_direction, radius_m, indentation_m=0.0):
@@ -26,6 +29,13 @@ def surface_line(elbow, axis, push_direction, radius_m, indentation_m=0.0):
     if np.linalg.norm(push) < 1e-9:
         return None
     return np.asarray(elbow, dtype=float) - (radius_m - indentation_m) * push / np.linalg.norm(push), axis
+
+
+def tip_surface_point(tip_centre, push_direction, radius_m, indentation_m=0.0):
+    """The object's undeformed surface under a rounded tip: from the tip's centre against the
+    push (the object is on that side) by the tip's radius less the indentation."""
+    push = np.asarray(push_direction, dtype=float)
+    return np.asarray(tip_centre, dtype=float) - (radius_m - indentation_m) * push / np.linalg.norm(push)
 
 
 def surface_point_from_lines(line_a, line_b, length_m, max_gap_m=0.005):
@@ -59,6 +69,10 @@ class LineContactLocator(LeafSystem):
             with the observer's contact flag); lines are collected only then.
         push_direction: the direction of the contact force on the arm (the contact estimator's).
         indentation_m (optional, unconnected means 0): how far the surface is pressed in.
+        contact_distance_m (optional, unconnected means on the side): the contact's distance
+            from the elbow (the contour tracker's); the forearm's length means on the rounded
+            tip, where the point is `tip_surface_point` (kept every TIP_SPACING_M) instead of
+            a lines' meeting.
     Output ports:
         points: [count, t1, x1, y1, z1, t2, ...]: the points found so far (s, m, world frame).
     """
@@ -72,6 +86,7 @@ class LineContactLocator(LeafSystem):
         self._contact_port = self.DeclareVectorInputPort("contact", 1)
         self._push_port = self.DeclareVectorInputPort("push_direction", 3)
         self._indentation_port = self.DeclareVectorInputPort("indentation_m", 1)
+        self._distance_port = self.DeclareVectorInputPort("contact_distance_m", 1)
         self._length = arm_model.arm.params.forearm_length_m
         self.DeclareAbstractState(AbstractValue.Make({"line": None, "points": np.zeros((CAPACITY, 4)), "count": 0}))
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
@@ -87,7 +102,12 @@ class LineContactLocator(LeafSystem):
         elbow, tip = self._model.forearm_line_m(self._link_port.Eval(context))
         axis = (tip - elbow) / np.linalg.norm(tip - elbow)
         indentation = self._indentation_port.Eval(context)[0] if self._indentation_port.HasValue(context) else 0.0
-        line = surface_line(elbow, axis, self._push_port.Eval(context), self._radius, indentation)
+        push = self._push_port.Eval(context)
+        if self._distance_port.HasValue(context) and self._distance_port.Eval(context)[0] >= self._length:
+            self._add_tip_point(context, memory, tip, push, indentation)
+            state.get_mutable_abstract_state(0).set_value(memory)
+            return
+        line = surface_line(elbow, axis, push, self._radius, indentation)
         if line is None:
             return
         if memory["line"] is None:
@@ -101,6 +121,19 @@ class LineContactLocator(LeafSystem):
                     memory.update(points=points, count=memory["count"] + 1)
                 memory["line"] = line
         state.get_mutable_abstract_state(0).set_value(memory)
+
+    def _add_tip_point(self, context, memory, tip, push, indentation):
+        """On the tip: its surface point, if it has moved on from the last one (`memory` updated)."""
+        memory["line"] = None  # a line from the tip's time would not meet the next one at a contact
+        if np.linalg.norm(push) < 1e-9 or memory["count"] >= CAPACITY:
+            return
+        point = tip_surface_point(tip, push, self._radius, indentation)
+        count = memory["count"]
+        if count and np.linalg.norm(point - memory["points"][count - 1, 1:]) < TIP_SPACING_M:
+            return
+        points = memory["points"].copy()
+        points[count] = (context.get_time(), *point)
+        memory.update(points=points, count=count + 1)
 
     def _calc_points(self, context, output):
         memory = context.get_abstract_state(0).get_value()
