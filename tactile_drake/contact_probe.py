@@ -94,7 +94,8 @@ class ContactProbe:
         normal: the face's outward unit normal, in the object's frame.
         probe_axis: the forearm's axis, perpendicular to `normal`.
         max_depth_m: how deep below `surface_point_m` the force search goes.
-        tip: probe with the forearm's rounded tip (a sphere of its radius) instead of its side.
+        tip: probe with the forearm's end, its rounded tip at `surface_point_m` (a sphere of its
+            radius) and its side behind it along `probe_axis`, instead of with its side.
     """
 
     def __init__(
@@ -124,9 +125,17 @@ class ContactProbe:
         )
         rigid = ProximityProperties()
         AddRigidHydroelasticProperties(FOREARM_MESH_RESOLUTION_M, rigid)
-        # The forearm's side, or its rounded tip (a sphere of its radius) for a contact there.
-        geometry = Sphere(FOREARM_RADIUS_M) if tip else Cylinder(FOREARM_RADIUS_M, FOREARM_LENGTH_M)
-        plant.RegisterCollisionGeometry(self._body, RigidTransform(), geometry, "forearm", rigid)
+        if tip:
+            # The forearm's end: its rounded tip (a sphere of its radius) at the origin, and its
+            # side reaching back from there along +z (the probe axis, toward the elbow), which a
+            # soft object wraps round once the tip has sunk in.
+            plant.RegisterCollisionGeometry(self._body, RigidTransform(), Sphere(FOREARM_RADIUS_M), "tip", rigid)
+            side = RigidTransform([0.0, 0.0, FOREARM_LENGTH_M / 2.0])
+            plant.RegisterCollisionGeometry(self._body, side, Cylinder(FOREARM_RADIUS_M, FOREARM_LENGTH_M), "forearm", rigid)
+        else:
+            plant.RegisterCollisionGeometry(
+                self._body, RigidTransform(), Cylinder(FOREARM_RADIUS_M, FOREARM_LENGTH_M), "forearm", rigid
+            )
         plant.Finalize()
         self._plant = plant
         self._diagram = builder.Build()
@@ -134,10 +143,18 @@ class ContactProbe:
         n = np.asarray(normal, dtype=float)
         a = np.asarray(probe_axis, dtype=float)
         self._normal = n / np.linalg.norm(n)
-        a = a - a.dot(self._normal) * self._normal
-        a /= np.linalg.norm(a)
-        # Probe frame: z along the forearm axis, x along the outward normal.
-        self._R = RotationMatrix(np.column_stack([self._normal, np.cross(a, self._normal), a]))
+        if tip:
+            # The forearm's real slant against the surface: z along its axis as it is, x the
+            # outward normal's part across it.
+            z = a / np.linalg.norm(a)
+            x = self._normal - self._normal.dot(z) * z
+            x = x / np.linalg.norm(x) if np.linalg.norm(x) > 1e-9 else np.cross(z, [0.0, 1.0, 0.0]) / np.linalg.norm(np.cross(z, [0.0, 1.0, 0.0]))
+            self._R = RotationMatrix(np.column_stack([x, np.cross(z, x), z]))
+        else:
+            a = a - a.dot(self._normal) * self._normal
+            a /= np.linalg.norm(a)
+            # Probe frame: z along the forearm axis, x along the outward normal.
+            self._R = RotationMatrix(np.column_stack([self._normal, np.cross(a, self._normal), a]))
         self._surface_point = np.asarray(surface_point_m, dtype=float)
         self._max_depth_m = max_depth_m
 
