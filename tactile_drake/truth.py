@@ -100,7 +100,7 @@ def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W, 
     centroid, along the undeformed surface's normal there (or, where given, along the true
     contact force on the arm `push_W`: at a box's vertex the face normals do not say which way
     the arm pushed), with the forearm's axis (world frame); with `tip`, the probe is the
-    forearm's rounded tip, for a contact there.
+    forearm's end as it stands, its rounded tip and the side behind it, for a contact there.
     """
     R_OW = obj.X_WO.rotation().inverse()
     centroid_O = obj.X_WO.inverse() @ np.asarray(centroid_W)
