@@ -57,7 +57,7 @@ def main():
             f"{s['total_stiffness_n_per_m'] or 0:8.1f} {k_i_seed:8.1f} {k_o_text} {k_true or 0:7.0f} {error} "
             f"{TABLE_II_STIFFNESS_N_PER_M.get(material, float('inf')):8.0f} {s['classification']!s:>9}/{s['classification_true']!s:<10}"
         )
-    print(f"\ncontact point error (torque ratio): " + ", ".join(f"{m} {1000 * r.summary['contact_point_error_m']:.1f} mm" for m, r in results.items()))
+    print("\ncontact point error (torque ratio): " + ", ".join(f"{m} {1000 * r.summary['contact_point_error_m']:.1f} mm" for m, r in results.items()))
     figure = plot_stiffness_study({m: r.log for m, r in results.items()}, {m: r.summary for m, r in results.items()}, out)
     print(f"wrote {figure}")
 

@@ -7,12 +7,20 @@ from pydrake.systems.framework import DiagramBuilder
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.arms import ElasticArm
 from tactile_drake.contour_following import planar_inverse_kinematics
-from tactile_drake.diagrams import Station, _add_elastic_arm_plant, _add_observers, _finish, _log_common, _log_ports, set_resting_start
 from tactile_drake.scenario import AvoidanceSpec, Scenario
+from tactile_drake.station import (
+    Station,
+    add_elastic_arm_plant,
+    add_line_locator,
+    add_observers,
+    finish,
+    log_common,
+    log_ports,
+    set_resting_start,
+)
 from tactile_drake.systems.contact_estimator import ContactEstimator, StiffnessProbeParams
 from tactile_drake.systems.contour_tracker import ContourTracker, ContourTrackerParams
 from tactile_drake.systems.joint_impedance_controller import JointImpedanceController
-from tactile_drake.systems.line_contact_locator import LineContactLocator
 from tactile_drake.systems.press_controller import TSETSERUKOU_PRESS_GAINS
 
 
@@ -48,12 +56,12 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         meshcat: a pydrake Meshcat to draw to, or None.
     """
     builder = DiagramBuilder()
-    plant, scene_graph, arm, objects, sensor, encoders, drive, truth = _add_elastic_arm_plant(builder, scenario)
+    plant, scene_graph, arm, objects, sensor, encoders, drive, truth = add_elastic_arm_plant(builder, scenario)
     avoidance = scenario.avoidance
     period = scenario.sensor.period_s
     link_start = np.radians(avoidance.start_angles_deg)
     set_resting_start(plant, arm, link_start)
-    gravity_observer, momentum_observer = _add_observers(builder, scenario, arm, encoders, sensor)
+    gravity_observer, momentum_observer = add_observers(builder, scenario, arm, encoders, sensor)
     target = target_angles_rad(arm, avoidance)
     tracker_params = ContourTrackerParams(
         target_rad=target,
@@ -77,7 +85,6 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         "joint_impedance_controller",
         JointImpedanceController(arm, avoidance.inertia_kg_m2, ArmModel(arm.name).torque_nm(link_start), period_s=period),
     )
-    lines = builder.AddNamedSystem("contact_point_gatherer", LineContactLocator(ArmModel(arm.name), period))
 
     external = gravity_observer.GetOutputPort("external_torque_nm")
     link_angles = gravity_observer.GetOutputPort("link_angles_rad")
@@ -100,14 +107,14 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
     for name in ("motor_angles_rad", "motor_velocities_rad_per_s"):
         builder.Connect(encoders.GetOutputPort(name), impedance.GetInputPort(name))
     builder.Connect(impedance.GetOutputPort("motor_torque_command_nm"), drive.GetInputPort("motor_torque_command_nm"))
-    builder.Connect(link_angles, lines.GetInputPort("link_angles_rad"))
-    builder.Connect(tracker.GetOutputPort("following"), lines.GetInputPort("contact"))
-    builder.Connect(estimator.GetOutputPort("push_direction"), lines.GetInputPort("push_direction"))
+    lines = add_line_locator(
+        builder, "contact_point_gatherer", arm, period, link_angles, tracker.GetOutputPort("following"), estimator.GetOutputPort("push_direction")
+    )
     builder.Connect(tracker.GetOutputPort("indentation_m"), lines.GetInputPort("indentation_m"))
     builder.Connect(tracker.GetOutputPort("contact_distance_m"), lines.GetInputPort("contact_distance_m"))
 
-    loggers = _log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer)
-    _log_ports(
+    loggers = log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer)
+    log_ports(
         builder,
         loggers,
         {
@@ -121,6 +128,6 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         },
         period,
     )
-    station = _finish(builder, scenario, plant, scene_graph, arm, objects, loggers, meshcat)
+    station = finish(builder, scenario, plant, scene_graph, arm, objects, loggers, meshcat)
     station.final_ports["line_points"] = lines.GetOutputPort("points")
     return station

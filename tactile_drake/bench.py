@@ -40,7 +40,7 @@ def observer_benchmark(speed_factors=(1, 2, 3, 4), contact_scenario=None, progre
     """One row per speed factor: false detections of each observer in 10 s of free motion, and
     each one's detection latency after the first true contact of the probe scenario driven at
     f times its speed."""
-    from tactile_drake.diagrams import build_stiffness_probe
+    from tactile_drake.probe_diagram import build_stiffness_probe
     from tactile_drake.runner import collect_log, simulate
 
     rows = []

@@ -77,6 +77,43 @@ def make_shape(shape: str, size_m):
     raise ValueError(f"unknown shape {shape!r}; expected box, cylinder or sphere")
 
 
+def _unit(v) -> np.ndarray:
+    v = np.asarray(v, dtype=float)
+    return v / np.linalg.norm(v)
+
+
+def probe_rotation(normal, probe_axis, tip: bool = False) -> RotationMatrix:
+    """R_WP, the probe's orientation: z along the forearm's axis (from the end toward the
+    elbow), x the face's outward normal across it. With the side on the face the axis is made
+    perpendicular to the normal; with the tip the axis stays as it is (the forearm's real slant)
+    and x is the normal's part across it, any direction across when the push is along the axis."""
+    n = _unit(normal)
+    a = np.asarray(probe_axis, dtype=float)
+    if tip:
+        z = _unit(a)
+        x = n - n.dot(z) * z
+        if np.linalg.norm(x) < 1e-9:
+            x = np.cross(z, [0.0, 1.0, 0.0])
+        x = _unit(x)
+    else:
+        x = n
+        z = _unit(a - a.dot(n) * n)
+    return RotationMatrix(np.column_stack([x, np.cross(z, x), z]))
+
+
+def _register_forearm(plant, body, tip: bool) -> None:
+    """The probe's rigid geometry on `body`: the forearm's side centred on the origin, or, with
+    `tip`, its rounded end (a sphere of its radius) at the origin and the side reaching back from
+    there along +z, which a soft object wraps round once the tip has sunk in."""
+    rigid = ProximityProperties()
+    AddRigidHydroelasticProperties(FOREARM_MESH_RESOLUTION_M, rigid)
+    side = RigidTransform()
+    if tip:
+        plant.RegisterCollisionGeometry(body, RigidTransform(), Sphere(FOREARM_RADIUS_M), "tip", rigid)
+        side = RigidTransform([0.0, 0.0, FOREARM_LENGTH_M / 2.0])
+    plant.RegisterCollisionGeometry(body, side, Cylinder(FOREARM_RADIUS_M, FOREARM_LENGTH_M), "forearm", rigid)
+
+
 @dataclasses.dataclass(frozen=True)
 class ProbeResult:
     stiffness_n_per_m: float  # secant stiffness over STIFFNESS_WINDOW_N
@@ -123,38 +160,13 @@ class ContactProbe:
                 1.0, FOREARM_RADIUS_M, FOREARM_LENGTH_M, [0.0, 0.0, 1.0]
             ),
         )
-        rigid = ProximityProperties()
-        AddRigidHydroelasticProperties(FOREARM_MESH_RESOLUTION_M, rigid)
-        if tip:
-            # The forearm's end: its rounded tip (a sphere of its radius) at the origin, and its
-            # side reaching back from there along +z (the probe axis, toward the elbow), which a
-            # soft object wraps round once the tip has sunk in.
-            plant.RegisterCollisionGeometry(self._body, RigidTransform(), Sphere(FOREARM_RADIUS_M), "tip", rigid)
-            side = RigidTransform([0.0, 0.0, FOREARM_LENGTH_M / 2.0])
-            plant.RegisterCollisionGeometry(self._body, side, Cylinder(FOREARM_RADIUS_M, FOREARM_LENGTH_M), "forearm", rigid)
-        else:
-            plant.RegisterCollisionGeometry(
-                self._body, RigidTransform(), Cylinder(FOREARM_RADIUS_M, FOREARM_LENGTH_M), "forearm", rigid
-            )
+        _register_forearm(plant, self._body, tip)
         plant.Finalize()
         self._plant = plant
         self._diagram = builder.Build()
         self._context = plant.GetMyContextFromRoot(self._diagram.CreateDefaultContext())
-        n = np.asarray(normal, dtype=float)
-        a = np.asarray(probe_axis, dtype=float)
-        self._normal = n / np.linalg.norm(n)
-        if tip:
-            # The forearm's real slant against the surface: z along its axis as it is, x the
-            # outward normal's part across it.
-            z = a / np.linalg.norm(a)
-            x = self._normal - self._normal.dot(z) * z
-            x = x / np.linalg.norm(x) if np.linalg.norm(x) > 1e-9 else np.cross(z, [0.0, 1.0, 0.0]) / np.linalg.norm(np.cross(z, [0.0, 1.0, 0.0]))
-            self._R = RotationMatrix(np.column_stack([x, np.cross(z, x), z]))
-        else:
-            a = a - a.dot(self._normal) * self._normal
-            a /= np.linalg.norm(a)
-            # Probe frame: z along the forearm axis, x along the outward normal.
-            self._R = RotationMatrix(np.column_stack([self._normal, np.cross(a, self._normal), a]))
+        self._normal = _unit(normal)
+        self._R = probe_rotation(normal, probe_axis, tip)
         self._surface_point = np.asarray(surface_point_m, dtype=float)
         self._max_depth_m = max_depth_m
 

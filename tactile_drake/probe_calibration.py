@@ -11,7 +11,7 @@ _CACHE: dict = {}
 def arm_stiffness_scale(scenario: Scenario) -> float:
     """The k_r scale for `scenario`'s pose and objects: k_i measured on aluminium over the arm
     model's k_r (on aluminium k_i = k_r). Cached per pose and geometry within the process."""
-    from tactile_drake.diagrams import build_stiffness_probe
+    from tactile_drake.probe_diagram import build_stiffness_probe
     from tactile_drake.runner import collect_log, simulate
     from tactile_drake.systems.contact_estimator import ESTIMATE
 

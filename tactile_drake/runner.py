@@ -11,10 +11,11 @@ from pydrake.common import RandomGenerator
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.analysis import Simulator
 
-from tactile_drake.diagrams import Station, build_station
+from tactile_drake.diagrams import build_station
 from tactile_drake.materials import danger_class
 from tactile_drake.progress import ProgressBar
 from tactile_drake.scenario import Scenario
+from tactile_drake.station import Station
 from tactile_drake.systems.press_controller import PRESS
 from tactile_drake.truth import probe_true_stiffness_n_per_m
 
@@ -154,10 +155,7 @@ def true_surface_contact_point(station: Station, plant_state, centre_of_pressure
     """Where the contact's resultant meets the forearm's surface (ground truth, for scoring):
     the centre of pressure moved along the force's line of action to the forearm's radius. For a
     soft contact that wraps around the forearm, the centre of pressure itself lies inside it."""
-    plant = station.plant
-    context = plant.CreateDefaultContext()
-    plant.SetPositionsAndVelocities(context, plant_state)
-    X = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName("forearm", station.arm.model_instance))
+    X = _forearm_pose_W(station, plant_state)
     elbow, axis = X.translation(), -X.rotation().col(2)
     direction = force_on_arm / np.linalg.norm(force_on_arm)
     # The line of action meets the axis (pressure on a cylinder acts through its axis).
@@ -166,20 +164,17 @@ def true_surface_contact_point(station: Station, plant_state, centre_of_pressure
     return on_axis - station.arm.params.forearm_radius_m * direction
 
 
-def _forearm_axis_W(station: Station, plant_state) -> np.ndarray:
+def _forearm_pose_W(station: Station, plant_state):
+    """X_WF of the forearm at a logged plant state (ground truth, for scoring); its frame's -z
+    points from the elbow along the forearm."""
     plant = station.plant
     context = plant.CreateDefaultContext()
     plant.SetPositionsAndVelocities(context, plant_state)
-    forearm = plant.GetBodyByName("forearm", station.arm.model_instance)
-    return plant.EvalBodyPoseInWorld(context, forearm).rotation().col(2)
+    return plant.EvalBodyPoseInWorld(context, plant.GetBodyByName("forearm", station.arm.model_instance))
 
 
-def _on_forearm_tip(station: Station, plant_state, point_W) -> bool:
+def _on_forearm_tip(station: Station, X_WF, point_W) -> bool:
     """Whether a (true) contact point lies past the end of the forearm's side, on its rounded tip."""
-    plant = station.plant
-    context = plant.CreateDefaultContext()
-    plant.SetPositionsAndVelocities(context, plant_state)
-    X_WF = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName("forearm", station.arm.model_instance))
     along = -(X_WF.inverse() @ np.asarray(point_W, dtype=float))[2]  # the forearm points along -z
     return bool(along > station.arm.params.forearm_length_m)
 
@@ -226,10 +221,11 @@ def true_stiffness_at(station: Station, log: dict, index: int, along_force: bool
     touched = _touched_object(station, centroid)
     if touched is None:
         return None
-    axis = _forearm_axis_W(station, log["plant_state"][index])
+    X_WF = _forearm_pose_W(station, log["plant_state"][index])
+    axis = X_WF.rotation().col(2)
     try:
         push = log["contact_truth"][index, :3] if along_force else None
-        tip = _on_forearm_tip(station, log["plant_state"][index], centroid)
+        tip = _on_forearm_tip(station, X_WF, centroid)
         return probe_true_stiffness_n_per_m(touched, centroid, axis, push, tip=tip)
     except ValueError:
         return None

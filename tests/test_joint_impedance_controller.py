@@ -10,7 +10,7 @@ from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Tr
 from pydrake.trajectories import PiecewisePolynomial
 
 from tactile_drake.arm_model import ArmModel
-from tactile_drake.diagrams import _add_elastic_arm_plant, _add_observers, set_resting_start
+from tactile_drake.station import add_elastic_arm_plant, add_observers, set_resting_start
 from tactile_drake.scenario import load_scenario
 from tactile_drake.systems.joint_impedance_controller import JointImpedanceController, stiffness_for_class
 
@@ -25,10 +25,10 @@ def test_stiffness_for_class():
 def _hold_force(elbow_stiffness, offset_deg=4.0):
     scenario = load_scenario(ROOT / "examples" / "scenarios" / "stiffness_probe_wood.yaml")
     builder = DiagramBuilder()
-    plant, _, arm, _, sensor, encoders, drive, truth = _add_elastic_arm_plant(builder, scenario)
+    plant, _, arm, _, sensor, encoders, drive, truth = add_elastic_arm_plant(builder, scenario)
     start = np.radians([30.0, 0.0, 0.0, 30.5])
     set_resting_start(plant, arm, start)
-    gravity_observer, _ = _add_observers(builder, scenario, arm, encoders, sensor)
+    gravity_observer, _ = add_observers(builder, scenario, arm, encoders, sensor)
     desired = start - np.radians([0.0, 0.0, 0.0, 0.5 + offset_deg])
     controller = builder.AddSystem(
         JointImpedanceController(arm, inertia_kg_m2=0.05, hold_torque_nm=ArmModel().torque_nm(start))

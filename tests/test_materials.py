@@ -19,6 +19,7 @@ from tactile_drake.contact_probe import (
     FOREARM_RADIUS_M,
     REFERENCE_BLOCK_SIZE_M,
     ContactProbe,
+    probe_rotation,
     shape_depth_m,
 )
 from tactile_drake.materials import LIBRARY, TABLE_II_STIFFNESS_N_PER_M, calibrated_pressure_gradient, custom_material
@@ -32,6 +33,21 @@ def test_calibrate_json_matches_table_ii():
     for name, k_paper in TABLE_II_STIFFNESS_N_PER_M.items():
         assert table[name] == pytest.approx(k_paper, rel=0.05), name
     assert table["aluminium"] >= 50 * table["wood"]
+
+
+def test_probe_orientation_on_the_side_and_on_the_tip():
+    """Side: z is the axis made perpendicular to the normal, x the normal. Tip: z stays along the
+    slanted axis and x is the normal's part across it; along the axis, any direction across."""
+    side = probe_rotation([0.0, 0.0, 1.0], [1.0, 0.0, 1.0]).matrix()
+    np.testing.assert_allclose(side[:, 0], [0, 0, 1], atol=1e-12)
+    np.testing.assert_allclose(side[:, 2], [1, 0, 0], atol=1e-12)
+    s = np.sqrt(0.5)
+    tip = probe_rotation([0.0, 0.0, 1.0], [s, 0.0, s], tip=True).matrix()
+    np.testing.assert_allclose(tip[:, 2], [s, 0, s], atol=1e-12)
+    np.testing.assert_allclose(tip[:, 0], [-s, 0, s], atol=1e-12)  # (0,0,1) less its part along z
+    along = probe_rotation([0.0, 0.0, 1.0], [0.0, 0.0, 1.0], tip=True).matrix()
+    np.testing.assert_allclose(along @ along.T, np.eye(3), atol=1e-12)
+    assert abs(along[:, 0] @ [0, 0, 1]) < 1e-12
 
 
 def test_pressure_gradient_is_modulus_over_smallest_half_extent():

@@ -173,8 +173,9 @@ class ContourTracker(DiscreteBlocksSystem):
         k_o = estimate[ESTIMATE["object_stiffness_n_per_m"]]
         return force_n / k_o if np.isfinite(k_o) and k_o > 0 else 0.0
 
-    def _follow(self, context, link, desired, estimate, stiffness, force, x, heading):
-        """One step of following the outline: (the rate along it, the force loop's rate, |F|).
+    def _follow(self, context, link, desired, estimate, stiffness, force, external, x, heading):
+        """One step of following the outline, from the estimator's |F| (`force`, N) and the
+        external torques (`external`, Nm): (the rate along it, the force loop's rate, |F|).
         Of the blocks `x` (updated), "distance" and "push" keep the contact's place and
         direction where the torques cannot tell them (the torque ratio near square, or a force
         too small for its direction to stand out of the sensors' errors), and "force_integral"
@@ -188,13 +189,13 @@ class ContourTracker(DiscreteBlocksSystem):
         known_place = x["distance"][0] > 0
         if known_place and abs(np.cos(link[p.probe_joint])) < p.min_localization_cos:
             distance = float(x["distance"][0])
-        if known_place and float(self._force_port.Eval(context)[0]) < p.release_force_fraction * p.force_setpoint_n:
+        if known_place and force < p.release_force_fraction * p.force_setpoint_n:
             distance, push = float(x["distance"][0]), x["push"]
         x["distance"][0] = distance
         x["push"][:] = push
         _, J = self._model.forearm_point_jacobian(link, distance)
         g = contact_normal_in_joint_space(J, push) * p.moving_joints
-        elbow_force = force_from_joint_torque_n(self._external_port.Eval(context), g, p.probe_joint)
+        elbow_force = force_from_joint_torque_n(external, g, p.probe_joint)
         force = force if elbow_force is None else elbow_force
         toward = toward_target_rate(desired, p.target_rad, p.speed_rad_per_s)
         correction = np.zeros_like(desired)
@@ -221,6 +222,7 @@ class ContourTracker(DiscreteBlocksSystem):
         estimate = self._estimate_port.Eval(context)
         known = bool(estimate[ESTIMATE["done"]])
         force = float(self._force_port.Eval(context)[0])
+        external = self._external_port.Eval(context)
         link = self._link_port.Eval(context)
         stiffness = x["stiffness"]
 
@@ -236,7 +238,7 @@ class ContourTracker(DiscreteBlocksSystem):
                 stiffness = self._class_stiffness(estimate, t - x["probe_end"][0])
             elif contact and not known:
                 stage, since = BACK_OFF, -1.0
-                press = -np.sign(self._external_port.Eval(context)[p.probe_joint])
+                press = -np.sign(external[p.probe_joint])
                 x["press_sign"][0] = press or 1.0
                 elbow[p.probe_joint] = x["press_sign"][0]
             else:
@@ -264,7 +266,7 @@ class ContourTracker(DiscreteBlocksSystem):
                 if touching:
                     since = t
                 heading = x["rate"] if t - x["follow_start"][0] >= p.heading_after_s else None
-                wanted, correction, force = self._follow(context, link, desired, estimate, stiffness, force, x, heading)
+                wanted, correction, force = self._follow(context, link, desired, estimate, stiffness, force, external, x, heading)
             elif t - since >= p.release_s:
                 stage = FREE
         if stage in (FREE, FOLLOW) and np.all(np.abs(desired - p.target_rad) < p.target_tolerance_rad) and np.all(
@@ -276,7 +278,7 @@ class ContourTracker(DiscreteBlocksSystem):
         desired = desired + T * (rate + correction)
         if not contact or stage not in (PROBE, FOLLOW):
             force = 0.0
-        if np.max(np.abs(self._external_port.Eval(context))) > p.safety_torque_nm:
+        if np.max(np.abs(external)) > p.safety_torque_nm:
             x["over_limit"][0] += T
             if x["over_limit"][0] >= p.safety_time_s and stage != REACHED:
                 stage = FAULT

@@ -1,0 +1,158 @@
+"""The parts every task's diagram shares: the elastic arm's plant with its springs, drives and
+sensors; the observers; the line contact locator; the loggers; and the built `Station` a runner
+reads. The task builders (`press_diagram.py`, `probe_diagram.py`, `avoidance_diagram.py`) put
+their controllers between these."""
+
+import dataclasses
+
+import numpy as np
+from pydrake.common import RandomDistribution
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Adder, LogVectorOutput, RandomSource
+
+from tactile_drake.arm_model import ArmModel
+from tactile_drake.arms import ElasticArm, add_arm, elastic_arm
+from tactile_drake.objects import add_object
+from tactile_drake.scenario import Scenario
+from tactile_drake.sensor_model import TorqueSensorModel
+from tactile_drake.systems.encoders import Encoders
+from tactile_drake.systems.gravity_observer import GravityObserver
+from tactile_drake.systems.line_contact_locator import LineContactLocator
+from tactile_drake.systems.momentum_observer import MomentumObserver
+from tactile_drake.systems.motor_drive import MotorDrive
+from tactile_drake.systems.torque_sensor import TorqueSensor
+from tactile_drake.truth import ContactTruth
+
+
+@dataclasses.dataclass
+class Station:
+    """A built task diagram and the handles a runner needs."""
+
+    diagram: Diagram
+    plant: object  # MultibodyPlant
+    arm: ElasticArm
+    objects: list  # of PlacedObject
+    loggers: dict  # signal name -> VectorLogSink
+    visualizer: object = None  # MeshcatVisualizer, where a Meshcat was given
+    final_ports: dict = dataclasses.field(default_factory=dict)  # name -> port read once, at the end
+
+
+def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario):
+    """The plant with the arm and the scenario's objects, its springs, drives and sensors."""
+    config = MultibodyPlantConfig(
+        time_step=scenario.time_step_s,
+        contact_model="hydroelastic_with_fallback",
+        discrete_contact_approximation="sap",
+    )
+    plant, scene_graph = AddMultibodyPlant(config, builder)
+    instance = add_arm(plant, scenario.arm)
+    objects = [add_object(plant, spec) for spec in scenario.objects]
+    plant.Finalize()
+    arm = elastic_arm(plant, instance)
+
+    sensor_spec = scenario.sensor
+    sensor_model = TorqueSensorModel(
+        full_scale_nm=arm.params.sensor_full_scale_nm,
+        nonlinearity_fraction=sensor_spec.nonlinearity_fraction_of_full_scale,
+        noise_fraction=sensor_spec.noise_fraction_of_full_scale,
+        quantization_bits=sensor_spec.quantization_bits,
+        saturate=sensor_spec.saturate,
+    )
+    sensor = builder.AddNamedSystem("torque_sensor", TorqueSensor(arm, sensor_model))
+    noise = builder.AddNamedSystem(
+        "sensor_noise",
+        RandomSource(RandomDistribution.kGaussian, arm.num_joints, sensor_spec.period_s),
+    )
+    encoders = builder.AddNamedSystem("encoders", Encoders(arm, sensor_spec.period_s))
+    drive = builder.AddNamedSystem("motor_drive", MotorDrive(arm))
+    forces = builder.AddNamedSystem("generalized_force_sum", Adder(2, arm.num_velocities))
+    truth = builder.AddNamedSystem("contact_truth", ContactTruth(plant, instance))
+
+    state = plant.get_state_output_port()
+    builder.Connect(state, sensor.GetInputPort("plant_state"))
+    builder.Connect(noise.get_output_port(0), sensor.GetInputPort("noise"))
+    builder.Connect(state, encoders.GetInputPort("plant_state"))
+    builder.Connect(state, drive.GetInputPort("plant_state"))
+    builder.Connect(sensor.GetOutputPort("generalized_force"), forces.get_input_port(0))
+    builder.Connect(drive.GetOutputPort("friction_generalized_force"), forces.get_input_port(1))
+    builder.Connect(forces.get_output_port(), plant.get_applied_generalized_force_input_port())
+    builder.Connect(drive.GetOutputPort("actuation"), plant.get_actuation_input_port())
+    builder.Connect(plant.get_contact_results_output_port(), truth.GetInputPort("contact_results"))
+    return plant, scene_graph, arm, objects, sensor, encoders, drive, truth
+
+
+def add_observers(builder, scenario: Scenario, arm: ElasticArm, encoders, sensor):
+    """The gravity and momentum observers, on the encoders and torque sensors."""
+    period = scenario.sensor.period_s
+    observers = []
+    for name, system in (
+        ("gravity_observer", GravityObserver(ArmModel(arm.name), period_s=period)),
+        ("momentum_observer", MomentumObserver(ArmModel(arm.name), period_s=period)),
+    ):
+        observer = builder.AddNamedSystem(name, system)
+        builder.Connect(encoders.GetOutputPort("motor_angles_rad"), observer.GetInputPort("motor_angles_rad"))
+        builder.Connect(sensor.GetOutputPort("measured_torque_nm"), observer.GetInputPort("measured_torque_nm"))
+        observers.append(observer)
+    return observers
+
+
+def log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer) -> dict:
+    """Loggers of the signals every task records."""
+    signals = {
+        "plant_state": plant.get_state_output_port(),
+        "measured_torque_nm": sensor.GetOutputPort("measured_torque_nm"),
+        "spring_torque_nm": sensor.GetOutputPort("spring_torque_nm"),
+        "motor_angles_rad": encoders.GetOutputPort("motor_angles_rad"),
+        "external_torque_nm": gravity_observer.GetOutputPort("external_torque_nm"),
+        "model_gravity_torque_nm": gravity_observer.GetOutputPort("model_gravity_torque_nm"),
+        "contact_flags": gravity_observer.GetOutputPort("contact_flags"),
+        "torque_rate_nm_per_s": gravity_observer.GetOutputPort("torque_rate_nm_per_s"),
+        "impact": gravity_observer.GetOutputPort("impact"),
+        "momentum_external_torque_nm": momentum_observer.GetOutputPort("external_torque_nm"),
+        "momentum_contact_flags": momentum_observer.GetOutputPort("contact_flags"),
+        "contact_truth": truth.GetOutputPort("truth"),
+    }
+    loggers = {}
+    log_ports(builder, loggers, signals, period)
+    return loggers
+
+
+def log_ports(builder, loggers: dict, ports: dict, period_s: float) -> None:
+    """Adds a logger of each named port to `loggers`."""
+    for name, port in ports.items():
+        loggers[name] = LogVectorOutput(port, builder, period_s)
+        loggers[name].set_name(f"log_{name}")
+
+
+def finish(builder, scenario, plant, scene_graph, arm, objects, loggers, meshcat) -> Station:
+    """Meshcat (where given), the build, the name: the end of every task's builder."""
+    visualizer = None
+    if meshcat is not None:
+        from tactile_drake.visualization import add_meshcat
+
+        visualizer = add_meshcat(builder, plant, scene_graph, meshcat)
+    diagram = builder.Build()
+    diagram.set_name(f"{scenario.task}_{scenario.arm}")
+    return Station(diagram, plant, arm, objects, loggers, visualizer)
+
+
+def set_resting_start(plant, arm: ElasticArm, link_angles_rad) -> np.ndarray:
+    """Default state: links at `link_angles_rad`, each motor ahead by the spring deflection that
+    carries the model gravity torque, so the arm starts at rest. Returns the motor angles."""
+    deflection = ArmModel(arm.name).torque_nm(link_angles_rad) / arm.params.spring_stiffness_nm_per_rad
+    motor_angles = np.asarray(link_angles_rad) + deflection
+    for i, name in enumerate(arm.params.joint_names):
+        plant.GetJointByName(name, arm.model_instance).set_default_angle(link_angles_rad[i])
+        plant.GetJointByName(name + "_motor", arm.model_instance).set_default_angle(motor_angles[i])
+    return motor_angles
+
+
+def add_line_locator(builder, name: str, arm: ElasticArm, period_s: float, link_angles, contact, push_direction):
+    """The LineContactLocator (seed 000 III-C) on the link angles, gathering while `contact`
+    is 1, each line moved against `push_direction`: the output ports to feed it."""
+    lines = builder.AddNamedSystem(name, LineContactLocator(ArmModel(arm.name), period_s))
+    builder.Connect(link_angles, lines.GetInputPort("link_angles_rad"))
+    builder.Connect(contact, lines.GetInputPort("contact"))
+    builder.Connect(push_direction, lines.GetInputPort("push_direction"))
+    return lines
