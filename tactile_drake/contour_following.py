@@ -55,6 +55,22 @@ def tangential_rate(rate, normal, heading=None):
     return along * speed / size
 
 
+def along_surface_rate(rate, normal):
+    """`rate` less its part along g = J_c^T n, whichever way it points, and scaled back to its
+    speed: to first order a motion that neither presses the contact in nor lifts it off
+    (g . q_dot = 0), so that the contact rolls along the object while a force loop only trims the
+    push (seed 000 III-C, the arm moving along an object). A vanishing g leaves `rate` as it is;
+    a rate straight along g gives none."""
+    rate, g = np.asarray(rate, dtype=float), np.asarray(normal, dtype=float)
+    if g @ g < 1e-18:
+        return rate.copy()
+    along = rate - (rate @ g) / (g @ g) * g
+    size = np.linalg.norm(along)
+    if size < 1e-9 * max(np.linalg.norm(rate), 1e-300):
+        return np.zeros_like(rate)
+    return along * np.linalg.norm(rate) / size
+
+
 def low_pass_direction(previous, new, fraction):
     """One step of a first-order lag on a unit direction: `fraction` (the period over the time
     constant, at most 1) of the way from `previous` toward `new`, normalised again."""

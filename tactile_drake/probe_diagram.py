@@ -5,7 +5,6 @@ import functools
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import MatrixGain
 
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.arms import ElasticArm
@@ -20,9 +19,15 @@ from tactile_drake.station import (
     log_ports,
     set_resting_start,
 )
-from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS, ContactEstimator, StiffnessProbeParams
+from tactile_drake.systems.contact_estimator import ContactEstimator, StiffnessProbeParams
 from tactile_drake.systems.press_controller import TSETSERUKOU_PRESS_GAINS
 from tactile_drake.systems.probe_controller import ProbeController, sinusoid_reference
+
+# The forearm's turn between two lines of the slide. It rolls slowly over the post, and a change
+# d_delta of the indentation between two lines moves their meeting by d_delta / turn along them:
+# at 1 degree the points are within 0.5-0.8 mm on the stiff posts and 3.7 mm on rubber sponge,
+# at the avoidance's 0.5 degree 4-5 mm.
+SLIDE_TURN_RAD = np.radians(1.0)
 
 
 def probe_estimator_params(arm: ElasticArm, scale: float) -> StiffnessProbeParams:
@@ -81,10 +86,10 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
     builder.Connect(encoders.GetOutputPort("motor_velocities_rad_per_s"), controller.GetInputPort("motor_velocities_rad_per_s"))
     for port in ("external_torque_nm", "model_gravity_torque_nm"):
         builder.Connect(gravity_observer.GetOutputPort(port), controller.GetInputPort(port))
-    done = builder.AddNamedSystem("estimate_done", _selector(len(ESTIMATE_FIELDS), ESTIMATE["done"]))
-    builder.Connect(estimator.GetOutputPort("estimate"), done.get_input_port())
-    builder.Connect(done.get_output_port(), controller.GetInputPort("estimate_done"))
+    builder.Connect(estimator.GetOutputPort("estimate"), controller.GetInputPort("estimate"))
     builder.Connect(estimator.GetOutputPort("contact_distance_m"), controller.GetInputPort("contact_distance_m"))
+    builder.Connect(gravity_observer.GetOutputPort("link_angles_rad"), controller.GetInputPort("link_angles_rad"))
+    builder.Connect(estimator.GetOutputPort("push_direction"), controller.GetInputPort("push_direction"))
     lines = add_line_locator(
         builder,
         "line_contact_locator",
@@ -93,6 +98,7 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
         gravity_observer.GetOutputPort("link_angles_rad"),
         controller.GetOutputPort("sliding"),
         estimator.GetOutputPort("push_direction"),
+        SLIDE_TURN_RAD,
     )
     builder.Connect(controller.GetOutputPort("motor_torque_command_nm"), drive.GetInputPort("motor_torque_command_nm"))
     loggers = log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer)
@@ -111,9 +117,3 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
     station.final_ports["line_points"] = lines.GetOutputPort("points")
     return station
 
-
-def _selector(size: int, index: int):
-    """A MatrixGain picking one entry of a vector."""
-    gain = np.zeros((1, size))
-    gain[0, index] = 1.0
-    return MatrixGain(gain)

@@ -98,7 +98,8 @@ class ProbeSpec:
     # Period of the sinusoid, seconds.
     period_s: float = 8.0
     # After the estimate, move on at these joint velocities along the object (seed 000 III-C),
-    # degrees per second; all zero holds still.
+    # less their part that would press it in or lift off it, degrees per second; all zero holds
+    # still.
     slide_velocity_deg_per_s: typing.List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0, 0.0])
     # The normal force held while sliding, newtons.
     slide_force_n: float = 2.0

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from tactile_drake.contour_following import (
+    along_surface_rate,
     contact_normal_in_joint_space,
     force_correction_rate,
     force_from_joint_torque_n,
@@ -54,6 +55,18 @@ def test_a_heading_keeps_the_direction_of_travel_where_the_projection_turns_roun
     np.testing.assert_allclose(tangential_rate([-0.3, 0.4], g, [0.2, 0.0]), [0.0, 0.5])
     # a rate that leaves the object is kept, whatever the heading
     np.testing.assert_allclose(tangential_rate([0.3, 0.4], g, heading), [0.3, 0.4])
+
+def test_along_surface_rate_has_no_part_along_the_normal_either_way():
+    """Hand-worked: [1, 0] less its part along g = [3, 4] is [16, -12] / 25, of speed 0.8, scaled
+    back to 1: [0.8, -0.6]. A rate that leaves the object loses its part too (the slide stays on
+    the surface, unlike `tangential_rate`)."""
+    g = np.array([3.0, 4.0])
+    np.testing.assert_allclose(along_surface_rate([1.0, 0.0], g), [0.8, -0.6])
+    np.testing.assert_allclose(along_surface_rate([-1.0, 0.0], g), [-0.8, 0.6])
+    assert along_surface_rate([2.0, 1.0], g) @ g == pytest.approx(0.0, abs=1e-12)
+    np.testing.assert_allclose(along_surface_rate([0.3, 0.4], g), [0.0, 0.0])  # straight along g
+    np.testing.assert_allclose(along_surface_rate([1.0, 0.0], [0.0, 0.0]), [1.0, 0.0])
+
 
 def test_series_stiffness_of_object_and_joint_impedance():
     """g = (0.3, 0.1) m, K = (60, 20) Nm/rad: the arm's compliance is 0.09/60 + 0.01/20 = 0.002

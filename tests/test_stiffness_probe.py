@@ -66,18 +66,21 @@ def test_probe_along_the_forearm_and_custom_stiffness(tmp_path, distance_m, mate
     assert summary["contact_point_error_m"] <= 0.005
 
 
-def test_slide_along_the_post_collects_line_contact_points(tmp_path):
-    """After the estimate the shoulder moves on at 1.5 deg/s while the elbow holds 2 N: the
-    forearm rolls over the post and successive forearm lines meet at the contact (seed 000 III-C,
-    method (a)). Measured: 37 mm rms from the truth (14 mm when both lines were moved by the
-    latest push; now each moves by its own, which the avoidance task needs). The issue's 5 mm is
-    not reached here: the forearm does not pivot cleanly about the contact with this force loop.
-    Method (a) is measured where it belongs, while following an outline (tests/test_avoidance.py:
-    the B-spline within 0.1-1.1 mm)."""
+# Not sponge: its post wraps round the forearm by a centimetre at 2 N, and the slow settling of
+# that push moves the lines' meeting by its change over a 1 degree turn: 19 mm at first, then
+# 4.6-7 mm (issue 3 stays open on it).
+@pytest.mark.parametrize("material", ["rubber_sponge", "wood", "aluminium"])
+def test_slide_along_the_post_finds_the_contact_where_the_lines_meet(tmp_path, material):
+    """After the estimate the shoulder moves on at 1.5 deg/s, less the part that would press the
+    post in or lift off it (the elbow turns with it), while the elbow trims the push to 2 N: the
+    forearm rolls over the post and successive forearm lines meet at the contact (seed 000
+    III-C, method (a)). Each point against the true contact then, within the issue's 5 mm
+    (measured: 0.5-0.8 mm on the stiff posts, 3.7 mm on rubber sponge)."""
     scenario = load_scenario(PROBE)
+    scenario.objects[0].material = material
     scenario.duration_s = 10.0
     scenario.probe.slide_velocity_deg_per_s = [1.5, 0.0, 0.0, 0.0]
-    summary = run(scenario, tmp_path, progress=False).summary
-    assert len(summary["contact_points_lines_m"]) >= 3
-    assert summary["contact_point_lines_error_rms_m"] < 0.05
+    summary = run(scenario, tmp_path, progress=False, plots=False).summary
+    assert len(summary["contact_points_lines_m"]) >= 4
+    assert summary["contact_point_lines_error_max_m"] <= 0.005
     assert summary["max_contact_force_n"] < 10.0

@@ -14,6 +14,7 @@ from tactile_drake.stiffness import (
     angle_at_torque,
     arm_contact_stiffness_n_per_m,
     fit_contact_law,
+    indentation_m,
     law_through_secant,
     object_stiffness_n_per_m,
     total_stiffness_n_per_m,
@@ -36,6 +37,16 @@ ESTIMATE_FIELDS = (
     "contact_law_exponent",  # n
 )
 ESTIMATE = {name: i for i, name in enumerate(ESTIMATE_FIELDS)}
+
+
+def indentation_from_estimate_m(force_n, estimate) -> float:
+    """How far the object is pressed in at `force_n` (N), by the estimate's fitted contact law
+    F = c delta^n, else F / k_o; 0 for a rigid object or before the estimate."""
+    c, n = estimate[ESTIMATE["contact_law_coefficient"]], estimate[ESTIMATE["contact_law_exponent"]]
+    if c > 0 and n > 0:
+        return indentation_m(force_n, c, n)
+    k_o = estimate[ESTIMATE["object_stiffness_n_per_m"]]
+    return force_n / k_o if np.isfinite(k_o) and k_o > 0 else 0.0
 
 
 @dataclasses.dataclass(frozen=True)

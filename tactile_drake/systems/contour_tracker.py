@@ -14,8 +14,7 @@ from tactile_drake.contour_following import (
     tangential_rate,
     toward_target_rate,
 )
-from tactile_drake.stiffness import indentation_m
-from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
+from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS, indentation_from_estimate_m
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.systems.joint_impedance_controller import stiffness_for_class
 
@@ -164,15 +163,6 @@ class ContourTracker(DiscreteBlocksSystem):
         blend = np.clip(seconds_since_probe / p.stiffness_blend_s, 0.0, 1.0) if p.stiffness_blend_s > 0 else 1.0
         return p.probe_stiffness_nm_per_rad ** (1.0 - blend) * target**blend
 
-    @staticmethod
-    def _indentation_m(force_n, estimate):
-        """How far the object is pressed in at `force_n`: by its fitted contact law, else F / k_o."""
-        c, n = estimate[ESTIMATE["contact_law_coefficient"]], estimate[ESTIMATE["contact_law_exponent"]]
-        if c > 0 and n > 0:
-            return indentation_m(force_n, c, n)
-        k_o = estimate[ESTIMATE["object_stiffness_n_per_m"]]
-        return force_n / k_o if np.isfinite(k_o) and k_o > 0 else 0.0
-
     def _follow(self, context, link, desired, estimate, stiffness, force, external, x, heading):
         """One step of following the outline, from the estimator's |F| (`force`, N) and the
         external torques (`external`, Nm): (the rate along it, the force loop's rate, |F|).
@@ -285,7 +275,7 @@ class ContourTracker(DiscreteBlocksSystem):
         else:
             x["over_limit"][0] = 0.0
         if known:
-            x["indentation"][0] = self._indentation_m(force, estimate)
+            x["indentation"][0] = indentation_from_estimate_m(force, estimate)
         self._write_blocks(
             discrete_state,
             {

@@ -59,7 +59,7 @@ def surface_point_from_lines(line_a, line_b, length_m, max_gap_m=0.005):
 
 class LineContactLocator(LeafSystem):
     """Collects contact points while the arm moves along an object: every time the
-    forearm has turned by MIN_TURN_RAD since the last stored line, the two lines' intersection
+    forearm has turned by `min_turn_rad` (MIN_TURN_RAD unless given) since the last stored line, the two lines' intersection
     gives a point (`surface_point_from_lines` of the two `surface_line`s). The lines come from the model's kinematics at
     the observer's link angles (seed 000 eqs. 7-8). Sees encoder-derived angles only.
 
@@ -77,8 +77,9 @@ class LineContactLocator(LeafSystem):
         points: [count, t1, x1, y1, z1, t2, ...]: the points found so far (s, m, world frame).
     """
 
-    def __init__(self, arm_model: ArmModel, period_s: float = 0.001):
+    def __init__(self, arm_model: ArmModel, period_s: float = 0.001, min_turn_rad: float = MIN_TURN_RAD):
         super().__init__()
+        self._min_turn_rad = min_turn_rad
         n = arm_model.arm.num_joints
         self._model = arm_model
         self._radius = arm_model.arm.params.forearm_radius_m
@@ -113,7 +114,7 @@ class LineContactLocator(LeafSystem):
         if memory["line"] is None:
             memory["line"] = line
         else:
-            if np.arccos(np.clip(memory["line"][1] @ axis, -1.0, 1.0)) >= MIN_TURN_RAD:
+            if np.arccos(np.clip(memory["line"][1] @ axis, -1.0, 1.0)) >= self._min_turn_rad:
                 point = surface_point_from_lines(memory["line"], line, self._length)
                 if point is not None and memory["count"] < CAPACITY:
                     points = memory["points"].copy()

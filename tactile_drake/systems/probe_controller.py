@@ -5,11 +5,19 @@ import functools
 
 import numpy as np
 
+from tactile_drake.arm_model import ArmModel
 from tactile_drake.arms import ElasticArm
+from tactile_drake.contour_following import along_surface_rate, contact_normal_in_joint_space
+from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.systems.press_controller import TSETSERUKOU_PRESS_GAINS, PressGains, motor_pd_torque_nm, press_reference_rate
 
 APPROACH, SLIDE, HOLD = 0, 1, 2
+# The slide's push counts as steady once it has stayed within this fraction of its set torque
+# for STEADY_DWELL_S: while it still settles, the forearm turns partly about the elbow and the
+# lines' meeting moves toward it (by 1-2 cm at 10 % of the turn).
+STEADY_FRACTION = 0.1
+STEADY_DWELL_S = 0.5
 
 
 def constant_velocity_reference(time_s, start_rad, velocity_rad_per_s, ramp_s):
@@ -41,22 +49,28 @@ class ProbeController(DiscreteBlocksSystem):
     Input ports:
         motor_angles_rad, motor_velocities_rad_per_s: from the encoders.
         external_torque_nm, model_gravity_torque_nm: from the gravity observer.
-        estimate_done: 1 once the contact estimator is done.
+        estimate: the contact estimator's ESTIMATE_FIELDS vector (its done flag ends the
+            approach).
         contact_distance_m: the estimator's running P_C (for the slide's force loop).
+        link_angles_rad: the observer's link angles; push_direction: the estimator's direction
+            of the contact force on the arm (for the slide's motion along the object).
     Output ports:
         motor_torque_command_nm: for the motor drive.
         motor_reference_rad: the references.
         phase: 0 approach, 1 slide, 2 hold.
-        sliding: 1 in the slide phase.
+        sliding: 1 in the slide phase once the pressing joint's torque has held within
+            STEADY_FRACTION of its set value for STEADY_DWELL_S.
 
     Args:
         start_angles_rad, velocity_rad_per_s: the constant-velocity motion (after `ramp_s`).
         reference: instead, any motion: a function of time (s) giving motor references (rad).
         hold_torque_nm: the command until the first sample (the start pose's gravity torque).
         safety_torque_nm: per joint, the external torque that stops the motion.
-        slide_velocity_rad_per_s: after the estimate, move on at these joint velocities while
-            the pressing joint holds `slide_force_n` at the estimated contact (seed 000 III-C:
-            the forearm moves along the object); None holds still.
+        slide_velocity_rad_per_s: after the estimate, move on at these joint velocities, less
+            their part that would press the contact in or lift it off (`along_surface_rate`
+            with g = J_c^T n at the estimated contact, over the moving and the pressing
+            joints), while the pressing joint trims the force to `slide_force_n` (seed 000
+            III-C: the forearm rolls along the object); None holds still.
         press_joint: the joint that presses (for the slide's force loop).
     """
 
@@ -84,6 +98,7 @@ class ProbeController(DiscreteBlocksSystem):
         self._safety = np.asarray(safety_torque_nm, dtype=float)
         self._slide = None if slide_velocity_rad_per_s is None else np.asarray(slide_velocity_rad_per_s, dtype=float)
         self._slide_force_n = slide_force_n
+        self._model = ArmModel(arm.name)
         self._joint = press_joint
         self._direction = float(np.sign(np.asarray(velocity_rad_per_s)[press_joint]) or 1.0)
         self._gains = gains
@@ -92,11 +107,13 @@ class ProbeController(DiscreteBlocksSystem):
         self._rates_port = self.DeclareVectorInputPort("motor_velocities_rad_per_s", n)
         self._external_port = self.DeclareVectorInputPort("external_torque_nm", n)
         self._gravity_port = self.DeclareVectorInputPort("model_gravity_torque_nm", n)
-        self._done_port = self.DeclareVectorInputPort("estimate_done", 1)
+        self._estimate_port = self.DeclareVectorInputPort("estimate", len(ESTIMATE_FIELDS))
         self._distance_port = self.DeclareVectorInputPort("contact_distance_m", 1)
+        self._link_port = self.DeclareVectorInputPort("link_angles_rad", n)
+        self._push_port = self.DeclareVectorInputPort("push_direction", 3)
         self._declare_blocks(
-            {"reference": n, "phase": 1, "command": n},
-            initial={"reference": self._reference(0.0), "phase": APPROACH, "command": hold_torque_nm},
+            {"reference": n, "phase": 1, "command": n, "steady": 1, "band_since": 1},
+            initial={"reference": self._reference(0.0), "phase": APPROACH, "command": hold_torque_nm, "steady": 0.0, "band_since": -1.0},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
         self._declare_block_output("motor_torque_command_nm", "command")
@@ -105,7 +122,14 @@ class ProbeController(DiscreteBlocksSystem):
         self.DeclareVectorOutputPort("sliding", 1, self._calc_sliding, {self.xd_ticket()})
 
     def _calc_sliding(self, context, output):
-        output.SetFromVector([float(self._read_blocks(context)["phase"][0] == SLIDE)])
+        output.SetFromVector(self._read_blocks(context)["steady"])
+
+    def _slide_rate(self, link_angles_rad, distance_m, push_direction):
+        """The slide's joint rates along the object at the estimated contact."""
+        _, J = self._model.forearm_point_jacobian(link_angles_rad, distance_m)
+        moving = (self._slide != 0.0).astype(float)
+        moving[self._joint] = 1.0
+        return along_surface_rate(self._slide, contact_normal_in_joint_space(J, push_direction) * moving)
 
     def _update(self, context, discrete_state):
         if context.get_time() == 0.0:
@@ -115,19 +139,22 @@ class ProbeController(DiscreteBlocksSystem):
         external = self._external_port.Eval(context)
         if np.any(np.abs(external) > self._safety):
             phase = HOLD
-        elif phase == APPROACH and self._done_port.Eval(context)[0]:
+        elif phase == APPROACH and self._estimate_port.Eval(context)[ESTIMATE["done"]]:
             phase = HOLD if self._slide is None else SLIDE
-        reference = x["reference"]
+        reference, band_since = x["reference"], -1.0
         if phase == APPROACH:
             reference = self._reference(context.get_time())
         elif phase == SLIDE:
             j, T, g = self._joint, self._period_s, self._gains
             resisting = -self._direction * external[j]
-            setpoint = self._slide_force_n * self._distance_port.Eval(context)[0]
-            reference = reference + self._slide * T
+            distance = self._distance_port.Eval(context)[0]
+            setpoint = self._slide_force_n * distance
+            reference = reference + T * self._slide_rate(self._link_port.Eval(context), distance, self._push_port.Eval(context))
             reference[j] += T * press_reference_rate(
                 resisting, setpoint, self._direction, g.force_gain_rad_per_nm_s, g.max_press_rate_rad_per_s
             )
+            if abs(resisting - setpoint) <= STEADY_FRACTION * setpoint:
+                band_since = x["band_since"][0] if x["band_since"][0] >= 0 else context.get_time()
         command = motor_pd_torque_nm(
             reference,
             self._angles_port.Eval(context),
@@ -136,4 +163,7 @@ class ProbeController(DiscreteBlocksSystem):
             self._gains.motor_damping_nm_s_per_rad,
             self._gravity_port.Eval(context),
         )
-        self._write_blocks(discrete_state, {"reference": reference, "phase": float(phase), "command": command})
+        steady = float(0.0 <= band_since <= context.get_time() - STEADY_DWELL_S)
+        self._write_blocks(
+            discrete_state, {"reference": reference, "phase": float(phase), "command": command, "steady": steady, "band_since": band_since}
+        )
