@@ -58,6 +58,11 @@ def main():
             f"{TABLE_II_STIFFNESS_N_PER_M.get(material, float('inf')):8.0f} {s['classification']!s:>9}/{s['classification_true']!s:<10}"
         )
     print("\ncontact point error (torque ratio): " + ", ".join(f"{m} {1000 * r.summary['contact_point_error_m']:.1f} mm" for m, r in results.items()))
+    print("contact flagged (gravity observer) after the first true touch, at the true force:")
+    for material, result in results.items():
+        s = result.summary
+        delay = s["first_contact_time_s"] - s["first_contact_time_true_s"]
+        print(f"  {material:14} {1000 * delay:6.0f} ms  {s['contact_force_at_detection_n']:.2f} N")
     figure = plot_stiffness_study({m: r.log for m, r in results.items()}, {m: r.summary for m, r in results.items()}, out)
     print(f"wrote {figure}")
 

@@ -67,9 +67,13 @@ def observer_benchmark(speed_factors=(1, 2, 3, 4), contact_scenario=None, progre
             log = collect_log(station, context)
             t = log["time_s"]
             true = _first(t, log["contact_truth"][:, 3] > 0)
+            force = log["contact_truth"][:, 3]
             for name, key in (("gravity", "contact_flags"), ("momentum", "momentum_contact_flags")):
-                flagged = _first(t, log[key].any(axis=1))
+                mask = log[key].any(axis=1)
+                flagged = _first(t, mask)
                 row[f"latency_{name}_s"] = None if flagged is None or true is None else flagged - true
+                # The true force when the flag rose: how hard the arm touched before it knew.
+                row[f"force_at_detection_{name}_n"] = float(force[np.argmax(mask)]) if mask.any() else None
         rows.append(row)
         progress(f"speed x{f}: {row}")
     return rows

@@ -71,6 +71,22 @@ def along_surface_rate(rate, normal):
     return along * np.linalg.norm(rate) / size
 
 
+def press_sign(external_torque_nm, side_normal, joint):
+    """Which way `joint` turns to press the forearm into the object it has just met, from every
+    joint's external torque: +1 or -1.
+
+    A push of F along s n on the forearm (n a normal of its side in the arm's plane, s = +1 or -1
+    the side the object is on) gives tau_ext = s F g with g = J_c^T n; `side_normal` is g at the
+    middle of the forearm, whose direction in joint space differs little from the true contact's
+    (in the plane, g = (d + L_1 cos theta_4, d) for the shoulder and the elbow). So
+    s = sign(tau_ext . g), read off the joint that feels most: at first touch near the elbow the
+    elbow's own torque is still under its noise while the shoulder's is not. The joint presses
+    by moving the contact along -s n: the sign -s sign(g_joint)."""
+    g = np.asarray(side_normal, dtype=float)
+    side = np.sign(np.asarray(external_torque_nm, dtype=float) @ g)
+    return float(-side * np.sign(g[joint])) or 1.0
+
+
 def low_pass_direction(previous, new, fraction):
     """One step of a first-order lag on a unit direction: `fraction` (the period over the time
     constant, at most 1) of the way from `previous` toward `new`, normalised again."""

@@ -183,6 +183,10 @@ def _first_time(t, mask):
     return float(t[np.argmax(mask)]) if mask.any() else None
 
 
+def _at_first(values, mask):
+    return float(values[np.argmax(mask)]) if mask.any() else None
+
+
 def _common_contact_summary(scenario, station, log, status, rtf) -> dict:
     """The keys every task fills the same way: detection, the touching link, force figures."""
     t = log["time_s"]
@@ -201,6 +205,9 @@ def _common_contact_summary(scenario, station, log, status, rtf) -> dict:
         first_contact_time_true_s=_first_time(t, in_contact),
         first_contact_time_momentum_s=_first_time(t, log["momentum_contact_flags"].any(axis=1)),
         first_impact_time_s=_first_time(t, log["impact"][:, 0] > 0),
+        # How hard the arm touched before it knew: the true force when each flag first rose.
+        contact_force_at_detection_n=_at_first(force, flagged),
+        contact_force_at_detection_momentum_n=_at_first(force, log["momentum_contact_flags"].any(axis=1)),
         status=status,
     )
     if in_contact.any():

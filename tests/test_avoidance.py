@@ -92,12 +92,24 @@ VARIATIONS = {
 HALF_SIZE_M = {"cylinder": 0.09, "box": 0.06}
 
 
+# Wood, and the extremes of stiffness each shape is tested on: the log in sponge and in aluminium,
+# the box in rubber sponge and in aluminium. Every material was measured once over the four
+# variations (the box but for sponge, as above), and all pass: the tip 0.2-1.2 mm from the
+# target, mean force 1.71-2.07 N, at most 4.3 N, the log within 1.7 mm, the box's vertex within
+# 8.1 mm (rubber sponge; 2.2 mm on rubber, 1.4 mm on aluminium). Before `press_sign`, two of the
+# aluminium box's backed off the wrong way at a first touch near the elbow and stopped at 7.5 N.
+ROBUSTNESS = [("cylinder", m) for m in ("sponge", "wood", "aluminium")] + [("box", m) for m in ("rubber_sponge", "wood", "aluminium")]
+
+
 @pytest.mark.parametrize("variation", sorted(VARIATIONS))
-@pytest.mark.parametrize("shape", ("cylinder", "box"))
-def test_moved_and_resized_obstacle(shape, variation, out_dir):
+@pytest.mark.parametrize("shape, material", ROBUSTNESS)
+def test_moved_and_resized_obstacle(shape, material, variation, out_dir):
+    """The issue's +-30 % in position and size, with no retuning: reached, force held, the log
+    traced within 5 mm, the box's vertex within 1 cm."""
     (fx, fz), scale = VARIATIONS[variation]
     half = HALF_SIZE_M[shape]
-    summary = avoidance(shape, "wood", f"{out_dir}/{shape}_{variation.replace(' ', '_')}", (fx * half, fz * half), scale)
+    name = f"{shape}_{material}_{variation.replace(' ', '_')}"
+    summary = avoidance(shape, material, f"{out_dir}/{name}", (fx * half, fz * half), scale)
     check_reach_and_force(summary)
     if shape == "cylinder":
         assert summary["contour_error_max_m"] <= 0.005

@@ -10,6 +10,7 @@ from tactile_drake.contour_following import (
     force_from_joint_torque_n,
     low_pass_direction,
     planar_inverse_kinematics,
+    press_sign,
     series_contact_stiffness_n_per_m,
     tangential_rate,
     toward_target_rate,
@@ -66,6 +67,18 @@ def test_along_surface_rate_has_no_part_along_the_normal_either_way():
     assert along_surface_rate([2.0, 1.0], g) @ g == pytest.approx(0.0, abs=1e-12)
     np.testing.assert_allclose(along_surface_rate([0.3, 0.4], g), [0.0, 0.0])  # straight along g
     np.testing.assert_allclose(along_surface_rate([1.0, 0.0], [0.0, 0.0]), [1.0, 0.0])
+
+
+def test_press_sign_reads_the_side_off_the_joint_that_feels_most():
+    """Hand-worked, in the plane: at mid-forearm (d = 0.12 m, L_1 = 0.308 m, theta_4 = 33 deg)
+    g = (d + L_1 cos theta_4, 0, 0, d) = (0.378, 0, 0, 0.12). A first touch near the elbow: the
+    shoulder reads 0.046 Nm, the elbow -0.008 Nm (its noise). tau . g = 0.0164 > 0: the object
+    pushes along +n, and the elbow presses with -1. The elbow's sign alone would say +1."""
+    g = np.array([0.12 + 0.308 * np.cos(np.radians(33.0)), 0.0, 0.0, 0.12])
+    np.testing.assert_allclose(g[0], 0.378, atol=5e-4)
+    assert press_sign([0.046, 0.0, 0.0, -0.008], g, 3) == -1.0
+    assert press_sign([-0.378, 0.0, 0.0, -0.12], g, 3) == 1.0  # a push from the other side
+    assert press_sign(np.zeros(4), g, 3) == 1.0  # nothing felt: a defined default
 
 
 def test_series_stiffness_of_object_and_joint_impedance():

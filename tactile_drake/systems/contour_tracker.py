@@ -10,6 +10,7 @@ from tactile_drake.contour_following import (
     force_from_joint_torque_n,
     force_correction_rate,
     low_pass_direction,
+    press_sign,
     series_contact_stiffness_n_per_m,
     tangential_rate,
     toward_target_rate,
@@ -77,8 +78,9 @@ class ContourTracker(DiscreteBlocksSystem):
 
     free      the desired angles move toward the target at constant joint-space speed (slower
               until the first contact: the impact's force grows with the speed);
-    back_off  on the first contact (the observer's flag) the elbow turns back until the flag has
-              been down for `back_off_clear_s`;
+    back_off  on the first contact (the observer's flag) the elbow turns back, the way that all
+              joints' torques say (`press_sign`), until the flag has been down for
+              `back_off_clear_s`;
     probe     the elbow alone turns back into the object at the probe speed, the impedance stiff,
               while the contact estimator measures the object's stiffness (seed eqs. 2-6);
     follow    with the joint stiffness set from the object's class (softer against dangerous
@@ -163,6 +165,13 @@ class ContourTracker(DiscreteBlocksSystem):
         blend = np.clip(seconds_since_probe / p.stiffness_blend_s, 0.0, 1.0) if p.stiffness_blend_s > 0 else 1.0
         return p.probe_stiffness_nm_per_rad ** (1.0 - blend) * target**blend
 
+    def _side_normal(self, link):
+        """g = J_c^T n at the middle of the forearm, n its side's normal in the arm's plane."""
+        elbow, tip = self._model.forearm_line_m(link)
+        normal = np.cross([0.0, 1.0, 0.0], tip - elbow)
+        _, J = self._model.forearm_point_jacobian(link, 0.5 * np.linalg.norm(tip - elbow))
+        return contact_normal_in_joint_space(J, normal / np.linalg.norm(normal))
+
     def _follow(self, context, link, desired, estimate, stiffness, force, external, x, heading):
         """One step of following the outline, from the estimator's |F| (`force`, N) and the
         external torques (`external`, Nm): (the rate along it, the force loop's rate, |F|).
@@ -228,8 +237,7 @@ class ContourTracker(DiscreteBlocksSystem):
                 stiffness = self._class_stiffness(estimate, t - x["probe_end"][0])
             elif contact and not known:
                 stage, since = BACK_OFF, -1.0
-                press = -np.sign(external[p.probe_joint])
-                x["press_sign"][0] = press or 1.0
+                x["press_sign"][0] = press_sign(external, self._side_normal(link), p.probe_joint)
                 elbow[p.probe_joint] = x["press_sign"][0]
             else:
                 ease = np.clip((t - p.start_s) / p.start_ramp_s, 0.0, 1.0) if p.start_ramp_s > 0 else float(t >= p.start_s)
