@@ -32,16 +32,12 @@ def _rising_edges(flags) -> int:
     return int(np.sum(np.diff(any_flag, prepend=0) > 0))
 
 
-def _first(t, mask):
-    return float(t[np.argmax(mask)]) if mask.any() else None
-
-
 def observer_benchmark(speed_factors=(1, 2, 3, 4), contact_scenario=None, progress=print) -> list:
     """One row per speed factor: false detections of each observer in 10 s of free motion, and
     each one's detection latency after the first true contact of the probe scenario driven at
     f times its speed."""
     from tactile_drake.probe_diagram import build_stiffness_probe
-    from tactile_drake.runner import collect_log, simulate
+    from tactile_drake.runner import at_first, collect_log, simulate
 
     rows = []
     for f in speed_factors:
@@ -66,14 +62,14 @@ def observer_benchmark(speed_factors=(1, 2, 3, 4), contact_scenario=None, progre
             _, _, context = simulate(station, probe, progress=False)
             log = collect_log(station, context)
             t = log["time_s"]
-            true = _first(t, log["contact_truth"][:, 3] > 0)
+            true = at_first(t, log["contact_truth"][:, 3] > 0)
             force = log["contact_truth"][:, 3]
             for name, key in (("gravity", "contact_flags"), ("momentum", "momentum_contact_flags")):
                 mask = log[key].any(axis=1)
-                flagged = _first(t, mask)
+                flagged = at_first(t, mask)
                 row[f"latency_{name}_s"] = None if flagged is None or true is None else flagged - true
                 # The true force when the flag rose: how hard the arm touched before it knew.
-                row[f"force_at_detection_{name}_n"] = float(force[np.argmax(mask)]) if mask.any() else None
+                row[f"force_at_detection_{name}_n"] = at_first(force, mask)
         rows.append(row)
         progress(f"speed x{f}: {row}")
     return rows

@@ -128,7 +128,7 @@ def press_summary(scenario: Scenario, station: Station, log: dict, status: str, 
     in_contact = truth[:, 3] > 0
     summary.update(
         contact_detected=bool(pressing.any()),
-        first_contact_time_s=_first_time(t, pressing),
+        first_contact_time_s=at_first(t, pressing),
         contact_force_setpoint_n=scenario.press.force_setpoint_n,
     )
     if in_contact.any():
@@ -179,11 +179,8 @@ def _on_forearm_tip(station: Station, X_WF, point_W) -> bool:
     return bool(along > station.arm.params.forearm_length_m)
 
 
-def _first_time(t, mask):
-    return float(t[np.argmax(mask)]) if mask.any() else None
-
-
-def _at_first(values, mask):
+def at_first(values, mask):
+    """The value (a time, a force) at the first sample where `mask` holds; None if it never does."""
     return float(values[np.argmax(mask)]) if mask.any() else None
 
 
@@ -194,6 +191,7 @@ def _common_contact_summary(scenario, station, log, status, rtf) -> dict:
     force = truth[:, 3]
     in_contact = force > 0
     flagged = log["contact_flags"].any(axis=1)
+    flagged_momentum = log["momentum_contact_flags"].any(axis=1)
     summary = dict.fromkeys(SUMMARY_KEYS)
     summary.update(
         task=scenario.task,
@@ -201,13 +199,13 @@ def _common_contact_summary(scenario, station, log, status, rtf) -> dict:
         duration_s=scenario.duration_s,
         real_time_factor=rtf,
         contact_detected=bool(flagged.any()),
-        first_contact_time_s=_first_time(t, flagged),
-        first_contact_time_true_s=_first_time(t, in_contact),
-        first_contact_time_momentum_s=_first_time(t, log["momentum_contact_flags"].any(axis=1)),
-        first_impact_time_s=_first_time(t, log["impact"][:, 0] > 0),
+        first_contact_time_s=at_first(t, flagged),
+        first_contact_time_true_s=at_first(t, in_contact),
+        first_contact_time_momentum_s=at_first(t, flagged_momentum),
+        first_impact_time_s=at_first(t, log["impact"][:, 0] > 0),
         # How hard the arm touched before it knew: the true force when each flag first rose.
-        contact_force_at_detection_n=_at_first(force, flagged),
-        contact_force_at_detection_momentum_n=_at_first(force, log["momentum_contact_flags"].any(axis=1)),
+        contact_force_at_detection_n=at_first(force, flagged),
+        contact_force_at_detection_momentum_n=at_first(force, flagged_momentum),
         status=status,
     )
     if in_contact.any():
@@ -245,7 +243,7 @@ def stiffness_probe_summary(scenario: Scenario, station: Station, log: dict, sta
     summary = _common_contact_summary(scenario, station, log, status, rtf)
     estimate = log["estimate"]
     done = estimate[:, ESTIMATE["done"]] > 0
-    summary["estimate_time_s"] = _first_time(log["time_s"], done)
+    summary["estimate_time_s"] = at_first(log["time_s"], done)
     if not done.any():
         return summary
     i = int(np.argmax(done))

@@ -98,6 +98,11 @@ class ProbeController(DiscreteBlocksSystem):
         self._safety = np.asarray(safety_torque_nm, dtype=float)
         self._slide = None if slide_velocity_rad_per_s is None else np.asarray(slide_velocity_rad_per_s, dtype=float)
         self._slide_force_n = slide_force_n
+        # The joints whose rates the slide moves along the object: the sliding and the pressing.
+        self._slide_joints = None
+        if self._slide is not None:
+            self._slide_joints = (self._slide != 0.0).astype(float)
+            self._slide_joints[press_joint] = 1.0
         self._model = ArmModel(arm.name)
         self._joint = press_joint
         self._direction = float(np.sign(np.asarray(velocity_rad_per_s)[press_joint]) or 1.0)
@@ -127,9 +132,7 @@ class ProbeController(DiscreteBlocksSystem):
     def _slide_rate(self, link_angles_rad, distance_m, push_direction):
         """The slide's joint rates along the object at the estimated contact."""
         _, J = self._model.forearm_point_jacobian(link_angles_rad, distance_m)
-        moving = (self._slide != 0.0).astype(float)
-        moving[self._joint] = 1.0
-        return along_surface_rate(self._slide, contact_normal_in_joint_space(J, push_direction) * moving)
+        return along_surface_rate(self._slide, contact_normal_in_joint_space(J, push_direction) * self._slide_joints)
 
     def _update(self, context, discrete_state):
         if context.get_time() == 0.0:
