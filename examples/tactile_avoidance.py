@@ -38,10 +38,13 @@ def main(default_scenario: str = "avoid_cylinder.yaml", description: str = __doc
     s = result.summary
     k, k_true = s["stiffness_estimate_n_per_m"], s["stiffness_true_n_per_m"]
     print(f"status {s['status']}; stages: {' -> '.join(s['stages_reached'])}")
-    print(
-        f"object stiffness {k if k is None else round(k)} N/m (truth {k_true if k_true is None else round(k_true)} N/m), "
-        f"class {s['classification']} (truth {s['classification_true']})"
-    )
+    if k is None:
+        print("object stiffness not measured (the elbow never probed it)")
+    else:
+        print(
+            f"object stiffness {round(k)} N/m (truth {k_true if k_true is None else round(k_true)} N/m), "
+            f"class {s['classification']} (truth {s['classification_true']})"
+        )
     mean = s["mean_contact_force_n"]
     print(
         f"contact force while following: mean {mean if mean is None else round(mean, 2)} N for a set "
@@ -52,6 +55,8 @@ def main(default_scenario: str = "avoid_cylinder.yaml", description: str = __doc
         f"{_mm(s['contour_error_max_m'])} of the surface (rms {_mm(s['contour_error_rms_m'])})"
         + (f"; vertex found within {_mm(s.get('vertex_error_m'))}" if "vertex_estimated_m" in s else "")
     )
+    if s.get("target_blocked_by"):
+        print(f"target blocked: the first contact was on the {s['target_blocked_by'].replace('_', ' ')}, which has no way round")
     print(f"target reached: {s['target_reached']} (tip {_mm(s['final_position_error_m'])} from it)")
     print(f"wrote {out}/summary.json, log.npz, contour.png, force.png, avoidance.html")
 

@@ -15,7 +15,7 @@ from tactile_drake.shape import (
     quadratic_bspline,
 )
 from tactile_drake.systems.contact_estimator import ESTIMATE
-from tactile_drake.systems.contour_tracker import FAULT, FOLLOW, REACHED, STAGE_NAMES
+from tactile_drake.systems.contour_tracker import BLOCKED, FAULT, FOLLOW, REACHED, STAGE_NAMES
 
 # Contact points are averaged into about one control point per this much of the traced outline.
 CONTROL_POINT_SPACING_M = 0.01
@@ -128,6 +128,7 @@ def avoidance_summary(scenario: Scenario, station, log: dict, status: str, rtf: 
     following = (stage == FOLLOW) & (force > 0)
     summary.update(
         target_reached=bool(error <= scenario.avoidance.target_tolerance_m),
+        target_blocked_by="upper_arm" if (stage == BLOCKED).any() else None,
         final_position_error_m=error,
         target_tip_m=target_tip.tolist(),
         contact_force_setpoint_n=scenario.avoidance.force_setpoint_n,

@@ -87,6 +87,17 @@ def press_sign(external_torque_nm, side_normal, joint):
     return float(-side * np.sign(g[joint])) or 1.0
 
 
+def on_upper_arm(elbow_torque_integral_nm_s, upper_arm_torque_integral_nm_s, max_ratio):
+    """Whether a contact is on the upper arm, from the sizes of the elbow's and of the upper arm's
+    joints' external torques integrated over the same time. A force on the upper arm gives the
+    elbow nothing; one on the forearm square to it at d from the elbow gives tau_4 / tau_1 =
+    d / (d + L_1 cos theta_4) (0.27 at d = 0.1 m, theta_4 = 30 deg; 0.05 only within 15 mm of the
+    elbow, where the forearm cannot be slid along anyway). Integrals, not one sample: the elbow's
+    own noise, some 0.005 Nm, averages out of them."""
+    upper = upper_arm_torque_integral_nm_s
+    return upper > 0.0 and elbow_torque_integral_nm_s < max_ratio * upper
+
+
 def low_pass_direction(previous, new, fraction):
     """One step of a first-order lag on a unit direction: `fraction` (the period over the time
     constant, at most 1) of the way from `previous` toward `new`, normalised again."""

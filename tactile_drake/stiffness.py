@@ -80,14 +80,29 @@ def arm_contact_stiffness_n_per_m(moment_arms_m, joint_stiffness_nm_per_rad):
     return 1.0 / np.sum(arms**2 / np.asarray(joint_stiffness_nm_per_rad, dtype=float))
 
 
+# A hydroelastic object's pressure grows linearly with depth below its surface, p = E d / h, and
+# the force is the pressure integrated over the part of the rigid forearm's surface inside it.
+# Pressed in by delta: a flat on a face, F = E A delta / h (n = 1); the forearm (radius R, length
+# L) along a face, F = (4/3) sqrt(2 R) E L delta^1.5 / h; a sphere, or the forearm across a log,
+# F = pi R E delta^2 / h (n = 2); the forearm across a box's 90-degree edge, each slice along the
+# edge a flat chord of length 2 d_y in the wedge at depth d_y = delta - y^2 / (2 R), carrying
+# E d_y^2 / (sqrt(2) h), so F = (16/15) sqrt(R) E delta^2.5 / h (n = 2.5); a point into a corner,
+# n = 3. One rise from the flag on does not pin n: it trades off against theta_0, and the fit
+# ends on its bound for every object (measured with the bound at 3, from sponge to aluminium).
+# The bound is therefore a prior, and 2 is the forearm across a round object. At 3 the sponge
+# box's vertex came 10 mm nearer the truth (its forearm sinks 29.5 mm at 2 N, the law at n = 2
+# says 18.6 mm) but the sponge log's contour went 8 mm off, over the 5 mm allowed.
+MAX_CONTACT_EXPONENT = 2.0
+
+
 def fit_contact_law(motor_angle_rad, force_n, lever_m, arm_stiffness_n_per_m, min_force_n: float = 0.2):
     """The object's force-indentation law F = c delta^n from one rise of force at constant
     joint velocity, for the indentation at forces other than the two levels (a hydroelastic
     contact stiffens as it deepens: n = 1.5-2, so F / k_o misjudges it). The joint angle is
     theta = theta_0 + (delta(F) + F / k_r) / lever, with delta(F) = (F / c)^(1/n): theta_0 (the
-    first touch), c and n by least squares on the samples above `min_force_n`, with n kept within
-    the elastic contact laws' range, 1 (a flat punch) through 1.5 (Hertz) to 2 (a cone or wedge):
-    from the flag on, the samples seldom hold the first touch, and n trades off against theta_0.
+    first touch), c and n by least squares on the samples above `min_force_n`, with n kept
+    between 1 (a flat) and MAX_CONTACT_EXPONENT: from the flag on, the samples seldom hold the
+    first touch, and n trades off against theta_0 (see MAX_CONTACT_EXPONENT: the bound is a prior).
 
     Returns (c in N/m^n, n); None with too few samples or no fit."""
     from scipy.optimize import least_squares
@@ -108,7 +123,7 @@ def fit_contact_law(motor_angle_rad, force_n, lever_m, arm_stiffness_n_per_m, mi
     # Start from a linear law through the secant.
     k0 = max((force[-1] - force[0]) / max(abs(theta[-1] - theta[0]) * lever_m - (force[-1] - force[0]) * compliance, 1e-6), 1.0)
     x0 = [theta[0] - sign * (force[0] / k0 + force[0] * compliance) / lever_m, np.log(k0), 1.5]
-    fit = least_squares(residual, x0, bounds=([-np.inf, -50.0, 1.0], [np.inf, 50.0, 2.0]))
+    fit = least_squares(residual, x0, bounds=([-np.inf, -50.0, 1.0], [np.inf, 50.0, MAX_CONTACT_EXPONENT]))
     if not fit.success:
         return None
     return float(np.exp(fit.x[1])), float(fit.x[2])

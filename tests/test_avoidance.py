@@ -60,8 +60,8 @@ def test_round_obstacle(material, out_dir):
     assert summary["contour_traced_span_m"] >= 0.03
 
 
-# Not sponge: pressed at 2 N its vertex sinks 2-3 cm into the forearm, the successive lines no
-# longer pivot about one point, and the vertex comes out 26 mm off (issue 4 stays open on it).
+# Not sponge: at 2 N the forearm sinks 25-30 mm into its corner, more than the probe's law says
+# and more as it turns over it, and the vertex comes out 16 mm off (issue 4 stays open on it).
 @pytest.mark.parametrize("material", [m for m in MATERIALS if m != "sponge"])
 def test_box_vertex(material, out_dir):
     """(b) A box on one edge: reached, force held, its top vertex found within 1 cm."""
@@ -79,6 +79,7 @@ def test_summary_has_the_design_keys(out_dir):
     for key in ("contact_points_estimated_m", "contour_error_max_m", "contour_error_rms_m", "target_reached", "final_position_error_m", "max_contact_force_n", "mean_contact_force_n", "contact_force_setpoint_n"):
         assert written[key] is not None, key
     assert written["classification"] == written["classification_true"] == "dangerous"
+    assert written["target_blocked_by"] is None  # the forearm met the log: followed, not blocked
 
 
 # The obstacle moved and resized: shifts as fractions of its half-size in the arm's plane
@@ -161,3 +162,21 @@ def test_table_top(material, out_dir):
     assert summary["contour_error_max_m"] <= 0.005
     assert summary["contour_traced_span_m"] >= 0.08
     assert summary["classification"] == summary["classification_true"]
+
+
+# The extremes of stiffness and wood. Measured: the force peaks at 4.2 N on sponge (it is still
+# rising when the upper arm is recognised), 1.4 N on wood, 0.4 N on aluminium.
+@pytest.mark.parametrize("material", ("sponge", "wood", "aluminium"))
+def test_first_contact_on_the_upper_arm_blocks_the_target(material, out_dir):
+    """Issue 4: a thin log under the upper arm. The shoulder feels it and the elbow does not:
+    the tracker recognises the upper arm, turns the shoulder off the log and holds, the force
+    kept small, and reports the target blocked rather than pushing on or faulting."""
+    scenario = load_scenario(SCENARIOS / "avoid_upper_arm.yaml")
+    scenario.objects[0].material = material
+    summary = run(scenario, f"{out_dir}/upper_arm_{material}", progress=False, plots=False).summary
+    assert summary["contact_link"] == "upper_arm"  # the truth: the scenario does what it says
+    assert summary["status"] == "ok"
+    assert summary["stages_reached"] == ["free", "back_off", "blocked"]
+    assert summary["target_blocked_by"] == "upper_arm"
+    assert not summary["target_reached"]
+    assert summary["max_contact_force_n"] <= 10.0

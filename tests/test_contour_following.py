@@ -10,6 +10,7 @@ from tactile_drake.contour_following import (
     force_from_joint_torque_n,
     low_pass_direction,
     planar_inverse_kinematics,
+    on_upper_arm,
     press_sign,
     series_contact_stiffness_n_per_m,
     tangential_rate,
@@ -79,6 +80,17 @@ def test_press_sign_reads_the_side_off_the_joint_that_feels_most():
     assert press_sign([0.046, 0.0, 0.0, -0.008], g, 3) == -1.0
     assert press_sign([-0.378, 0.0, 0.0, -0.12], g, 3) == 1.0  # a push from the other side
     assert press_sign(np.zeros(4), g, 3) == 1.0  # nothing felt: a defined default
+
+
+def test_on_upper_arm_reads_the_elbows_share_of_the_torque():
+    """Hand-worked: 1 N square to the forearm at d = 0.1 m, theta_4 = 30 deg: tau_1 = 0.1 + 0.308
+    cos 30 deg = 0.367 Nm, tau_4 = 0.1 Nm, a share of 0.27: the forearm. The upper-arm log of
+    tests/test_avoidance: the shoulder 0.16 Nm, the elbow its noise, 0.004 Nm: the upper arm."""
+    tau_1 = 0.1 + 0.308 * np.cos(np.radians(30.0))
+    assert tau_1 == pytest.approx(0.367, abs=5e-4)
+    assert not on_upper_arm(0.1, tau_1, 0.05)
+    assert on_upper_arm(0.004, 0.16, 0.05)
+    assert not on_upper_arm(0.0, 0.0, 0.05)  # nothing felt: no claim
 
 
 def test_series_stiffness_of_object_and_joint_impedance():

@@ -10,6 +10,7 @@ from tactile_drake.contour_following import (
     force_from_joint_torque_n,
     force_correction_rate,
     low_pass_direction,
+    on_upper_arm,
     press_sign,
     series_contact_stiffness_n_per_m,
     tangential_rate,
@@ -19,9 +20,9 @@ from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS, i
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.systems.joint_impedance_controller import stiffness_for_class
 
-# The stages, in the order a run passes them.
-FREE, BACK_OFF, PROBE, FOLLOW, REACHED, FAULT = range(6)
-STAGE_NAMES = ("free", "back_off", "probe", "follow", "reached", "fault")
+# The stages, in the order a run passes them (blocked: the upper arm met the object).
+FREE, BACK_OFF, PROBE, FOLLOW, REACHED, FAULT, BLOCKED = range(7)
+STAGE_NAMES = ("free", "back_off", "probe", "follow", "reached", "fault", "blocked")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -67,6 +68,10 @@ class ContourTrackerParams:
     # Contact points are gathered while |F| is within this fraction of the set value (a point
     # from two lines at different indentations is off along the line).
     steady_force_fraction: float = 0.2
+    # A contact that lasts this long into the back-off, with the elbow's external torque under
+    # this share of the upper arm's joints' (both integrated over it), is on the upper arm.
+    upper_arm_confirm_s: float = 0.3
+    upper_arm_torque_ratio: float = 0.05
     safety_torque_nm: float = 2.5  # a larger external torque at any joint stops the arm (fault) ...
     safety_time_s: float = 0.02  # ... when it lasts this long (an impact's spike does not)
     target_tolerance_rad: float = 0.01  # desired and measured angles this near the target: reached
@@ -96,7 +101,12 @@ class ContourTracker(DiscreteBlocksSystem):
               stayed under `release_force_fraction` of the set value for `release_s` the arm
               is free;
     reached   the target is reached: hold;
-    fault     an external torque stayed over the safety limit: hold.
+    fault     an external torque stayed over the safety limit: hold;
+    blocked   the first contact was on the upper arm (`on_upper_arm`: the elbow feels none of
+              it after `upper_arm_confirm_s` of backing off): the upper arm's joints turn the
+              way the object pushes them until the flag has been down for `back_off_clear_s`,
+              then hold. In the arm's plane the shoulder alone carries the upper arm, so there
+              is no way round the object: the target is blocked.
 
     A contact after the stiffness is known goes straight to `follow`. The tracker sees the
     observer's link angles, contact flag and external torques and the estimator's outputs only.
@@ -142,9 +152,12 @@ class ContourTracker(DiscreteBlocksSystem):
         self._force_port = self.DeclareVectorInputPort("contact_force_n", 1)
         self._declare_blocks(
             {"desired": n, "rate": n, "stiffness": n, "stage": 1, "press_sign": 1, "since": 1,
-             "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1, "follow_start": 1, "force_integral": 1, "push": 3, "over_limit": 1},
+             "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1, "follow_start": 1, "force_integral": 1, "push": 3, "over_limit": 1,
+             "back_off_start": 1, "torque_sum": n, "away": n},
             initial={"desired": start_angles_rad, "stiffness": params.nominal_stiffness_nm_per_rad, "stage": FREE},
         )
+        # The joints that carry the upper arm: those before the elbow that move.
+        self._upper_arm = np.asarray(params.moving_joints, dtype=float) * (np.arange(n) < params.probe_joint)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
         for port, block in (
             ("desired_angles_rad", "desired"),
@@ -237,6 +250,8 @@ class ContourTracker(DiscreteBlocksSystem):
                 stiffness = self._class_stiffness(estimate, t - x["probe_end"][0])
             elif contact and not known:
                 stage, since = BACK_OFF, -1.0
+                x["back_off_start"][0] = t
+                x["torque_sum"][:] = 0.0
                 x["press_sign"][0] = press_sign(external, self._side_normal(link), p.probe_joint)
                 elbow[p.probe_joint] = x["press_sign"][0]
             else:
@@ -247,11 +262,25 @@ class ContourTracker(DiscreteBlocksSystem):
             wanted = -p.speed_rad_per_s * elbow
             if contact:
                 since = -1.0
+                x["torque_sum"] += T * external
+                upper = np.linalg.norm(self._upper_arm * x["torque_sum"])
+                if t - x["back_off_start"][0] >= p.upper_arm_confirm_s and on_upper_arm(
+                    abs(x["torque_sum"][p.probe_joint]), upper, p.upper_arm_torque_ratio
+                ):
+                    stage = BLOCKED
+                    x["away"][:] = self._upper_arm * np.sign(x["torque_sum"])
             elif since < 0:
                 since = t
             elif t - since >= p.back_off_clear_s:
                 stage, since = PROBE, t
                 stiffness = np.full_like(stiffness, p.probe_stiffness_nm_per_rad)
+        elif stage == BLOCKED:
+            if contact:
+                since = -1.0
+            elif since < 0:
+                since = t
+            if since < 0 or t - since < p.back_off_clear_s:
+                wanted = p.speed_rad_per_s * x["away"] / max(np.linalg.norm(x["away"]), 1.0)
         elif stage == PROBE:
             if known:
                 stage, since = FOLLOW, t
@@ -305,5 +334,8 @@ class ContourTracker(DiscreteBlocksSystem):
                 "force_integral": x["force_integral"] if stage == FOLLOW else 0.0,
                 "push": x["push"],
                 "over_limit": x["over_limit"],
+                "back_off_start": x["back_off_start"],
+                "torque_sum": x["torque_sum"],
+                "away": x["away"],
             },
         )
