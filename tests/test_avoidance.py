@@ -64,9 +64,11 @@ def test_round_obstacle(material, out_dir):
 # and more as it turns over it, and the vertex comes out 16 mm off (issue 4 stays open on it).
 @pytest.mark.parametrize("material", [m for m in MATERIALS if m != "sponge"])
 def test_box_vertex(material, out_dir):
-    """(b) A box on one edge: reached, force held, its top vertex found within 1 cm."""
+    """(b) A box on one edge: reached, force held, the arc traced over its vertex within 5 mm
+    and the vertex found within 1 cm."""
     summary = avoidance("box", material, f"{out_dir}/box_{material}")
     check_reach_and_force(summary)
+    assert summary["contour_error_max_m"] <= 0.005
     assert summary["vertex_estimated_m"] is not None
     assert summary["vertex_error_m"] <= 0.01
 
@@ -96,8 +98,9 @@ HALF_SIZE_M = {"cylinder": 0.09, "box": 0.06}
 # Wood, and the extremes of stiffness each shape is tested on: the log in sponge and in aluminium,
 # the box in rubber sponge and in aluminium. Every material was measured once over the four
 # variations (the box but for sponge, as above), and all pass: the tip 0.2-1.2 mm from the
-# target, mean force 1.71-2.07 N, at most 4.3 N, the log within 1.7 mm, the box's vertex within
-# 8.1 mm (rubber sponge; 2.2 mm on rubber, 1.4 mm on aluminium). Before `press_sign`, two of the
+# target, mean force 1.71-2.07 N, at most 4.3 N, the log within 1.7 mm, the box's outline within
+# 4.7 mm and its vertex within 8.1 mm (rubber sponge; 1.0 and 2.2 mm on rubber, 1.3 and 1.4 mm
+# on aluminium, 1.2 and 2.1 mm on wood). Before `press_sign`, two of the
 # aluminium box's backed off the wrong way at a first touch near the elbow and stopped at 7.5 N.
 ROBUSTNESS = [("cylinder", m) for m in ("sponge", "wood", "aluminium")] + [("box", m) for m in ("rubber_sponge", "wood", "aluminium")]
 
@@ -105,16 +108,15 @@ ROBUSTNESS = [("cylinder", m) for m in ("sponge", "wood", "aluminium")] + [("box
 @pytest.mark.parametrize("variation", sorted(VARIATIONS))
 @pytest.mark.parametrize("shape, material", ROBUSTNESS)
 def test_moved_and_resized_obstacle(shape, material, variation, out_dir):
-    """The issue's +-30 % in position and size, with no retuning: reached, force held, the log
-    traced within 5 mm, the box's vertex within 1 cm."""
+    """The issue's +-30 % in position and size, with no retuning: reached, force held, the
+    outline traced within 5 mm, the box's vertex within 1 cm."""
     (fx, fz), scale = VARIATIONS[variation]
     half = HALF_SIZE_M[shape]
     name = f"{shape}_{material}_{variation.replace(' ', '_')}"
     summary = avoidance(shape, material, f"{out_dir}/{name}", (fx * half, fz * half), scale)
     check_reach_and_force(summary)
-    if shape == "cylinder":
-        assert summary["contour_error_max_m"] <= 0.005
-    else:
+    assert summary["contour_error_max_m"] <= 0.005
+    if shape == "box":
         assert summary["vertex_error_m"] <= 0.01
 
 

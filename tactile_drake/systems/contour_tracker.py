@@ -77,6 +77,25 @@ class ContourTrackerParams:
     target_tolerance_rad: float = 0.01  # desired and measured angles this near the target: reached
 
 
+@dataclasses.dataclass
+class _Tick:
+    """What one update of the tracker read (once) and what its stage's step decided."""
+
+    t: float
+    link: np.ndarray  # the observer's link angles, rad
+    external: np.ndarray  # the observer's external torques, Nm
+    estimate: np.ndarray  # the estimator's ESTIMATE vector
+    contact: bool  # the observer's flag
+    known: bool  # the object's stiffness is measured
+    touching: bool  # the flag, with |F| over the release fraction of the set value
+    stage: int
+    since: float  # the stage's timer (its meaning is the stage's)
+    stiffness: np.ndarray  # the joint impedance's K, Nm/rad
+    force: float  # |F|, N: the estimator's, or the following's own reading
+    wanted: np.ndarray  # this stage's rate of the desired angles, rad/s (through the lag)
+    correction: np.ndarray  # the force loop's rate, rad/s (outside the lag)
+
+
 class ContourTracker(DiscreteBlocksSystem):
     """Reaches for a target, and when the arm meets an unknown obstacle, follows its outline at
     a constant contact force until the target is free (seed 000 section IV). Stages:
@@ -185,7 +204,7 @@ class ContourTracker(DiscreteBlocksSystem):
         _, J = self._model.forearm_point_jacobian(link, 0.5 * np.linalg.norm(tip - elbow))
         return contact_normal_in_joint_space(J, normal / np.linalg.norm(normal))
 
-    def _follow(self, context, link, desired, estimate, stiffness, force, external, x, heading):
+    def _along_outline(self, context, link, desired, estimate, stiffness, force, external, x, heading):
         """One step of following the outline, from the estimator's |F| (`force`, N) and the
         external torques (`external`, Nm): (the rate along it, the force loop's rate, |F|).
         Of the blocks `x` (updated), "distance" and "push" keep the contact's place and
@@ -227,115 +246,140 @@ class ContourTracker(DiscreteBlocksSystem):
         t = context.get_time()
         if t == 0.0:
             return  # the observers take their first sample now: hold until the next
-        p, T = self._params, self._period_s
+        p = self._params
         x = self._read_blocks(context)
-        stage, desired, since = int(x["stage"][0]), x["desired"], float(x["since"][0])
         contact = bool(self._contact_port.Eval(context)[0])
         estimate = self._estimate_port.Eval(context)
-        known = bool(estimate[ESTIMATE["done"]])
         force = float(self._force_port.Eval(context)[0])
-        external = self._external_port.Eval(context)
-        link = self._link_port.Eval(context)
-        stiffness = x["stiffness"]
+        n = len(x["desired"])
+        tick = _Tick(
+            t=t,
+            link=self._link_port.Eval(context),
+            external=self._external_port.Eval(context),
+            estimate=estimate,
+            contact=contact,
+            known=bool(estimate[ESTIMATE["done"]]),
+            touching=contact and force >= p.release_force_fraction * p.force_setpoint_n,
+            stage=int(x["stage"][0]),
+            since=float(x["since"][0]),
+            stiffness=x["stiffness"],
+            force=force,
+            wanted=np.zeros(n),
+            correction=np.zeros(n),
+        )
+        # A transition runs the new stage's step at once, but for back-off's own (as written).
+        if tick.stage == FREE:
+            self._free(tick, x)
+        if tick.stage == BACK_OFF:
+            self._back_off(tick, x)
+        elif tick.stage == BLOCKED:
+            self._blocked(tick, x)
+        elif tick.stage == PROBE:
+            self._probe(tick, x)
+        elif tick.stage == FOLLOW:
+            self._follow(context, tick, x)
+        self._write(discrete_state, tick, x)
 
-        wanted = np.zeros_like(desired)  # this stage's rate of the desired angles
-        correction = np.zeros_like(desired)  # the force loop's, outside the lag
-        elbow = np.zeros_like(desired)
-        elbow[p.probe_joint] = x["press_sign"][0]
-        touching = contact and force >= p.release_force_fraction * p.force_setpoint_n
-        if stage == FREE:
-            if touching and known:
-                stage, since = FOLLOW, t
-                x["follow_start"][0] = t
-                stiffness = self._class_stiffness(estimate, t - x["probe_end"][0])
-            elif contact and not known:
-                stage, since = BACK_OFF, -1.0
-                x["back_off_start"][0] = t
-                x["torque_sum"][:] = 0.0
-                x["press_sign"][0] = press_sign(external, self._side_normal(link), p.probe_joint)
-                elbow[p.probe_joint] = x["press_sign"][0]
-            else:
-                ease = np.clip((t - p.start_s) / p.start_ramp_s, 0.0, 1.0) if p.start_ramp_s > 0 else float(t >= p.start_s)
-                speed = p.speed_rad_per_s if known else p.approach_speed_rad_per_s
-                wanted = toward_target_rate(desired, p.target_rad, speed * ease)
-        if stage == BACK_OFF:
-            wanted = -p.speed_rad_per_s * elbow
-            if contact:
-                since = -1.0
-                x["torque_sum"] += T * external
-                upper = np.linalg.norm(self._upper_arm * x["torque_sum"])
-                if t - x["back_off_start"][0] >= p.upper_arm_confirm_s and on_upper_arm(
-                    abs(x["torque_sum"][p.probe_joint]), upper, p.upper_arm_torque_ratio
-                ):
-                    stage = BLOCKED
-                    x["away"][:] = self._upper_arm * np.sign(x["torque_sum"])
-            elif since < 0:
-                since = t
-            elif t - since >= p.back_off_clear_s:
-                stage, since = PROBE, t
-                stiffness = np.full_like(stiffness, p.probe_stiffness_nm_per_rad)
-        elif stage == BLOCKED:
-            if contact:
-                since = -1.0
-            elif since < 0:
-                since = t
-            if since < 0 or t - since < p.back_off_clear_s:
-                wanted = p.speed_rad_per_s * x["away"] / max(np.linalg.norm(x["away"]), 1.0)
-        elif stage == PROBE:
-            if known:
-                stage, since = FOLLOW, t
-                x["probe_end"][0] = x["follow_start"][0] = t
-            else:
-                wanted = p.probe_speed_rad_per_s * elbow
-        elif stage == FOLLOW:
-            stiffness = self._class_stiffness(estimate, t - x["probe_end"][0])
-            if contact and (touching or t - since < p.release_s):
-                if touching:
-                    since = t
-                heading = x["rate"] if t - x["follow_start"][0] >= p.heading_after_s else None
-                wanted, correction, force = self._follow(context, link, desired, estimate, stiffness, force, external, x, heading)
-            elif t - since >= p.release_s:
-                stage = FREE
+    def _elbow(self, x):
+        """The elbow's unit rate that presses into the object (`press_sign`)."""
+        elbow = np.zeros(len(x["desired"]))
+        elbow[self._params.probe_joint] = x["press_sign"][0]
+        return elbow
+
+    def _free(self, tick, x):
+        p, t = self._params, tick.t
+        if tick.touching and tick.known:
+            tick.stage, tick.since = FOLLOW, t
+            x["follow_start"][0] = t
+            tick.stiffness = self._class_stiffness(tick.estimate, t - x["probe_end"][0])
+        elif tick.contact and not tick.known:
+            tick.stage, tick.since = BACK_OFF, -1.0
+            x["back_off_start"][0] = t
+            x["torque_sum"][:] = 0.0
+            x["press_sign"][0] = press_sign(tick.external, self._side_normal(tick.link), p.probe_joint)
+        else:
+            ease = np.clip((t - p.start_s) / p.start_ramp_s, 0.0, 1.0) if p.start_ramp_s > 0 else float(t >= p.start_s)
+            speed = p.speed_rad_per_s if tick.known else p.approach_speed_rad_per_s
+            tick.wanted = toward_target_rate(x["desired"], p.target_rad, speed * ease)
+
+    def _back_off(self, tick, x):
+        p, t = self._params, tick.t
+        tick.wanted = -p.speed_rad_per_s * self._elbow(x)
+        if tick.contact:
+            tick.since = -1.0
+            x["torque_sum"] += self._period_s * tick.external
+            upper = np.linalg.norm(self._upper_arm * x["torque_sum"])
+            if t - x["back_off_start"][0] >= p.upper_arm_confirm_s and on_upper_arm(
+                abs(x["torque_sum"][p.probe_joint]), upper, p.upper_arm_torque_ratio
+            ):
+                tick.stage = BLOCKED
+                x["away"][:] = self._upper_arm * np.sign(x["torque_sum"])
+        elif tick.since < 0:
+            tick.since = t
+        elif t - tick.since >= p.back_off_clear_s:
+            tick.stage, tick.since = PROBE, t
+            tick.stiffness = np.full_like(tick.stiffness, p.probe_stiffness_nm_per_rad)
+
+    def _blocked(self, tick, x):
+        p = self._params
+        if tick.contact:
+            tick.since = -1.0
+        elif tick.since < 0:
+            tick.since = tick.t
+        if tick.since < 0 or tick.t - tick.since < p.back_off_clear_s:
+            tick.wanted = p.speed_rad_per_s * x["away"] / max(np.linalg.norm(x["away"]), 1.0)
+
+    def _probe(self, tick, x):
+        if tick.known:
+            tick.stage, tick.since = FOLLOW, tick.t
+            x["probe_end"][0] = x["follow_start"][0] = tick.t
+        else:
+            tick.wanted = self._params.probe_speed_rad_per_s * self._elbow(x)
+
+    def _follow(self, context, tick, x):
+        p, t = self._params, tick.t
+        tick.stiffness = self._class_stiffness(tick.estimate, t - x["probe_end"][0])
+        if tick.contact and (tick.touching or t - tick.since < p.release_s):
+            if tick.touching:
+                tick.since = t
+            heading = x["rate"] if t - x["follow_start"][0] >= p.heading_after_s else None
+            tick.wanted, tick.correction, tick.force = self._along_outline(
+                context, tick.link, x["desired"], tick.estimate, tick.stiffness, tick.force, tick.external, x, heading
+            )
+        elif t - tick.since >= p.release_s:
+            tick.stage = FREE
+
+    def _write(self, discrete_state, tick, x):
+        """What every stage shares: the target check, the rate's lag and the desired angles'
+        integral, the safety stop, the indentation; then all blocks out."""
+        p, T = self._params, self._period_s
+        desired, stage = x["desired"], tick.stage
         if stage in (FREE, FOLLOW) and np.all(np.abs(desired - p.target_rad) < p.target_tolerance_rad) and np.all(
-            np.abs(link - p.target_rad) < p.target_tolerance_rad
+            np.abs(tick.link - p.target_rad) < p.target_tolerance_rad
         ):
             stage = REACHED
         lag = min(1.0, T / p.rate_time_constant_s) if p.rate_time_constant_s > 0 else 1.0
-        rate = x["rate"] + lag * (wanted - x["rate"])
-        desired = desired + T * (rate + correction)
-        if not contact or stage not in (PROBE, FOLLOW):
-            force = 0.0
-        if np.max(np.abs(external)) > p.safety_torque_nm:
+        rate = x["rate"] + lag * (tick.wanted - x["rate"])
+        force = tick.force if tick.contact and stage in (PROBE, FOLLOW) else 0.0
+        if np.max(np.abs(tick.external)) > p.safety_torque_nm:
             x["over_limit"][0] += T
             if x["over_limit"][0] >= p.safety_time_s and stage != REACHED:
                 stage = FAULT
         else:
             x["over_limit"][0] = 0.0
-        if known:
-            x["indentation"][0] = indentation_from_estimate_m(force, estimate)
-        self._write_blocks(
-            discrete_state,
-            {
-                "desired": desired,
-                "rate": rate,
-                "stiffness": stiffness,
-                "stage": float(stage),
-                "press_sign": x["press_sign"],
-                "since": since,
-                "measure": float(stage == PROBE),
-                "following": float(
-                    stage == FOLLOW and contact and abs(force - p.force_setpoint_n) <= p.steady_force_fraction * p.force_setpoint_n
-                ),
-                "indentation": x["indentation"],
-                "force": force,
-                "distance": x["distance"],
-                "probe_end": x["probe_end"],
-                "follow_start": x["follow_start"],
-                "force_integral": x["force_integral"] if stage == FOLLOW else 0.0,
-                "push": x["push"],
-                "over_limit": x["over_limit"],
-                "back_off_start": x["back_off_start"],
-                "torque_sum": x["torque_sum"],
-                "away": x["away"],
-            },
+        if tick.known:
+            x["indentation"][0] = indentation_from_estimate_m(force, tick.estimate)
+        steady = abs(force - p.force_setpoint_n) <= p.steady_force_fraction * p.force_setpoint_n
+        x.update(
+            desired=desired + T * (rate + tick.correction),
+            rate=rate,
+            stiffness=tick.stiffness,
+            stage=float(stage),
+            since=tick.since,
+            measure=float(stage == PROBE),
+            following=float(stage == FOLLOW and tick.contact and steady),
+            force=force,
+            force_integral=x["force_integral"] if stage == FOLLOW else 0.0,
         )
+        self._write_blocks(discrete_state, x)
+
