@@ -166,8 +166,8 @@ def test_table_top(material, out_dir):
     assert summary["classification"] == summary["classification_true"]
 
 
-# The extremes of stiffness and wood. Measured: the force peaks at 4.2 N on sponge (it is still
-# rising when the upper arm is recognised), 1.4 N on wood, 0.4 N on aluminium.
+# The extremes of stiffness and wood. Measured: the force peaks at 0.4 N on sponge, 1.4 N on wood
+# and 4.2 N on aluminium (the impact of the approach at 6 deg/s).
 @pytest.mark.parametrize("material", ("sponge", "wood", "aluminium"))
 def test_first_contact_on_the_upper_arm_blocks_the_target(material, out_dir):
     """Issue 4: a thin log under the upper arm. The shoulder feels it and the elbow does not:

@@ -68,8 +68,11 @@ class ContourTrackerParams:
     # Contact points are gathered while |F| is within this fraction of the set value (a point
     # from two lines at different indentations is off along the line).
     steady_force_fraction: float = 0.2
-    # A contact that lasts this long into the back-off, with the elbow's external torque under
-    # this share of the upper arm's joints' (both integrated over it), is on the upper arm.
+    # A contact flag held without a break for this long while backing off with the elbow, the
+    # elbow's external torque under this share of the upper arm's joints' (both integrated over
+    # that time), is on the upper arm: backing off relieves a forearm contact, and its flag
+    # drops or flickers as the force fades (a forearm contact on sponge in the reach into a box,
+    # flickering, had its elbow's integral cancel out).
     upper_arm_confirm_s: float = 0.3
     upper_arm_torque_ratio: float = 0.05
     safety_torque_nm: float = 2.5  # a larger external torque at any joint stops the arm (fault) ...
@@ -121,10 +124,10 @@ class ContourTracker(DiscreteBlocksSystem):
               is free;
     reached   the target is reached: hold;
     fault     an external torque stayed over the safety limit: hold;
-    blocked   the first contact was on the upper arm (`on_upper_arm`: the elbow feels none of
-              it after `upper_arm_confirm_s` of backing off): the upper arm's joints turn the
-              way the object pushes them until the flag has been down for `back_off_clear_s`,
-              then hold. In the arm's plane the shoulder alone carries the upper arm, so there
+    blocked   the first contact was on the upper arm (`on_upper_arm`: its flag stays up through
+              `upper_arm_confirm_s` of backing off, and the elbow feels none of it): the upper
+              arm's joints turn the way the object pushes them until the flag has been down for
+              `back_off_clear_s`, then hold. In the arm's plane the shoulder alone carries the upper arm, so there
               is no way round the object: the target is blocked.
 
     A contact after the stiffness is known goes straight to `follow`. The tracker sees the
@@ -172,7 +175,7 @@ class ContourTracker(DiscreteBlocksSystem):
         self._declare_blocks(
             {"desired": n, "rate": n, "stiffness": n, "stage": 1, "press_sign": 1, "since": 1,
              "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1, "follow_start": 1, "force_integral": 1, "push": 3, "over_limit": 1,
-             "back_off_start": 1, "torque_sum": n, "away": n},
+             "held_since": 1, "torque_sum": n, "away": n},
             initial={"desired": start_angles_rad, "stiffness": params.nominal_stiffness_nm_per_rad, "stage": FREE},
         )
         # The joints that carry the upper arm: those before the elbow that move.
@@ -294,7 +297,7 @@ class ContourTracker(DiscreteBlocksSystem):
             tick.stiffness = self._class_stiffness(tick.estimate, t - x["probe_end"][0])
         elif tick.contact and not tick.known:
             tick.stage, tick.since = BACK_OFF, -1.0
-            x["back_off_start"][0] = t
+            x["held_since"][0] = t
             x["torque_sum"][:] = 0.0
             x["press_sign"][0] = press_sign(tick.external, self._side_normal(tick.link), p.probe_joint)
         else:
@@ -306,10 +309,13 @@ class ContourTracker(DiscreteBlocksSystem):
         p, t = self._params, tick.t
         tick.wanted = -p.speed_rad_per_s * self._elbow(x)
         if tick.contact:
+            if tick.since >= 0:  # the flag is up again after a break: start over
+                x["held_since"][0] = t
+                x["torque_sum"][:] = 0.0
             tick.since = -1.0
             x["torque_sum"] += self._period_s * tick.external
             upper = np.linalg.norm(self._upper_arm * x["torque_sum"])
-            if t - x["back_off_start"][0] >= p.upper_arm_confirm_s and on_upper_arm(
+            if t - x["held_since"][0] >= p.upper_arm_confirm_s and on_upper_arm(
                 abs(x["torque_sum"][p.probe_joint]), upper, p.upper_arm_torque_ratio
             ):
                 tick.stage = BLOCKED
