@@ -14,8 +14,6 @@ from tactile_drake.station import (
     add_line_locator,
     add_observers,
     finish,
-    log_common,
-    log_ports,
     set_resting_start,
 )
 from tactile_drake.systems.contact_estimator import ContactEstimator, StiffnessProbeParams
@@ -56,12 +54,13 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         meshcat: a pydrake Meshcat to draw to, or None.
     """
     builder = DiagramBuilder()
-    plant, scene_graph, arm, objects, sensor, encoders, drive, truth = add_elastic_arm_plant(builder, scenario)
+    parts = add_elastic_arm_plant(builder, scenario)
+    arm, encoders = parts.arm, parts.encoders
     avoidance = scenario.avoidance
     period = scenario.sensor.period_s
     link_start = np.radians(avoidance.start_angles_deg)
-    set_resting_start(plant, arm, link_start)
-    gravity_observer, momentum_observer = add_observers(builder, scenario, arm, encoders, sensor)
+    set_resting_start(parts.plant, arm, link_start)
+    gravity_observer, momentum_observer = add_observers(builder, scenario, parts)
     target = target_angles_rad(arm, avoidance)
     tracker_params = ContourTrackerParams(
         target_rad=target,
@@ -106,28 +105,21 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         builder.Connect(gravity_observer.GetOutputPort(name), impedance.GetInputPort(name))
     for name in ("motor_angles_rad", "motor_velocities_rad_per_s"):
         builder.Connect(encoders.GetOutputPort(name), impedance.GetInputPort(name))
-    builder.Connect(impedance.GetOutputPort("motor_torque_command_nm"), drive.GetInputPort("motor_torque_command_nm"))
+    builder.Connect(impedance.GetOutputPort("motor_torque_command_nm"), parts.drive.GetInputPort("motor_torque_command_nm"))
     lines = add_line_locator(
         builder, "contact_point_gatherer", arm, period, link_angles, tracker.GetOutputPort("following"), estimator.GetOutputPort("push_direction")
     )
     builder.Connect(tracker.GetOutputPort("indentation_m"), lines.GetInputPort("indentation_m"))
     builder.Connect(tracker.GetOutputPort("contact_distance_m"), lines.GetInputPort("contact_distance_m"))
 
-    loggers = log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer)
-    log_ports(
-        builder,
-        loggers,
-        {
-            "estimate": estimator.GetOutputPort("estimate"),
-            "contact_distance_m": estimator.GetOutputPort("contact_distance_m"),
-            "contact_force_estimate_n": tracker.GetOutputPort("contact_force_n"),
-            "stage": tracker.GetOutputPort("stage"),
-            "desired_angles_rad": tracker.GetOutputPort("desired_angles_rad"),
-            "stiffness_nm_per_rad": tracker.GetOutputPort("stiffness_nm_per_rad"),
-            "compliant_angles_rad": impedance.GetOutputPort("compliant_angles_rad"),
-        },
-        period,
-    )
-    station = finish(builder, scenario, plant, scene_graph, arm, objects, loggers, meshcat)
-    station.final_ports["line_points"] = lines.GetOutputPort("points")
-    return station
+    logs = {
+        "estimate": estimator.GetOutputPort("estimate"),
+        "contact_distance_m": estimator.GetOutputPort("contact_distance_m"),
+        "contact_force_estimate_n": tracker.GetOutputPort("contact_force_n"),
+        "stage": tracker.GetOutputPort("stage"),
+        "desired_angles_rad": tracker.GetOutputPort("desired_angles_rad"),
+        "stiffness_nm_per_rad": tracker.GetOutputPort("stiffness_nm_per_rad"),
+        "compliant_angles_rad": impedance.GetOutputPort("compliant_angles_rad"),
+    }
+    observers = (gravity_observer, momentum_observer)
+    return finish(builder, scenario, parts, observers, logs, meshcat, {"line_points": lines.GetOutputPort("points")})

@@ -5,7 +5,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.scenario import Scenario
-from tactile_drake.station import Station, add_elastic_arm_plant, add_observers, finish, log_common, log_ports, set_resting_start
+from tactile_drake.station import Station, add_elastic_arm_plant, add_observers, finish, set_resting_start
 from tactile_drake.systems.press_controller import PressController
 
 
@@ -17,13 +17,12 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
         meshcat: a pydrake Meshcat to draw to, or None.
     """
     builder = DiagramBuilder()
-    plant, scene_graph, arm, objects, sensor, encoders, drive, truth = add_elastic_arm_plant(
-        builder, scenario
-    )
+    parts = add_elastic_arm_plant(builder, scenario)
+    arm, encoders = parts.arm, parts.encoders
     press = scenario.press
     link_start = np.radians(press.start_angles_deg)
-    motor_start = set_resting_start(plant, arm, link_start)
-    gravity_observer, momentum_observer = add_observers(builder, scenario, arm, encoders, sensor)
+    motor_start = set_resting_start(parts.plant, arm, link_start)
+    gravity_observer, momentum_observer = add_observers(builder, scenario, parts)
     controller = builder.AddNamedSystem(
         "press_controller",
         PressController(
@@ -46,9 +45,7 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
     for port in ("external_torque_nm", "model_gravity_torque_nm"):
         builder.Connect(gravity_observer.GetOutputPort(port), controller.GetInputPort(port))
     builder.Connect(
-        controller.GetOutputPort("motor_torque_command_nm"), drive.GetInputPort("motor_torque_command_nm")
+        controller.GetOutputPort("motor_torque_command_nm"), parts.drive.GetInputPort("motor_torque_command_nm")
     )
-    period = scenario.sensor.period_s
-    loggers = log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer)
-    log_ports(builder, loggers, {name: controller.GetOutputPort(name) for name in ("motor_torque_command_nm", "stage")}, period)
-    return finish(builder, scenario, plant, scene_graph, arm, objects, loggers, meshcat)
+    logs = {name: controller.GetOutputPort(name) for name in ("motor_torque_command_nm", "stage")}
+    return finish(builder, scenario, parts, (gravity_observer, momentum_observer), logs, meshcat)

@@ -15,8 +15,6 @@ from tactile_drake.station import (
     add_line_locator,
     add_observers,
     finish,
-    log_common,
-    log_ports,
     set_resting_start,
 )
 from tactile_drake.systems.contact_estimator import ContactEstimator, StiffnessProbeParams
@@ -48,11 +46,12 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
         arm_stiffness_scale: the k_r calibration; None takes the scenario's.
     """
     builder = DiagramBuilder()
-    plant, scene_graph, arm, objects, sensor, encoders, drive, truth = add_elastic_arm_plant(builder, scenario)
+    parts = add_elastic_arm_plant(builder, scenario)
+    arm, encoders = parts.arm, parts.encoders
     probe = scenario.probe
     link_start = np.radians(probe.start_angles_deg)
-    motor_start = set_resting_start(plant, arm, link_start)
-    gravity_observer, momentum_observer = add_observers(builder, scenario, arm, encoders, sensor)
+    motor_start = set_resting_start(parts.plant, arm, link_start)
+    gravity_observer, momentum_observer = add_observers(builder, scenario, parts)
     period = scenario.sensor.period_s
     scale = probe.arm_stiffness_scale if arm_stiffness_scale is None else arm_stiffness_scale
     estimator = builder.AddNamedSystem(
@@ -100,20 +99,13 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
         estimator.GetOutputPort("push_direction"),
         SLIDE_TURN_RAD,
     )
-    builder.Connect(controller.GetOutputPort("motor_torque_command_nm"), drive.GetInputPort("motor_torque_command_nm"))
-    loggers = log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer)
-    log_ports(
-        builder,
-        loggers,
-        {
-            "estimate": estimator.GetOutputPort("estimate"),
-            "contact_distance_m": estimator.GetOutputPort("contact_distance_m"),
-            "motor_torque_command_nm": controller.GetOutputPort("motor_torque_command_nm"),
-            "probe_phase": controller.GetOutputPort("phase"),
-        },
-        period,
-    )
-    station = finish(builder, scenario, plant, scene_graph, arm, objects, loggers, meshcat)
-    station.final_ports["line_points"] = lines.GetOutputPort("points")
-    return station
+    builder.Connect(controller.GetOutputPort("motor_torque_command_nm"), parts.drive.GetInputPort("motor_torque_command_nm"))
+    logs = {
+        "estimate": estimator.GetOutputPort("estimate"),
+        "contact_distance_m": estimator.GetOutputPort("contact_distance_m"),
+        "motor_torque_command_nm": controller.GetOutputPort("motor_torque_command_nm"),
+        "probe_phase": controller.GetOutputPort("phase"),
+    }
+    observers = (gravity_observer, momentum_observer)
+    return finish(builder, scenario, parts, observers, logs, meshcat, {"line_points": lines.GetOutputPort("points")})
 

@@ -38,7 +38,21 @@ class Station:
     final_ports: dict = dataclasses.field(default_factory=dict)  # name -> port read once, at the end
 
 
-def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario):
+@dataclasses.dataclass(frozen=True)
+class ArmParts:
+    """The elastic arm's plant and the systems round it that every task wires its own to."""
+
+    plant: object  # MultibodyPlant
+    scene_graph: object  # SceneGraph
+    arm: ElasticArm
+    objects: list  # of PlacedObject
+    sensor: TorqueSensor
+    encoders: Encoders
+    drive: MotorDrive
+    truth: ContactTruth  # the plant's contact results, for the logs and scores only
+
+
+def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmParts:
     """The plant with the arm and the scenario's objects, its springs, drives and sensors."""
     config = MultibodyPlantConfig(
         time_step=scenario.time_step_s,
@@ -79,12 +93,12 @@ def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario):
     builder.Connect(forces.get_output_port(), plant.get_applied_generalized_force_input_port())
     builder.Connect(drive.GetOutputPort("actuation"), plant.get_actuation_input_port())
     builder.Connect(plant.get_contact_results_output_port(), truth.GetInputPort("contact_results"))
-    return plant, scene_graph, arm, objects, sensor, encoders, drive, truth
+    return ArmParts(plant, scene_graph, arm, objects, sensor, encoders, drive, truth)
 
 
-def add_observers(builder, scenario: Scenario, arm: ElasticArm, encoders, sensor):
+def add_observers(builder, scenario: Scenario, parts: ArmParts):
     """The gravity and momentum observers, on the encoders and torque sensors."""
-    period = scenario.sensor.period_s
+    period, arm, encoders, sensor = scenario.sensor.period_s, parts.arm, parts.encoders, parts.sensor
     observers = []
     for name, system in (
         ("gravity_observer", GravityObserver(ArmModel(arm.name), period_s=period)),
@@ -97,10 +111,11 @@ def add_observers(builder, scenario: Scenario, arm: ElasticArm, encoders, sensor
     return observers
 
 
-def log_common(builder, period, plant, sensor, encoders, truth, gravity_observer, momentum_observer) -> dict:
+def log_common(builder, period, parts: ArmParts, gravity_observer, momentum_observer) -> dict:
     """Loggers of the signals every task records."""
+    sensor, encoders = parts.sensor, parts.encoders
     signals = {
-        "plant_state": plant.get_state_output_port(),
+        "plant_state": parts.plant.get_state_output_port(),
         "measured_torque_nm": sensor.GetOutputPort("measured_torque_nm"),
         "spring_torque_nm": sensor.GetOutputPort("spring_torque_nm"),
         "motor_angles_rad": encoders.GetOutputPort("motor_angles_rad"),
@@ -111,7 +126,7 @@ def log_common(builder, period, plant, sensor, encoders, truth, gravity_observer
         "impact": gravity_observer.GetOutputPort("impact"),
         "momentum_external_torque_nm": momentum_observer.GetOutputPort("external_torque_nm"),
         "momentum_contact_flags": momentum_observer.GetOutputPort("contact_flags"),
-        "contact_truth": truth.GetOutputPort("truth"),
+        "contact_truth": parts.truth.GetOutputPort("truth"),
     }
     loggers = {}
     log_ports(builder, loggers, signals, period)
@@ -125,16 +140,21 @@ def log_ports(builder, loggers: dict, ports: dict, period_s: float) -> None:
         loggers[name].set_name(f"log_{name}")
 
 
-def finish(builder, scenario, plant, scene_graph, arm, objects, loggers, meshcat) -> Station:
-    """Meshcat (where given), the build, the name: the end of every task's builder."""
+def finish(builder, scenario, parts: ArmParts, observers, logs: dict, meshcat, final_ports: dict | None = None) -> Station:
+    """The end of every task's builder: the loggers (those of every task, then the task's own
+    `logs`, name -> port), Meshcat (where given), the build and its name. `final_ports` (name ->
+    port) are read once, at the end of the run."""
+    period = scenario.sensor.period_s
+    loggers = log_common(builder, period, parts, *observers)
+    log_ports(builder, loggers, logs, period)
     visualizer = None
     if meshcat is not None:
         from tactile_drake.visualization import add_meshcat
 
-        visualizer = add_meshcat(builder, plant, scene_graph, meshcat)
+        visualizer = add_meshcat(builder, parts.plant, parts.scene_graph, meshcat)
     diagram = builder.Build()
     diagram.set_name(f"{scenario.task}_{scenario.arm}")
-    return Station(diagram, plant, arm, objects, loggers, visualizer)
+    return Station(diagram, parts.plant, parts.arm, parts.objects, loggers, visualizer, dict(final_ports or {}))
 
 
 def set_resting_start(plant, arm: ElasticArm, link_angles_rad) -> np.ndarray:

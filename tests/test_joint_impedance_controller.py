@@ -25,10 +25,11 @@ def test_stiffness_for_class():
 def _hold_force(elbow_stiffness, offset_deg=4.0):
     scenario = load_scenario(ROOT / "examples" / "scenarios" / "stiffness_probe_wood.yaml")
     builder = DiagramBuilder()
-    plant, _, arm, _, sensor, encoders, drive, truth = add_elastic_arm_plant(builder, scenario)
+    parts = add_elastic_arm_plant(builder, scenario)
+    arm, encoders, drive, truth = parts.arm, parts.encoders, parts.drive, parts.truth
     start = np.radians([30.0, 0.0, 0.0, 30.5])
-    set_resting_start(plant, arm, start)
-    gravity_observer, _ = add_observers(builder, scenario, arm, encoders, sensor)
+    set_resting_start(parts.plant, arm, start)
+    gravity_observer, _ = add_observers(builder, scenario, parts)
     desired = start - np.radians([0.0, 0.0, 0.0, 0.5 + offset_deg])
     controller = builder.AddSystem(
         JointImpedanceController(arm, inertia_kg_m2=0.05, hold_torque_nm=ArmModel().torque_nm(start))
