@@ -127,8 +127,8 @@ class ContourTracker(DiscreteBlocksSystem):
     blocked   the first contact was on the upper arm (`on_upper_arm`: its flag stays up through
               `upper_arm_confirm_s` of backing off, and the elbow feels none of it): the upper
               arm's joints turn the way the object pushes them until the flag has been down for
-              `back_off_clear_s`, then hold. In the arm's plane the shoulder alone carries the upper arm, so there
-              is no way round the object: the target is blocked.
+              `back_off_clear_s`, then hold. In the arm's plane the shoulder alone carries
+              the upper arm, so there is no way round the object: the target is blocked.
 
     A contact after the stiffness is known goes straight to `follow`. The tracker sees the
     observer's link angles, contact flag and external torques and the estimator's outputs only.
@@ -270,7 +270,8 @@ class ContourTracker(DiscreteBlocksSystem):
             wanted=np.zeros(n),
             correction=np.zeros(n),
         )
-        # A transition runs the new stage's step at once, but for back-off's own (as written).
+        # A stage entered from free takes its first step in the same tick; one entered from any
+        # other stage, in the next.
         if tick.stage == FREE:
             self._free(tick, x)
         if tick.stage == BACK_OFF:
