@@ -8,7 +8,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
-from tactile_drake.systems.contour_tracker import BACK_OFF, FOLLOW, FREE, REACHED, ContourTracker, ContourTrackerParams
+from tactile_drake.systems.contour_tracker import BACK_OFF, BLOCKED, FOLLOW, FREE, REACHED, ContourTracker, ContourTrackerParams
 
 START = np.radians([55.0, 0.0, 0.0, 0.0])
 TARGET = np.radians([45.0, 0.0, 0.0, 20.0])
@@ -70,6 +70,20 @@ def test_first_contact_backs_the_elbow_off_then_probes_stiffly():
     assert out["stage"][0] == BACK_OFF
     assert out["measure"][0] == 0.0
     assert out["desired_angles_rad"][3] > START[3]
+
+
+def test_a_contact_the_elbow_does_not_feel_is_on_the_upper_arm():
+    """The flag held from the first tick, the shoulder pushed (0.16 Nm) and the elbow not: after
+    0.3 s of backing off the tracker calls it the upper arm (blocked) and turns the shoulder the
+    way it is pushed at the set 20 deg/s through the 0.1 s lag, by 1 s 20 (0.7 - 0.1) = 12 deg.
+    A forearm contact, the elbow feeling a quarter of the shoulder's torque, stays in back-off
+    and leaves the shoulder where it was."""
+    out = run_tracker(1.0, contact=1.0, external=(0.16, 0.0, 0.0, 0.0))
+    assert out["stage"][0] == BLOCKED
+    assert np.degrees(out["desired_angles_rad"][0] - START[0]) == pytest.approx(12.0, abs=0.2)
+    out = run_tracker(1.0, contact=1.0, external=(0.16, 0.0, 0.0, 0.04))
+    assert out["stage"][0] == BACK_OFF
+    assert out["desired_angles_rad"][0] == pytest.approx(START[0])
 
 
 def test_known_dangerous_object_is_followed_softly():
