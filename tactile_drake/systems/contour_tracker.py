@@ -175,7 +175,7 @@ class ContourTracker(DiscreteBlocksSystem):
         self._declare_blocks(
             {"desired": n, "rate": n, "stiffness": n, "stage": 1, "press_sign": 1, "since": 1,
              "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1, "follow_start": 1, "force_integral": 1, "push": 3, "over_limit": 1,
-             "held_since": 1, "torque_sum": n, "away": n},
+             "held_since": 1, "torque_sum": n},
             initial={"desired": start_angles_rad, "stiffness": params.nominal_stiffness_nm_per_rad, "stage": FREE},
         )
         # The joints that carry the upper arm: those before the elbow that move.
@@ -306,35 +306,43 @@ class ContourTracker(DiscreteBlocksSystem):
             speed = p.speed_rad_per_s if tick.known else p.approach_speed_rad_per_s
             tick.wanted = toward_target_rate(x["desired"], p.target_rad, speed * ease)
 
+    @staticmethod
+    def _released_for_s(tick):
+        """Keeps the stage's timer `since` at the time the flag last dropped (-1 while it is up)
+        and returns how long it has been down: None while it is up."""
+        if tick.contact:
+            tick.since = -1.0
+            return None
+        if tick.since < 0:
+            tick.since = tick.t
+        return tick.t - tick.since
+
     def _back_off(self, tick, x):
         p, t = self._params, tick.t
         tick.wanted = -p.speed_rad_per_s * self._elbow(x)
-        if tick.contact:
-            if tick.since >= 0:  # the flag is up again after a break: start over
-                x["held_since"][0] = t
-                x["torque_sum"][:] = 0.0
-            tick.since = -1.0
+        if tick.contact and tick.since >= 0:  # the flag is up again after a break: start over
+            x["held_since"][0] = t
+            x["torque_sum"][:] = 0.0
+        released_s = self._released_for_s(tick)
+        if released_s is None:
             x["torque_sum"] += self._period_s * tick.external
             upper = np.linalg.norm(self._upper_arm * x["torque_sum"])
             if t - x["held_since"][0] >= p.upper_arm_confirm_s and on_upper_arm(
                 abs(x["torque_sum"][p.probe_joint]), upper, p.upper_arm_torque_ratio
             ):
                 tick.stage = BLOCKED
-                x["away"][:] = self._upper_arm * np.sign(x["torque_sum"])
-        elif tick.since < 0:
-            tick.since = t
-        elif t - tick.since >= p.back_off_clear_s:
+        elif released_s >= p.back_off_clear_s:
             tick.stage, tick.since = PROBE, t
             tick.stiffness = np.full_like(tick.stiffness, p.probe_stiffness_nm_per_rad)
 
     def _blocked(self, tick, x):
+        """Away from the object the way its torques pushed the upper arm's joints over the
+        back-off (their integral stops there), until the flag has been down long enough."""
         p = self._params
-        if tick.contact:
-            tick.since = -1.0
-        elif tick.since < 0:
-            tick.since = tick.t
-        if tick.since < 0 or tick.t - tick.since < p.back_off_clear_s:
-            tick.wanted = p.speed_rad_per_s * x["away"] / max(np.linalg.norm(x["away"]), 1.0)
+        released_s = self._released_for_s(tick)
+        if released_s is None or released_s < p.back_off_clear_s:
+            away = self._upper_arm * np.sign(x["torque_sum"])
+            tick.wanted = p.speed_rad_per_s * away / max(np.linalg.norm(away), 1.0)
 
     def _probe(self, tick, x):
         if tick.known:
