@@ -111,6 +111,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
     )
     builder.Connect(tracker.GetOutputPort("indentation_m"), lines.GetInputPort("indentation_m"))
     builder.Connect(tracker.GetOutputPort("contact_distance_m"), lines.GetInputPort("contact_distance_m"))
+    builder.Connect(estimator.GetOutputPort("contact_force_n"), lines.GetInputPort("contact_force_n"))
 
     logs = {
         "estimate": estimator.GetOutputPort("estimate"),
@@ -122,4 +123,5 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         "compliant_angles_rad": impedance.GetOutputPort("compliant_angles_rad"),
     }
     observers = (gravity_observer, momentum_observer)
-    return finish(builder, scenario, parts, observers, logs, meshcat, {"line_points": lines.GetOutputPort("points")})
+    final_ports = {"line_points": lines.GetOutputPort("points"), "touch_lines": lines.GetOutputPort("touch_lines")}
+    return finish(builder, scenario, parts, observers, logs, meshcat, final_ports)

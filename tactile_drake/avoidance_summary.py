@@ -12,16 +12,23 @@ from tactile_drake.shape import (
     distance_to_polyline,
     find_vertex,
     linear_interpolation,
+    meeting_of_touch_lines,
     quadratic_bspline,
 )
-from tactile_drake.systems.contact_estimator import ESTIMATE
+from tactile_drake.systems.contact_estimator import ESTIMATE, indentation_from_estimate_m
 from tactile_drake.systems.contour_tracker import BLOCKED, FAULT, FOLLOW, REACHED, STAGE_NAMES
+from tactile_drake.systems.line_contact_locator import TOUCH_LINE, TOUCH_LINE_SIZE, surface_line
 
 # Contact points are averaged into about one control point per this much of the traced outline.
 CONTROL_POINT_SPACING_M = 0.01
 # Points of a vertex lie within this of one another, and at least this fraction of all points.
 VERTEX_RADIUS_M = 0.008
 VERTEX_MIN_FRACTION = 0.2
+# The first touch's and the release's lines locate the vertex where they turn by at least this
+# and meet within this of the points' cluster (else the forearm did not touch first and leave
+# last at the vertex it pivoted over).
+TOUCH_LINES_MIN_ANGLE_RAD = np.radians(10.0)
+TOUCH_LINES_AGREEMENT_M = 0.03
 
 
 def gathered_points(log: dict) -> np.ndarray:
@@ -30,6 +37,42 @@ def gathered_points(log: dict) -> np.ndarray:
     if packed is None:
         return np.zeros((0, 4))
     return packed[1:].reshape(-1, 4)[: int(packed[0])]
+
+
+def touches(log: dict) -> list:
+    """The shape gatherer's forearm lines at the first touch and at the release: two (elbow,
+    unit axis, force) in the arm's (x, z) plane, or [] without both."""
+    packed = log.get("touch_lines")
+    if packed is None:
+        return []
+    rows = np.asarray(packed, dtype=float).reshape(2, TOUCH_LINE_SIZE)
+    if not (rows[:, TOUCH_LINE["valid"]] > 0).all():
+        return []
+    found = []
+    for row in rows:
+        axis = row[TOUCH_LINE["axis"]][[0, 2]]
+        found.append((row[TOUCH_LINE["elbow_m"]][[0, 2]], axis / np.linalg.norm(axis), float(row[TOUCH_LINE["force_n"]])))
+    return found
+
+
+def estimate_vertex(points_xz, touched: list, estimate, radius_m: float, forearm_length_m: float):
+    """Seed III-C's vertex. The cluster of contact points where the forearm pivoted
+    (`find_vertex`) says there is one. Each line `touched` (`touches`) is moved onto the
+    undeformed surface toward the cluster (the object's side of the forearm) by the radius less
+    the indentation that the estimator's contact law gives at its force; where these two lines
+    meet near the cluster (`meeting_of_touch_lines`), that is the vertex, else the cluster's mean.
+    Returns (vertex or None, the cluster's mean or None, "touch_lines" | "cluster" | None, the
+    two surface lines or [])."""
+    cluster = find_vertex(points_xz, VERTEX_RADIUS_M, VERTEX_MIN_FRACTION)
+    if cluster is None:
+        return None, None, None, []
+    lines = [surface_line(elbow, axis, elbow - cluster, radius_m, indentation_from_estimate_m(force_n, estimate)) for elbow, axis, force_n in touched]
+    lines = [line for line in lines if line is not None]
+    if len(lines) == 2:
+        met = meeting_of_touch_lines(*lines, forearm_length_m, TOUCH_LINES_MIN_ANGLE_RAD)
+        if met is not None and np.linalg.norm(met - cluster) <= TOUCH_LINES_AGREEMENT_M:
+            return met, cluster, "touch_lines", lines
+    return cluster, cluster, "cluster", lines
 
 
 def reconstruct_contour(points_xz) -> dict:
@@ -109,9 +152,13 @@ def avoidance_summary(scenario: Scenario, station, log: dict, status: str, rtf: 
         )
     boxes = [obj for obj in station.objects if obj.spec.shape == "box"]  # a table top has no vertex in reach
     if boxes and len(points):
-        vertex = find_vertex(points[:, [1, 3]], VERTEX_RADIUS_M, VERTEX_MIN_FRACTION)
+        params = station.arm.params
+        vertex, cluster, method, touch_lines = estimate_vertex(points[:, [1, 3]], touches(log), estimate, params.forearm_radius_m, params.forearm_length_m)
         corners = np.vstack([true_vertices_xz(obj) for obj in boxes])
         summary["vertex_estimated_m"] = None if vertex is None else _to_3d([vertex])[0]
+        summary["vertex_cluster_m"] = None if cluster is None else _to_3d([cluster])[0]
+        summary["vertex_method"] = method
+        summary["touch_lines_m"] = [[_to_3d([p])[0], _to_3d([u])[0]] for p, u in touch_lines]
         if vertex is not None:
             nearest = corners[int(np.argmin(np.linalg.norm(corners - vertex, axis=1)))]
             summary["vertex_true_m"] = _to_3d([nearest])[0]

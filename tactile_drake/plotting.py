@@ -143,6 +143,12 @@ def plot_avoidance(log: dict, summary: dict, out_dir, outlines_xz=()) -> list:
         if contour:
             ax.plot(contour["control"][:, 0], contour["control"][:, 1], "o", color="C1", ms=4, mfc="none", label="control points")
             ax.plot(contour[kind][:, 0], contour[kind][:, 1], "C3", lw=2, label=kind)
+        for index, (point, axis) in enumerate(summary.get("touch_lines_m") or []):
+            # The first touch's and the release's surface lines, 6 cm either side of where they meet.
+            middle = np.asarray(summary.get("vertex_estimated_m") or point)
+            along = (middle - np.asarray(point)) @ np.asarray(axis)
+            ends = np.asarray(point) + np.outer([along - 0.06, along + 0.06], axis)
+            ax.plot(ends[:, 0], ends[:, 2], "--", color="C2", lw=1, label="first touch, release" if index == 0 else None)
         vertex = summary.get("vertex_estimated_m")
         if vertex:
             ax.plot(vertex[0], vertex[2], "x", color="C2", ms=12, mew=2, label="vertex found")

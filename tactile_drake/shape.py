@@ -87,3 +87,24 @@ def find_vertex(points, radius_m: float, min_fraction: float = 0.3):
     if near[best].sum() < min_fraction * len(p):
         return None
     return p[near[best]].mean(axis=0)
+
+
+def meeting_of_touch_lines(line_a, line_b, length_m: float, min_angle_rad: float):
+    """Where the forearm's surface lines at its first touch and at its release meet: the vertex
+    it pivoted over. At both moments the object is pressed in by the contact flag's small force
+    only, so each line, moved onto the undeformed surface (`surface_line`, by the contact law's
+    small indentation at that force), touches the vertex; deep in a soft object, the lines while
+    sliding lie below it by the indentation, which the law knows less well. Lines are (point at
+    the elbow's foot, unit axis) in the arm's (x, z) plane. None where they turn by less than
+    `min_angle_rad` (ill-conditioned) or meet off either line's length."""
+    (p_a, u_a), (p_b, u_b) = [(np.asarray(p, dtype=float), np.asarray(u, dtype=float)) for p, u in (line_a, line_b)]
+    cross = u_a[0] * u_b[1] - u_a[1] * u_b[0]
+    if abs(np.arcsin(np.clip(cross, -1.0, 1.0))) < min_angle_rad or u_a @ u_b <= 0.0:
+        return None
+    # p_a + s u_a = p_b + t u_b, solved by Cramer's rule.
+    w = p_b - p_a
+    s = (w[0] * u_b[1] - w[1] * u_b[0]) / cross
+    t = (w[0] * u_a[1] - w[1] * u_a[0]) / cross
+    if not (0.0 <= s <= length_m and 0.0 <= t <= length_m):
+        return None
+    return p_a + s * u_a

@@ -60,8 +60,7 @@ def test_round_obstacle(material, out_dir):
     assert summary["contour_traced_span_m"] >= 0.03
 
 
-# Not sponge: at 2 N the forearm sinks 25-30 mm into its corner, more than the probe's law says
-# and more as it turns over it, and the vertex comes out 16 mm off (issue 4 stays open on it).
+# Sponge has its own test below: its traced arc is not within 5 mm.
 @pytest.mark.parametrize("material", [m for m in MATERIALS if m != "sponge"])
 def test_box_vertex(material, out_dir):
     """(b) A box on one edge: reached, force held, the arc traced over its vertex within 5 mm
@@ -118,6 +117,21 @@ def test_moved_and_resized_obstacle(shape, material, variation, out_dir):
     assert summary["contour_error_max_m"] <= 0.005
     if shape == "box":
         assert summary["vertex_error_m"] <= 0.01
+
+
+# The sponge box. At 2 N the forearm sinks 25-30 mm into its corner, more than the probe's law
+# says (18.6 mm) and more as it turns over it, so the points found while sliding lie inside the
+# box and their cluster is 10-22 mm from the vertex, and the B-spline of the traced arc 3.4-10 mm
+# off (issue 4 stays open on that). The vertex comes from the forearm's lines at the first touch
+# and at the release, where the object is pressed in by the flag's force only.
+@pytest.mark.parametrize("variation", ["as in the example"] + sorted(VARIATIONS))
+def test_sponge_box_vertex_from_the_touch_lines(variation, out_dir):
+    (fx, fz), scale = VARIATIONS.get(variation, ((0.0, 0.0), 1.0))
+    half = HALF_SIZE_M["box"]
+    summary = avoidance("box", "sponge", f"{out_dir}/box_sponge_{variation.replace(' ', '_')}", (fx * half, fz * half), scale)
+    check_reach_and_force(summary)
+    assert summary["vertex_method"] == "touch_lines"
+    assert summary["vertex_error_m"] <= 0.01
 
 
 @functools.lru_cache(maxsize=None)

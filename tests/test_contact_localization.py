@@ -166,3 +166,48 @@ def test_tip_surface_point_hand_worked():
 
     point = tip_surface_point([0.2, 0.0, -0.37], [0.0, 0.0, 2.0], radius_m=0.03, indentation_m=0.004)
     np.testing.assert_allclose(point, [0.2, 0.0, -0.396])
+
+
+def test_locator_keeps_the_first_touch_and_the_release_after_sliding(model):
+    """The LineContactLocator in a small diagram. The elbow turns at 0.5 rad/s from 30 deg. The
+    force: 0.2 N from 0.1 s, a flicker to 0 at 0.15 s, 2 N from 0.2 s with the arm sliding from
+    0.25 to 0.45 s, 0.1 N from 0.5 s with 11.5 N over its last 5 ms (as the contact estimator's
+    can read while the torques fall to noise), off at 0.6 s; a later touch with sliding at
+    0.8-0.9 s. The first touch is the line at 0.1 s with 0.2 N; the release is the line of the
+    last tick before 0.6 s, with the first touch's force, and the later touch does not replace
+    it."""
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource
+    from pydrake.trajectories import PiecewisePolynomial
+
+    from tactile_drake.systems.line_contact_locator import TOUCH_LINE, TOUCH_LINE_SIZE, LineContactLocator
+
+    def angles_at(t):
+        return np.radians([30.0, 0.0, 0.0, 30.0]) + [0.0, 0.0, 0.0, 0.5 * t]
+
+    def steps(times, values):
+        return TrajectorySource(PiecewisePolynomial.ZeroOrderHold(times, np.array([values])))
+
+    builder = DiagramBuilder()
+    locator = builder.AddSystem(LineContactLocator(model))
+    angles = PiecewisePolynomial.FirstOrderHold([0.0, 1.0], np.column_stack([angles_at(0.0), angles_at(1.0)]))
+    builder.Connect(builder.AddSystem(TrajectorySource(angles)).get_output_port(), locator.GetInputPort("link_angles_rad"))
+    times = [0.0, 0.1, 0.15, 0.2, 0.25, 0.45, 0.5, 0.5945, 0.6, 0.8, 0.9, 1.0, 2.0]
+    force = steps(times, [0.0, 0.2, 0.0, 2.0, 2.0, 2.0, 0.1, 11.5, 0.0, 0.5, 0.0, 0.0, 0.0])
+    sliding = steps(times, [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+    builder.Connect(builder.AddSystem(force).get_output_port(), locator.GetInputPort("contact_force_n"))
+    builder.Connect(builder.AddSystem(sliding).get_output_port(), locator.GetInputPort("contact"))
+    builder.Connect(builder.AddSystem(ConstantVectorSource([0.0, 0.0, 1.0])).get_output_port(), locator.GetInputPort("push_direction"))
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(1.0)
+    context = locator.GetMyContextFromRoot(simulator.get_context())
+    first, release = locator.GetOutputPort("touch_lines").Eval(context).reshape(2, TOUCH_LINE_SIZE)
+    for row, time_s, force_n in ((first, 0.1, 0.2), (release, 0.599, 0.2)):
+        assert row[TOUCH_LINE["valid"]] == 1.0
+        assert row[TOUCH_LINE["time_s"]] == pytest.approx(time_s, abs=1.5e-3)
+        assert row[TOUCH_LINE["force_n"]] == pytest.approx(force_n)
+        elbow, tip = model.forearm_line_m(angles_at(row[TOUCH_LINE["time_s"]]))
+        np.testing.assert_allclose(row[TOUCH_LINE["elbow_m"]], elbow, atol=1e-9)
+        np.testing.assert_allclose(row[TOUCH_LINE["axis"]], (tip - elbow) / np.linalg.norm(tip - elbow), atol=1e-9)

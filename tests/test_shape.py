@@ -87,3 +87,50 @@ def test_distance_to_several_outlines_is_to_the_nearest():
     square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]])
     points = [[2.9, 0.5], [0.5, 0.5]]
     np.testing.assert_allclose(distance_to_outlines(points, [square, square + [3.0, 0.0]]), [0.1, 0.5])
+
+
+def test_touch_lines_meet_at_the_vertex():
+    """Two lines through (0.3, -0.2) at -15 and +15 degrees, each given by the point 0.2 m back
+    along it: they meet there, 0.2 m along both. Turned by 5 degrees only, or meeting beyond a
+    0.1 m forearm, they give nothing."""
+    from tactile_drake.shape import meeting_of_touch_lines
+
+    vertex = np.array([0.3, -0.2])
+
+    def line(angle_deg):
+        u = np.array([np.cos(np.radians(angle_deg)), np.sin(np.radians(angle_deg))])
+        return vertex - 0.2 * u, u
+
+    np.testing.assert_allclose(meeting_of_touch_lines(line(-15), line(15), 0.5, np.radians(10)), vertex, atol=1e-12)
+    assert meeting_of_touch_lines(line(-2.5), line(2.5), 0.5, np.radians(10)) is None
+    assert meeting_of_touch_lines(line(-15), line(15), 0.1, np.radians(10)) is None
+
+
+def test_vertex_from_touch_lines_not_the_sunken_cluster():
+    """A vertex at (0.3, -0.2) in an object whose law is F = 5000 delta^2 (delta(0.2 N) =
+    sqrt(0.2 / 5000) = 6.32 mm). The forearm (radius 30 mm) touched it first at -15 degrees and
+    left it at +15 degrees, each time at 0.2 N, its axis 30 - 6.32 = 23.68 mm above the vertex;
+    while sliding, the points sank 10 mm below it (an indentation misjudged). The vertex is the
+    touch lines' meeting, not the cluster; without touch lines, it is the cluster."""
+    from tactile_drake.avoidance_summary import estimate_vertex
+    from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
+
+    vertex, radius = np.array([0.3, -0.2]), 0.03
+    estimate = np.zeros(len(ESTIMATE_FIELDS))
+    estimate[ESTIMATE["contact_law_coefficient"]], estimate[ESTIMATE["contact_law_exponent"]] = 5000.0, 2.0
+    depth = np.sqrt(0.2 / 5000.0)
+    assert depth == pytest.approx(0.00632, abs=1e-5)
+
+    def touch(angle_deg):
+        u = np.array([np.cos(np.radians(angle_deg)), np.sin(np.radians(angle_deg))])
+        up = np.array([-u[1], u[0]])  # away from the object, which lies below
+        return vertex - 0.2 * u + (radius - depth) * up, u, 0.2
+
+    rng = np.random.default_rng(1)
+    sunken = vertex + [0.0, -0.01] + 0.001 * rng.standard_normal((30, 2))
+    found, cluster, method, lines = estimate_vertex(sunken, [touch(-15), touch(15)], estimate, radius, 0.3)
+    assert method == "touch_lines" and len(lines) == 2
+    np.testing.assert_allclose(found, vertex, atol=1e-9)
+    assert np.linalg.norm(cluster - (vertex + [0.0, -0.01])) < 0.001
+    found, _, method, _ = estimate_vertex(sunken, [], estimate, radius, 0.3)
+    assert method == "cluster" and np.linalg.norm(found - (vertex + [0.0, -0.01])) < 0.001

@@ -1,5 +1,6 @@
 """Contact points from the intersection of successive forearm lines (seed 000 section III-C), or
-from the rounded tip's centre where the contact is on the tip."""
+from the rounded tip's centre where the contact is on the tip; and the forearm's lines at the
+first touch and at the release after sliding, where it lies on the barely pressed object."""
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -17,6 +18,9 @@ MIN_DISTANCE_FROM_JOINT_M = 0.02
 CAPACITY = 2000
 # On the tip, a point is kept each time the tip has moved this far along the surface.
 TIP_SPACING_M = 0.001
+# A touch line: [valid, t, elbow xyz, axis xyz, force] (1, s, m, -, N).
+TOUCH_LINE = {"valid": 0, "time_s": 1, "elbow_m": slice(2, 5), "axis": slice(5, 8), "force_n": 8}
+TOUCH_LINE_SIZE = 9
 
 
 def surface_line(elbow, axis, push_direction, radius_m, indentation_m=0.0):
@@ -73,8 +77,16 @@ class LineContactLocator(LeafSystem):
             from the elbow (the contour tracker's); the forearm's length means on the rounded
             tip, where the point is `tip_surface_point` (kept every TIP_SPACING_M) instead of
             a lines' meeting.
+        contact_force_n (optional, unconnected means no touch lines): the contact estimator's
+            force, N (0 without contact).
     Output ports:
         points: [count, t1, x1, y1, z1, t2, ...]: the points found so far (s, m, world frame).
+        touch_lines: two TOUCH_LINEs, the forearm's axis and the force (a) at the first tick
+            of the first contact, (b) at the last tick of the first contact during which the
+            arm slid (its release), with the first touch's force. At both the object is pressed
+            in by the flag's small force only, so that the two lines, moved onto the surface,
+            meet where the forearm pivoted over a vertex (`shape.meeting_of_touch_lines`).
+            Zeros until found.
     """
 
     def __init__(self, arm_model: ArmModel, period_s: float = 0.001, min_turn_rad: float = MIN_TURN_RAD):
@@ -89,27 +101,39 @@ class LineContactLocator(LeafSystem):
         self._indentation_port = self.DeclareVectorInputPort("indentation_m", 1)
         self._distance_port = self.DeclareVectorInputPort("contact_distance_m", 1)
         self._length = arm_model.arm.params.forearm_length_m
-        self.DeclareAbstractState(AbstractValue.Make({"line": None, "points": np.zeros((CAPACITY, 4)), "count": 0}))
+        self._force_port = self.DeclareVectorInputPort("contact_force_n", 1)
+        empty_touch = np.zeros(TOUCH_LINE_SIZE)
+        self.DeclareAbstractState(
+            AbstractValue.Make(
+                {"line": None, "points": np.zeros((CAPACITY, 4)), "count": 0, "first_touch": empty_touch, "release": empty_touch, "touching": empty_touch, "slid": False}
+            )
+        )
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
         self.DeclareVectorOutputPort("points", 1 + 4 * CAPACITY, self._calc_points, {self.all_state_ticket()})
+        self.DeclareVectorOutputPort("touch_lines", 2 * TOUCH_LINE_SIZE, self._calc_touch_lines, {self.all_state_ticket()})
 
     def _update(self, context, state):
         memory = dict(context.get_abstract_state(0).get_value())
-        if not self._contact_port.Eval(context)[0]:
-            if memory["line"] is not None:
-                memory["line"] = None
-                state.get_mutable_abstract_state(0).set_value(memory)
-            return
+        sliding = bool(self._contact_port.Eval(context)[0])
+        force = self._force_port.Eval(context)[0] if self._force_port.HasValue(context) else 0.0
+        if not sliding and force <= 0.0 and memory["line"] is None and not memory["touching"][0]:
+            return  # free, and nothing to close
         elbow, tip = self._model.forearm_line_m(self._link_port.Eval(context))
         axis = (tip - elbow) / np.linalg.norm(tip - elbow)
-        indentation = self._indentation_port.Eval(context)[0] if self._indentation_port.HasValue(context) else 0.0
         push = self._push_port.Eval(context)
+        _track_touch(memory, np.concatenate([[1.0, context.get_time()], elbow, axis, [force]]), sliding)
+        if not sliding:
+            memory["line"] = None
+            state.get_mutable_abstract_state(0).set_value(memory)
+            return
+        indentation = self._indentation_port.Eval(context)[0] if self._indentation_port.HasValue(context) else 0.0
         if self._distance_port.HasValue(context) and self._distance_port.Eval(context)[0] >= self._length:
             self._add_tip_point(context, memory, tip, push, indentation)
             state.get_mutable_abstract_state(0).set_value(memory)
             return
         line = surface_line(elbow, axis, push, self._radius, indentation)
         if line is None:
+            state.get_mutable_abstract_state(0).set_value(memory)
             return
         if memory["line"] is None:
             memory["line"] = line
@@ -139,4 +163,29 @@ class LineContactLocator(LeafSystem):
     def _calc_points(self, context, output):
         memory = context.get_abstract_state(0).get_value()
         output.SetFromVector(np.concatenate([[memory["count"]], memory["points"].ravel()]))
+
+    def _calc_touch_lines(self, context, output):
+        memory = context.get_abstract_state(0).get_value()
+        output.SetFromVector(np.concatenate([memory["first_touch"], memory["release"]]))
+
+
+def _track_touch(memory: dict, line, sliding: bool):
+    """One tick of the touch lines (`memory` updated): `line` a TOUCH_LINE of this tick, a touch
+    while its force is positive. The first touch is the first such line; the release is the last
+    line of the first touch during which the arm slid, with the first touch's force: both are
+    where the contact flag changes, at its level. (As the torques fall toward the sensors' noise,
+    the contact estimator's force is not to be trusted: 10-15 N over the last 25 ms, at 0.08 N
+    true, on sponge. Nor is its push at the first touch: from torques just over the flag's level
+    its direction is unreliable, even its side; neither push is kept.)"""
+    if line[TOUCH_LINE["force_n"]] > 0.0:
+        if not memory["first_touch"][0]:
+            memory["first_touch"] = line
+        memory["touching"] = line
+        memory["slid"] = memory["slid"] or sliding
+    elif memory["touching"][0]:
+        if memory["slid"] and not memory["release"][0]:
+            release = memory["touching"].copy()
+            release[TOUCH_LINE["force_n"]] = memory["first_touch"][TOUCH_LINE["force_n"]]
+            memory["release"] = release
+        memory.update(touching=np.zeros(TOUCH_LINE_SIZE), slid=False)
 
