@@ -16,6 +16,8 @@ from tactile_drake.runner import run
 from tactile_drake.scenario import load_scenario
 
 HERE = Path(__file__).resolve().parent
+# How the vertex was found (summary.json's vertex_method).
+VERTEX_METHODS = {"touch_lines": ", where the forearm's lines at the first touch and at the release meet", "cluster": ", the mean of the pivot points"}
 
 
 def _mm(value):
@@ -53,7 +55,7 @@ def main(default_scenario: str = "avoid_cylinder.yaml", description: str = __doc
     print(
         f"{len(s['contact_points_estimated_m'])} contact points; B-spline contour within "
         f"{_mm(s['contour_error_max_m'])} of the surface (rms {_mm(s['contour_error_rms_m'])})"
-        + (f"; vertex found within {_mm(s.get('vertex_error_m'))}" if "vertex_estimated_m" in s else "")
+        + (f"; vertex found within {_mm(s.get('vertex_error_m'))}{VERTEX_METHODS.get(s.get('vertex_method'), '')}" if "vertex_estimated_m" in s else "")
     )
     if s.get("target_blocked_by"):
         print(f"target blocked: the first contact was on the {s['target_blocked_by'].replace('_', ' ')}, which has no way round")
