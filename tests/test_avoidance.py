@@ -98,9 +98,10 @@ HALF_SIZE_M = {"cylinder": 0.09, "box": 0.06}
 # the box in rubber sponge and in aluminium. Every material was measured once over the four
 # variations (the box but for sponge, as above), and all pass: the tip 0.2-1.2 mm from the
 # target, mean force 1.71-2.07 N, at most 4.3 N, the log within 1.7 mm, the box's outline within
-# 4.7 mm and its vertex within 8.1 mm (rubber sponge; 1.0 and 2.2 mm on rubber, 1.3 and 1.4 mm
-# on aluminium, 1.2 and 2.1 mm on wood). Before `press_sign`, two of the
-# aluminium box's backed off the wrong way at a first touch near the elbow and stopped at 7.5 N.
+# 4.7 mm. The box's vertex, from the touch lines, within 3.2 mm on rubber sponge, 1.1 mm on wood
+# and 0.5 mm on aluminium (from the cluster it had been within 8.1, 2.1 and 1.4 mm). Before
+# `press_sign`, two of the aluminium box's backed off the wrong way at a first touch near the
+# elbow and stopped at 7.5 N.
 ROBUSTNESS = [("cylinder", m) for m in ("sponge", "wood", "aluminium")] + [("box", m) for m in ("rubber_sponge", "wood", "aluminium")]
 
 
