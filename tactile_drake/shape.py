@@ -4,6 +4,8 @@ with the contour-following task."""
 
 import numpy as np
 
+from tactile_drake.contact_localization import line_intersection
+
 # Seed 000 eq. (9): S_i(t) = [t^2 t 1] (1/2) M [p_{i-1}; p_i; p_{i+1}], t in [0, 1] - the uniform
 # quadratic B-spline, running from the midpoint of p_{i-1} p_i to the midpoint of p_i p_{i+1}.
 BSPLINE_MATRIX = 0.5 * np.array([[1.0, -2.0, 1.0], [-2.0, 2.0, 0.0], [1.0, 1.0, 0.0]])
@@ -101,10 +103,7 @@ def meeting_of_touch_lines(line_a, line_b, length_m: float, min_angle_rad: float
     cross = u_a[0] * u_b[1] - u_a[1] * u_b[0]
     if abs(np.arcsin(np.clip(cross, -1.0, 1.0))) < min_angle_rad or u_a @ u_b <= 0.0:
         return None
-    # p_a + s u_a = p_b + t u_b, solved by Cramer's rule.
-    w = p_b - p_a
-    s = (w[0] * u_b[1] - w[1] * u_b[0]) / cross
-    t = (w[0] * u_a[1] - w[1] * u_a[0]) / cross
-    if not (0.0 <= s <= length_m and 0.0 <= t <= length_m):
+    met, _ = line_intersection(p_a, u_a, p_b, u_b)  # in the plane the lines meet: no gap
+    if not (0.0 <= (met - p_a) @ u_a <= length_m and 0.0 <= (met - p_b) @ u_b <= length_m):
         return None
-    return p_a + s * u_a
+    return met

@@ -120,12 +120,12 @@ class LineContactLocator(LeafSystem):
             return  # free, and nothing to close
         elbow, tip = self._model.forearm_line_m(self._link_port.Eval(context))
         axis = (tip - elbow) / np.linalg.norm(tip - elbow)
-        push = self._push_port.Eval(context)
         _track_touch(memory, np.concatenate([[1.0, context.get_time()], elbow, axis, [force]]), sliding)
         if not sliding:
             memory["line"] = None
             state.get_mutable_abstract_state(0).set_value(memory)
             return
+        push = self._push_port.Eval(context)
         indentation = self._indentation_port.Eval(context)[0] if self._indentation_port.HasValue(context) else 0.0
         if self._distance_port.HasValue(context) and self._distance_port.Eval(context)[0] >= self._length:
             self._add_tip_point(context, memory, tip, push, indentation)
