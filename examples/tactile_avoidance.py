@@ -57,6 +57,9 @@ def main(default_scenario: str = "avoid_cylinder.yaml", description: str = __doc
         f"{_mm(s['contour_error_max_m'])} of the surface (rms {_mm(s['contour_error_rms_m'])})"
         + (f"; vertex found within {_mm(s.get('vertex_error_m'))}{VERTEX_METHODS.get(s.get('vertex_method'), '')}" if "vertex_estimated_m" in s else "")
     )
+    if s.get("contour_pivot_time_s"):
+        start, end = s["contour_pivot_time_s"]
+        print(f"from {start:.1f} to {end:.1f} s the forearm pivoted over the vertex (its points traced no arc between the touch lines): the contour there is the vertex")
     if s.get("target_blocked_by"):
         print(f"target blocked: the first contact was on the {s['target_blocked_by'].replace('_', ' ')}, which has no way round")
     print(f"target reached: {s['target_reached']} (tip {_mm(s['final_position_error_m'])} from it)")

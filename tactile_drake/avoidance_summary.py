@@ -14,6 +14,7 @@ from tactile_drake.shape import (
     linear_interpolation,
     meeting_of_touch_lines,
     quadratic_bspline,
+    traces_arc_between,
 )
 from tactile_drake.systems.contact_estimator import ESTIMATE, indentation_from_estimate_m
 from tactile_drake.systems.contour_tracker import BLOCKED, FAULT, FOLLOW, REACHED, STAGE_NAMES
@@ -29,6 +30,11 @@ VERTEX_MIN_FRACTION = 0.2
 # last at the vertex it pivoted over).
 TOUCH_LINES_MIN_ANGLE_RAD = np.radians(10.0)
 TOUCH_LINES_AGREEMENT_M = 0.03
+# The points between the touch lines trace an outline if a circle holds them and touches both
+# lines within this. Measured: the logs' circles hold their points within 1.3 mm and touch the
+# lines within 0.8 mm; those of the boxes of rubber sponge and stiffer (a hydroelastic vertex is
+# rounded) within 1.2 and 1.9 mm; the sponge box's miss a line by 5-21 mm.
+ARC_TOLERANCE_M = 0.003
 
 
 def gathered_points(log: dict) -> np.ndarray:
@@ -53,6 +59,42 @@ def touches(log: dict) -> list:
         axis = row[TOUCH_LINE["axis"]][[0, 2]]
         found.append((row[TOUCH_LINE["elbow_m"]][[0, 2]], axis / np.linalg.norm(axis), float(row[TOUCH_LINE["force_n"]])))
     return found
+
+
+def touch_times_s(log: dict):
+    """The times (s) of the first touch's and the release's forearm lines, or None without both."""
+    packed = log.get("touch_lines")
+    if packed is None:
+        return None
+    rows = np.asarray(packed, dtype=float).reshape(2, TOUCH_LINE_SIZE)
+    if not (rows[:, TOUCH_LINE["valid"]] > 0).all():
+        return None
+    return float(rows[0, TOUCH_LINE["time_s"]]), float(rows[1, TOUCH_LINE["time_s"]])
+
+
+def pivot_window_s(points, vertex_method: str, touch_lines: list, times_s):
+    """When the forearm pivoted over a vertex rather than rolled along an outline: the touch lines
+    (`estimate_vertex`'s) met at a vertex, and the points (rows [t, x, y, z]) gathered between
+    the two touches (`times_s`) do not trace an arc from one line to the other
+    (`traces_arc_between`). The window (start, end) in s, or None."""
+    if vertex_method != "touch_lines" or times_s is None or len(touch_lines) != 2:
+        return None
+    p = np.asarray(points, dtype=float)
+    during = p[(p[:, 0] >= times_s[0]) & (p[:, 0] <= times_s[1])][:, [1, 3]]
+    if len(during) < 3 or traces_arc_between(during, *touch_lines, ARC_TOLERANCE_M):
+        return None
+    return times_s
+
+
+def points_over_vertex(points, vertex, window_s) -> np.ndarray:
+    """Seed III-C: "in presence of vertex the lines intersect in one point". The contact points
+    (rows [t, x, y, z]) gathered while the forearm pivoted over the vertex (`window_s`, from
+    `pivot_window_s`) are that one point: each becomes the vertex (x, z). Where they landed
+    instead is the indentation misjudged, not outline. The rest are kept."""
+    p = np.array(points, dtype=float)
+    during = (p[:, 0] >= window_s[0]) & (p[:, 0] <= window_s[1])
+    p[np.ix_(during, [1, 3])] = vertex
+    return p
 
 
 def estimate_vertex(points_xz, touched: list, estimate, radius_m: float, forearm_length_m: float):
@@ -139,8 +181,16 @@ def avoidance_summary(scenario: Scenario, station, log: dict, status: str, rtf: 
     summary["contact_points_estimated_m"] = points[:, 1:].tolist()
     summary["contact_points_true_m"] = true_points
 
+    # The vertex, if the forearm pivoted over one (from what the arm measured, on any object), and
+    # the contour of the traced outline, the points of such a pivot being that vertex.
+    params = station.arm.params
+    vertex, cluster, method, touch_lines = estimate_vertex(points[:, [1, 3]], touches(log), estimate, params.forearm_radius_m, params.forearm_length_m) if len(points) else (None, None, None, [])
+    pivot_s = pivot_window_s(points, method, touch_lines, touch_times_s(log))
+    traced = points_over_vertex(points, vertex, pivot_s) if pivot_s else points
+    summary["contour_pivot_time_s"] = list(pivot_s) if pivot_s else None
+    summary["contour_pivot_point_m"] = _to_3d([vertex])[0] if pivot_s else None
     outlines = true_outlines_xz(station.objects)
-    contour = reconstruct_contour(points[:, [1, 3]]) if len(points) else {}
+    contour = reconstruct_contour(traced[:, [1, 3]]) if len(traced) else {}
     if contour and outlines:
         errors = distance_to_outlines(contour["bspline"], outlines)
         summary.update(
@@ -152,8 +202,6 @@ def avoidance_summary(scenario: Scenario, station, log: dict, status: str, rtf: 
         )
     boxes = [obj for obj in station.objects if obj.spec.shape == "box"]  # a table top has no vertex in reach
     if boxes and len(points):
-        params = station.arm.params
-        vertex, cluster, method, touch_lines = estimate_vertex(points[:, [1, 3]], touches(log), estimate, params.forearm_radius_m, params.forearm_length_m)
         corners = np.vstack([true_vertices_xz(obj) for obj in boxes])
         summary["vertex_estimated_m"] = None if vertex is None else _to_3d([vertex])[0]
         summary["vertex_cluster_m"] = None if cluster is None else _to_3d([cluster])[0]

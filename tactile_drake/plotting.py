@@ -125,12 +125,16 @@ def plot_avoidance(log: dict, summary: dict, out_dir, outlines_xz=()) -> list:
     quadratic B-spline interpolations over the true outlines (one per object); and the contact
     force over time with the set value, the stages shaded. Writes `contour.png` and
     `force.png`; returns their paths."""
-    from tactile_drake.avoidance_summary import gathered_points, reconstruct_contour
+    from tactile_drake.avoidance_summary import gathered_points, points_over_vertex, reconstruct_contour
     from tactile_drake.systems.contour_tracker import STAGE_NAMES
 
     out_dir = Path(out_dir)
-    points = gathered_points(log)[:, [1, 3]]
-    contour = reconstruct_contour(points)
+    gathered = gathered_points(log)
+    points = gathered[:, [1, 3]]
+    pivot_s = summary.get("contour_pivot_time_s")
+    # As in the summary: the points of a pivot over a vertex are that vertex.
+    traced = points_over_vertex(gathered, np.asarray(summary["contour_pivot_point_m"])[[0, 2]], pivot_s) if pivot_s else gathered
+    contour = reconstruct_contour(traced[:, [1, 3]])
     fig = plt.figure(figsize=(20, 5))
     scene = fig.add_subplot(1, 4, 1)
     _plot_scene(scene, log, summary, outlines_xz, points)
@@ -162,7 +166,8 @@ def plot_avoidance(log: dict, summary: dict, out_dir, outlines_xz=()) -> list:
             ax.set_ylim(centre[1] - span, centre[1] + span)
     axes[0].legend(fontsize=8)
     error = summary.get("contour_error_max_m")
-    fig.suptitle("contour from the forearm's contact points" + (f": B-spline within {1e3 * error:.1f} mm of the surface" if error is not None else ""))
+    pivot = f" (those of {pivot_s[0]:.1f}-{pivot_s[1]:.1f} s, a pivot over the vertex, are the vertex)" if pivot_s else ""
+    fig.suptitle(f"contour from the forearm's contact points{pivot}" + (f": B-spline within {1e3 * error:.1f} mm of the surface" if error is not None else ""))
     fig.tight_layout()
     contour_path = out_dir / "contour.png"
     fig.savefig(contour_path, dpi=90)

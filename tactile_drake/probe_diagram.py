@@ -98,6 +98,7 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
         controller.GetOutputPort("sliding"),
         estimator.GetOutputPort("push_direction"),
         SLIDE_TURN_RAD,
+        SLIDE_TURN_RAD,  # paired with the line just before: the slide turns a few degrees only
     )
     builder.Connect(controller.GetOutputPort("motor_torque_command_nm"), parts.drive.GetInputPort("motor_torque_command_nm"))
     logs = {

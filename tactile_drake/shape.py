@@ -107,3 +107,25 @@ def meeting_of_touch_lines(line_a, line_b, length_m: float, min_angle_rad: float
     if not (0.0 <= (met - p_a) @ u_a <= length_m and 0.0 <= (met - p_b) @ u_b <= length_m):
         return None
     return met
+
+
+def traces_arc_between(points, line_a, line_b, tolerance_m: float) -> bool:
+    """Whether points (x, z) trace a smooth outline from one touch line to the other: the circle
+    fitted to them (`fit_circle`) holds them within `tolerance_m` (rms) and is tangent to both
+    lines (point, unit axis) within it, as an outline must be where the forearm lay along it at
+    its first touch and at its release. Over a vertex the points do not: they are where the
+    intersections of lines through one point land when the indentation is misjudged, inside the
+    object and drifting along the forearm as it turns (a hydroelastic vertex is rounded, so on a
+    stiff object they trace a small arc, which is tangent to both)."""
+    p = np.asarray(points, dtype=float)
+    if len(p) < 3:
+        return False
+    centre, radius = fit_circle(p)
+    if np.sqrt(np.mean((np.linalg.norm(p - centre, axis=1) - radius) ** 2)) > tolerance_m:
+        return False
+    for origin, axis in (line_a, line_b):
+        offset = centre - np.asarray(origin, dtype=float)
+        u = np.asarray(axis, dtype=float)
+        if abs(abs(u[0] * offset[1] - u[1] * offset[0]) - radius) > tolerance_m:
+            return False
+    return True

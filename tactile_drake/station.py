@@ -18,7 +18,7 @@ from tactile_drake.scenario import Scenario
 from tactile_drake.sensor_model import TorqueSensorModel
 from tactile_drake.systems.encoders import Encoders
 from tactile_drake.systems.gravity_observer import GravityObserver
-from tactile_drake.systems.line_contact_locator import MIN_TURN_RAD, LineContactLocator
+from tactile_drake.systems.line_contact_locator import MIN_TURN_RAD, PAIR_TURN_RAD, LineContactLocator
 from tactile_drake.systems.momentum_observer import MomentumObserver
 from tactile_drake.systems.motor_drive import MotorDrive
 from tactile_drake.systems.torque_sensor import TorqueSensor
@@ -168,10 +168,11 @@ def set_resting_start(plant, arm: ElasticArm, link_angles_rad) -> np.ndarray:
     return motor_angles
 
 
-def add_line_locator(builder, name: str, arm: ElasticArm, period_s: float, link_angles, contact, push_direction, min_turn_rad=MIN_TURN_RAD):
+def add_line_locator(builder, name: str, arm: ElasticArm, period_s: float, link_angles, contact, push_direction, min_turn_rad=MIN_TURN_RAD, pair_turn_rad=PAIR_TURN_RAD):
     """The LineContactLocator (seed 000 III-C) on the link angles, gathering while `contact`
-    is 1, each line moved against `push_direction`, a point every `min_turn_rad` of turn."""
-    lines = builder.AddNamedSystem(name, LineContactLocator(ArmModel(arm.name), period_s, min_turn_rad))
+    is 1, each line moved against `push_direction`, a point every `min_turn_rad` of turn from
+    lines `pair_turn_rad` apart."""
+    lines = builder.AddNamedSystem(name, LineContactLocator(ArmModel(arm.name), period_s, min_turn_rad, pair_turn_rad))
     builder.Connect(link_angles, lines.GetInputPort("link_angles_rad"))
     builder.Connect(contact, lines.GetInputPort("contact"))
     builder.Connect(push_direction, lines.GetInputPort("push_direction"))

@@ -56,20 +56,22 @@ def test_round_obstacle(material, out_dir):
     check_reach_and_force(summary)
     assert len(summary["contact_points_estimated_m"]) >= 10
     assert summary["contour_error_max_m"] <= 0.005
-    # the traced arc is a real part of the outline, not one spot
+    # the traced arc is a real part of the outline, not one spot, nor taken for a vertex
     assert summary["contour_traced_span_m"] >= 0.03
+    assert summary["contour_pivot_time_s"] is None
 
 
-# Sponge has its own test below: its traced arc is not within 5 mm.
-@pytest.mark.parametrize("material", [m for m in MATERIALS if m != "sponge"])
+@pytest.mark.parametrize("material", MATERIALS)
 def test_box_vertex(material, out_dir):
     """(b) A box on one edge: reached, force held, the arc traced over its vertex within 5 mm
-    and the vertex found within 1 cm."""
+    and the vertex found within 1 cm, where the touch lines meet."""
     summary = avoidance("box", material, f"{out_dir}/box_{material}")
     check_reach_and_force(summary)
     assert summary["contour_error_max_m"] <= 0.005
-    assert summary["vertex_estimated_m"] is not None
+    assert summary["vertex_method"] == "touch_lines"
     assert summary["vertex_error_m"] <= 0.01
+    if material == "sponge":  # its points trace no arc between the touch lines: a pivot
+        assert summary["contour_pivot_time_s"] is not None
 
 
 def test_summary_has_the_design_keys(out_dir):
@@ -95,21 +97,21 @@ HALF_SIZE_M = {"cylinder": 0.09, "box": 0.06}
 
 
 # Wood, and the extremes of stiffness each shape is tested on: the log in sponge and in aluminium,
-# the box in rubber sponge and in aluminium. Every material was measured once over the four
-# variations (the box but for sponge, as above), and all pass: the tip 0.2-1.2 mm from the
-# target, mean force 1.71-2.07 N, at most 4.3 N, the log within 1.7 mm, the box's outline within
-# 4.7 mm. The box's vertex, from the touch lines, within 3.2 mm on rubber sponge, 1.1 mm on wood
-# and 0.5 mm on aluminium (from the cluster it had been within 8.1, 2.1 and 1.4 mm). Before
-# `press_sign`, two of the aluminium box's backed off the wrong way at a first touch near the
-# elbow and stopped at 7.5 N.
-ROBUSTNESS = [("cylinder", m) for m in ("sponge", "wood", "aluminium")] + [("box", m) for m in ("rubber_sponge", "wood", "aluminium")]
+# the box in sponge, rubber sponge and aluminium. Every material was measured once over the four
+# variations, and all pass: the tip 0.2-1.2 mm from the target, mean force 1.61-2.07 N, at most
+# 4.3 N, the log within 1.9 mm, the box's outline within 3.4 mm (the sponge box's, a pivot, 0.4-2.9
+# mm; its points' own B-spline had been 1.9-10 mm off). The box's vertex, from the touch lines,
+# within 7.5 mm on sponge, 3.2 mm on rubber sponge, 1.1 mm on wood and 0.5 mm on aluminium (from
+# the cluster it had been within 22, 8.1, 2.1 and 1.4 mm). Before `press_sign`, two of the
+# aluminium box's backed off the wrong way at a first touch near the elbow and stopped at 7.5 N.
+ROBUSTNESS = [("cylinder", m) for m in ("sponge", "wood", "aluminium")] + [("box", m) for m in ("sponge", "rubber_sponge", "wood", "aluminium")]
 
 
 @pytest.mark.parametrize("variation", sorted(VARIATIONS))
 @pytest.mark.parametrize("shape, material", ROBUSTNESS)
 def test_moved_and_resized_obstacle(shape, material, variation, out_dir):
     """The issue's +-30 % in position and size, with no retuning: reached, force held, the
-    outline traced within 5 mm, the box's vertex within 1 cm."""
+    outline traced within 5 mm, the box's vertex within 1 cm where the touch lines meet."""
     (fx, fz), scale = VARIATIONS[variation]
     half = HALF_SIZE_M[shape]
     name = f"{shape}_{material}_{variation.replace(' ', '_')}"
@@ -117,22 +119,8 @@ def test_moved_and_resized_obstacle(shape, material, variation, out_dir):
     check_reach_and_force(summary)
     assert summary["contour_error_max_m"] <= 0.005
     if shape == "box":
+        assert summary["vertex_method"] == "touch_lines"
         assert summary["vertex_error_m"] <= 0.01
-
-
-# The sponge box. At 2 N the forearm sinks 25-30 mm into its corner, more than the probe's law
-# says (18.6 mm) and more as it turns over it, so the points found while sliding lie inside the
-# box and their cluster is 10-22 mm from the vertex, and the B-spline of the traced arc 3.4-10 mm
-# off (issue 4 stays open on that). The vertex comes from the forearm's lines at the first touch
-# and at the release, where the object is pressed in by the flag's force only.
-@pytest.mark.parametrize("variation", ["as in the example"] + sorted(VARIATIONS))
-def test_sponge_box_vertex_from_the_touch_lines(variation, out_dir):
-    (fx, fz), scale = VARIATIONS.get(variation, ((0.0, 0.0), 1.0))
-    half = HALF_SIZE_M["box"]
-    summary = avoidance("box", "sponge", f"{out_dir}/box_sponge_{variation.replace(' ', '_')}", (fx * half, fz * half), scale)
-    check_reach_and_force(summary)
-    assert summary["vertex_method"] == "touch_lines"
-    assert summary["vertex_error_m"] <= 0.01
 
 
 @functools.lru_cache(maxsize=None)

@@ -211,3 +211,25 @@ def test_locator_keeps_the_first_touch_and_the_release_after_sliding(model):
         elbow, tip = model.forearm_line_m(angles_at(row[TOUCH_LINE["time_s"]]))
         np.testing.assert_allclose(row[TOUCH_LINE["elbow_m"]], elbow, atol=1e-9)
         np.testing.assert_allclose(row[TOUCH_LINE["axis"]], (tip - elbow) / np.linalg.norm(tip - elbow), atol=1e-9)
+
+
+def test_offset_noise_over_the_turn_between_paired_lines():
+    """Why lines are paired 2 degrees apart: two lines through a vertex, the second moved 0.5 mm
+    along its normal (the indentation's jitter), meet 0.5 mm / sin(turn) along the first from the
+    vertex: 57.3 mm for 0.5 degrees, 14.3 mm for 2. `partner_line` picks, for an axis at 3
+    degrees, the latest stored line at least 2 degrees from it: the one at 1 degree."""
+    from tactile_drake.systems.line_contact_locator import partner_line, surface_point_from_lines
+
+    vertex = np.array([0.25, 0.0, -0.28])
+
+    def line(angle_deg, offset_m=0.0):
+        a = np.radians(angle_deg)
+        u, n = np.array([np.cos(a), 0.0, np.sin(a)]), np.array([-np.sin(a), 0.0, np.cos(a)])
+        return vertex - 0.1 * u + offset_m * n, u
+
+    for turn_deg, along_mm in ((0.5, 57.3), (2.0, 14.33)):
+        point = surface_point_from_lines(line(0.0), line(turn_deg, 0.0005), length_m=0.241)
+        assert np.linalg.norm(point - vertex) * 1e3 == pytest.approx(along_mm, rel=2e-3)
+    stored = [line(a) for a in (0.0, 0.5, 1.0, 1.5, 2.0, 2.5)]
+    assert partner_line(stored, line(3.0)[1], np.radians(2.0)) is stored[2]
+    assert partner_line(stored[3:], line(3.0)[1], np.radians(2.0)) is None

@@ -134,3 +134,62 @@ def test_vertex_from_touch_lines_not_the_sunken_cluster():
     assert np.linalg.norm(cluster - (vertex + [0.0, -0.01])) < 0.001
     found, _, method, _ = estimate_vertex(sunken, [], estimate, radius, 0.3)
     assert method == "cluster" and np.linalg.norm(found - (vertex + [0.0, -0.01])) < 0.001
+
+
+def test_an_arc_between_the_touch_lines_or_a_pivot():
+    """Lines at -15 and +15 degrees tangent to a circle of radius 0.09 centred at (0.3, -0.39):
+    points on the circle between the tangent points trace an arc from one line to the other.
+    Moved 1 mm in, they still do (within 3 mm); the same points 10 mm inside the circle do not
+    touch the lines, and points strewn along a line below the lines' meeting (a pivot's, when
+    the indentation is misjudged) do not lie on a circle."""
+    from tactile_drake.shape import traces_arc_between
+
+    centre, radius = np.array([0.3, -0.39]), 0.09
+
+    def tangent(angle_deg):
+        a = np.radians(angle_deg)
+        u, normal = np.array([np.cos(a), np.sin(a)]), np.array([-np.sin(a), np.cos(a)])
+        return centre + radius * normal - 0.2 * u, u
+
+    lines = tangent(-15.0), tangent(15.0)
+    a = np.radians(np.linspace(75.0, 105.0, 20))
+    arc = centre + radius * np.column_stack([np.cos(a), np.sin(a)])
+    assert traces_arc_between(arc, *lines, 0.003)
+    assert traces_arc_between(centre + (radius - 0.001) * np.column_stack([np.cos(a), np.sin(a)]), *lines, 0.003)
+    assert not traces_arc_between(centre + (radius - 0.01) * np.column_stack([np.cos(a), np.sin(a)]), *lines, 0.003)
+    rng = np.random.default_rng(0)
+    strewn = np.column_stack([0.3 + rng.uniform(-0.04, 0.04, 30), np.full(30, -0.31) + rng.normal(0.0, 0.004, 30)])
+    assert not traces_arc_between(strewn, *lines, 0.003)
+
+
+def test_points_of_a_pivot_are_the_vertex():
+    """Seed III-C: over a vertex the lines meet in one point. Points [t, x, y, z] at t = 1..5 s
+    strewn in a line below the touch lines' meeting (0.3, -0.3), which turn by 30 degrees at
+    2 and 4 s: the points at 2, 3 and 4 s do not trace an arc between the lines, so the window
+    is (2, 4) and they become the vertex (y kept); those at 1 and 5 s stay. Points on an arc
+    tangent to both lines are no pivot; nor is a vertex from the cluster. The touch times come
+    from the log's touch lines."""
+    from tactile_drake.avoidance_summary import pivot_window_s, points_over_vertex, touch_times_s
+    from tactile_drake.systems.line_contact_locator import TOUCH_LINE, TOUCH_LINE_SIZE
+
+    vertex = np.array([0.3, -0.3])
+    lines = [(vertex - 0.2 * u, u) for u in (np.array([np.cos(a), np.sin(a)]) for a in np.radians([-15.0, 15.0]))]
+    points = np.column_stack([np.arange(1.0, 6.0), [0.36, 0.33, 0.31, 0.28, 0.25], np.full(5, 0.001), [-0.33, -0.315, -0.314, -0.316, -0.33]])
+    window = pivot_window_s(points, "touch_lines", lines, (2.0, 4.0))
+    assert window == (2.0, 4.0)
+    assert pivot_window_s(points, "cluster", lines, (2.0, 4.0)) is None
+    moved = points_over_vertex(points, vertex, window)
+    np.testing.assert_allclose(moved[1:4, [1, 3]], [vertex] * 3)
+    np.testing.assert_allclose(moved[[0, 4]], points[[0, 4]])
+    np.testing.assert_allclose(moved[:, [0, 2]], points[:, [0, 2]])
+    # the vertex rounded to a circle of radius 0.01 tangent to both lines: an arc, no pivot
+    centre = vertex - [0.0, 0.01 / np.cos(np.radians(15.0))]
+    a = np.radians([80.0, 90.0, 100.0])
+    rounded = np.column_stack([[2.0, 3.0, 4.0], centre[0] + 0.01 * np.cos(a), np.zeros(3), centre[1] + 0.01 * np.sin(a)])
+    assert pivot_window_s(rounded, "touch_lines", lines, (2.0, 4.0)) is None
+
+    rows = np.zeros((2, TOUCH_LINE_SIZE))
+    rows[:, TOUCH_LINE["time_s"]] = [7.3, 20.6]
+    assert touch_times_s({"touch_lines": rows.ravel()}) is None  # neither line valid yet
+    rows[:, TOUCH_LINE["valid"]] = 1.0
+    assert touch_times_s({"touch_lines": rows.ravel()}) == (7.3, 20.6)

@@ -9,9 +9,14 @@ from pydrake.systems.framework import LeafSystem
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.contact_localization import line_intersection
 
-# The forearm must turn at least this much between two lines for their intersection to be
-# well conditioned (the position error scales as the line noise over this angle).
+# A point every this much of the forearm's turn.
 MIN_TURN_RAD = np.radians(0.5)
+# Each point is where a line meets the latest earlier one at least this far turned from it: the
+# error along the line is the lines' offset noise over this angle (the indentation from the
+# estimator's force jitters by ~0.5 mm, which over 0.5 deg is 57 mm along the forearm).
+PAIR_TURN_RAD = np.radians(2.0)
+# Lines kept to pair with.
+LINE_HISTORY = 32
 # Intersections nearer the elbow than this are the joint itself, not a contact.
 MIN_DISTANCE_FROM_JOINT_M = 0.02
 # At most this many points are kept.
@@ -61,11 +66,22 @@ def surface_point_from_lines(line_a, line_b, length_m, max_gap_m=0.005):
     return point
 
 
+def partner_line(lines: list, axis, pair_turn_rad: float):
+    """The latest of `lines` (surface lines, oldest first) whose axis is turned at least
+    `pair_turn_rad` from `axis`, or None."""
+    for line in reversed(lines):
+        if np.arccos(np.clip(line[1] @ axis, -1.0, 1.0)) >= pair_turn_rad:
+            return line
+    return None
+
+
 class LineContactLocator(LeafSystem):
-    """Collects contact points while the arm moves along an object: every time the
-    forearm has turned by `min_turn_rad` (MIN_TURN_RAD unless given) since the last stored line, the two lines' intersection
-    gives a point (`surface_point_from_lines` of the two `surface_line`s). The lines come from the model's kinematics at
-    the observer's link angles (seed 000 eqs. 7-8). Sees encoder-derived angles only.
+    """Collects contact points while the arm moves along an object: every time the forearm has
+    turned by `min_turn_rad` (MIN_TURN_RAD unless given) since the last stored line, the new line
+    meets the latest stored one at least `pair_turn_rad` (PAIR_TURN_RAD) from it, and where they
+    meet is a point (`surface_point_from_lines` of the two `surface_line`s). The lines come from
+    the model's kinematics at the observer's link angles (seed 000 eqs. 7-8). Sees
+    encoder-derived angles only.
 
     Input ports:
         link_angles_rad: the observer's link-angle estimate.
@@ -89,9 +105,10 @@ class LineContactLocator(LeafSystem):
             Zeros until found.
     """
 
-    def __init__(self, arm_model: ArmModel, period_s: float = 0.001, min_turn_rad: float = MIN_TURN_RAD):
+    def __init__(self, arm_model: ArmModel, period_s: float = 0.001, min_turn_rad: float = MIN_TURN_RAD, pair_turn_rad: float = PAIR_TURN_RAD):
         super().__init__()
         self._min_turn_rad = min_turn_rad
+        self._pair_turn_rad = max(pair_turn_rad, min_turn_rad)
         n = arm_model.arm.num_joints
         self._model = arm_model
         self._radius = arm_model.arm.params.forearm_radius_m
@@ -105,7 +122,7 @@ class LineContactLocator(LeafSystem):
         empty_touch = np.zeros(TOUCH_LINE_SIZE)
         self.DeclareAbstractState(
             AbstractValue.Make(
-                {"line": None, "points": np.zeros((CAPACITY, 4)), "count": 0, "first_touch": empty_touch, "release": empty_touch, "touching": empty_touch, "slid": False}
+                {"line": None, "lines": [], "points": np.zeros((CAPACITY, 4)), "count": 0, "first_touch": empty_touch, "release": empty_touch, "touching": empty_touch, "slid": False}
             )
         )
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
@@ -136,15 +153,15 @@ class LineContactLocator(LeafSystem):
             state.get_mutable_abstract_state(0).set_value(memory)
             return
         if memory["line"] is None:
-            memory["line"] = line
-        else:
-            if np.arccos(np.clip(memory["line"][1] @ axis, -1.0, 1.0)) >= self._min_turn_rad:
-                point = surface_point_from_lines(memory["line"], line, self._length)
-                if point is not None and memory["count"] < CAPACITY:
-                    points = memory["points"].copy()
-                    points[memory["count"]] = (context.get_time(), *point)
-                    memory.update(points=points, count=memory["count"] + 1)
-                memory["line"] = line
+            memory.update(line=line, lines=[line])
+        elif np.arccos(np.clip(memory["line"][1] @ axis, -1.0, 1.0)) >= self._min_turn_rad:
+            partner = partner_line(memory["lines"], axis, self._pair_turn_rad)
+            point = surface_point_from_lines(partner, line, self._length) if partner is not None else None
+            if point is not None and memory["count"] < CAPACITY:
+                points = memory["points"].copy()
+                points[memory["count"]] = (context.get_time(), *point)
+                memory.update(points=points, count=memory["count"] + 1)
+            memory.update(line=line, lines=(memory["lines"] + [line])[-LINE_HISTORY:])
         state.get_mutable_abstract_state(0).set_value(memory)
 
     def _add_tip_point(self, context, memory, tip, push, indentation):
