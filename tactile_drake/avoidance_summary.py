@@ -45,14 +45,20 @@ def gathered_points(log: dict) -> np.ndarray:
     return packed[1:].reshape(-1, 4)[: int(packed[0])]
 
 
+def _touch_rows(log: dict):
+    """The shape gatherer's two TOUCH_LINE rows (first touch, release), or None without both."""
+    packed = log.get("touch_lines")
+    if packed is None:
+        return None
+    rows = np.asarray(packed, dtype=float).reshape(2, TOUCH_LINE_SIZE)
+    return rows if (rows[:, TOUCH_LINE["valid"]] > 0).all() else None
+
+
 def touches(log: dict) -> list:
     """The shape gatherer's forearm lines at the first touch and at the release: two (elbow,
     unit axis, force) in the arm's (x, z) plane, or [] without both."""
-    packed = log.get("touch_lines")
-    if packed is None:
-        return []
-    rows = np.asarray(packed, dtype=float).reshape(2, TOUCH_LINE_SIZE)
-    if not (rows[:, TOUCH_LINE["valid"]] > 0).all():
+    rows = _touch_rows(log)
+    if rows is None:
         return []
     found = []
     for row in rows:
@@ -63,13 +69,8 @@ def touches(log: dict) -> list:
 
 def touch_times_s(log: dict):
     """The times (s) of the first touch's and the release's forearm lines, or None without both."""
-    packed = log.get("touch_lines")
-    if packed is None:
-        return None
-    rows = np.asarray(packed, dtype=float).reshape(2, TOUCH_LINE_SIZE)
-    if not (rows[:, TOUCH_LINE["valid"]] > 0).all():
-        return None
-    return float(rows[0, TOUCH_LINE["time_s"]]), float(rows[1, TOUCH_LINE["time_s"]])
+    rows = _touch_rows(log)
+    return None if rows is None else (float(rows[0, TOUCH_LINE["time_s"]]), float(rows[1, TOUCH_LINE["time_s"]]))
 
 
 def pivot_window_s(points, vertex_method: str, touch_lines: list, times_s):

@@ -15,7 +15,7 @@ MIN_TURN_RAD = np.radians(0.5)
 # error along the line is the lines' offset noise over this angle (the indentation from the
 # estimator's force jitters by ~0.5 mm, which over 0.5 deg is 57 mm along the forearm).
 PAIR_TURN_RAD = np.radians(2.0)
-# Lines kept to pair with.
+# Lines kept to pair with (the last is the latest stored).
 LINE_HISTORY = 32
 # Intersections nearer the elbow than this are the joint itself, not a contact.
 MIN_DISTANCE_FROM_JOINT_M = 0.02
@@ -66,11 +66,16 @@ def surface_point_from_lines(line_a, line_b, length_m, max_gap_m=0.005):
     return point
 
 
+def turn_rad(axis_a, axis_b) -> float:
+    """The angle between two unit axes."""
+    return float(np.arccos(np.clip(axis_a @ axis_b, -1.0, 1.0)))
+
+
 def partner_line(lines: list, axis, pair_turn_rad: float):
     """The latest of `lines` (surface lines, oldest first) whose axis is turned at least
     `pair_turn_rad` from `axis`, or None."""
     for line in reversed(lines):
-        if np.arccos(np.clip(line[1] @ axis, -1.0, 1.0)) >= pair_turn_rad:
+        if turn_rad(line[1], axis) >= pair_turn_rad:
             return line
     return None
 
@@ -122,7 +127,7 @@ class LineContactLocator(LeafSystem):
         empty_touch = np.zeros(TOUCH_LINE_SIZE)
         self.DeclareAbstractState(
             AbstractValue.Make(
-                {"line": None, "lines": [], "points": np.zeros((CAPACITY, 4)), "count": 0, "first_touch": empty_touch, "release": empty_touch, "touching": empty_touch, "slid": False}
+                {"lines": [], "points": np.zeros((CAPACITY, 4)), "count": 0, "first_touch": empty_touch, "release": empty_touch, "touching": empty_touch, "slid": False}
             )
         )
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
@@ -133,13 +138,13 @@ class LineContactLocator(LeafSystem):
         memory = dict(context.get_abstract_state(0).get_value())
         sliding = bool(self._contact_port.Eval(context)[0])
         force = self._force_port.Eval(context)[0] if self._force_port.HasValue(context) else 0.0
-        if not sliding and force <= 0.0 and memory["line"] is None and not memory["touching"][0]:
+        if not sliding and force <= 0.0 and not memory["lines"] and not memory["touching"][0]:
             return  # free, and nothing to close
         elbow, tip = self._model.forearm_line_m(self._link_port.Eval(context))
         axis = (tip - elbow) / np.linalg.norm(tip - elbow)
         _track_touch(memory, np.concatenate([[1.0, context.get_time()], elbow, axis, [force]]), sliding)
         if not sliding:
-            memory["line"] = None
+            memory["lines"] = []
             state.get_mutable_abstract_state(0).set_value(memory)
             return
         push = self._push_port.Eval(context)
@@ -152,21 +157,20 @@ class LineContactLocator(LeafSystem):
         if line is None:
             state.get_mutable_abstract_state(0).set_value(memory)
             return
-        if memory["line"] is None:
-            memory.update(line=line, lines=[line])
-        elif np.arccos(np.clip(memory["line"][1] @ axis, -1.0, 1.0)) >= self._min_turn_rad:
-            partner = partner_line(memory["lines"], axis, self._pair_turn_rad)
-            point = surface_point_from_lines(partner, line, self._length) if partner is not None else None
+        if not memory["lines"]:
+            memory["lines"] = [line]
+        elif turn_rad(memory["lines"][-1][1], axis) >= self._min_turn_rad:
+            point = surface_point_from_lines(partner_line(memory["lines"], axis, self._pair_turn_rad), line, self._length)
             if point is not None and memory["count"] < CAPACITY:
                 points = memory["points"].copy()
                 points[memory["count"]] = (context.get_time(), *point)
                 memory.update(points=points, count=memory["count"] + 1)
-            memory.update(line=line, lines=(memory["lines"] + [line])[-LINE_HISTORY:])
+            memory["lines"] = (memory["lines"] + [line])[-LINE_HISTORY:]
         state.get_mutable_abstract_state(0).set_value(memory)
 
     def _add_tip_point(self, context, memory, tip, push, indentation):
         """On the tip: its surface point, if it has moved on from the last one (`memory` updated)."""
-        memory["line"] = None  # a line from the tip's time would not meet the next one at a contact
+        memory["lines"] = []  # a line from the tip's time would not meet the next one at a contact
         if np.linalg.norm(push) < 1e-9 or memory["count"] >= CAPACITY:
             return
         point = tip_surface_point(tip, push, self._radius, indentation)
