@@ -13,7 +13,7 @@ import copy
 from pathlib import Path
 
 from tactile_drake.materials import TABLE_II_STIFFNESS_N_PER_M
-from tactile_drake.plotting import plot_stiffness_study
+from tactile_drake.tasks.stiffness_probe import plot_stiffness_study
 from tactile_drake.runner import run
 from tactile_drake.scenario import load_scenario
 

@@ -36,15 +36,16 @@ def observer_benchmark(speed_factors=(1, 2, 3, 4), contact_scenario=None, progre
     """One row per speed factor: false detections of each observer in 10 s of free motion, and
     each one's detection latency after the first true contact of the probe scenario driven at
     f times its speed."""
-    from tactile_drake.probe_diagram import build_stiffness_probe
-    from tactile_drake.runner import at_first, collect_log, simulate
+    from tactile_drake.scoring import at_first, true_force_n
+    from tactile_drake.simulation import collect_log, simulate
+    from tactile_drake.tasks.stiffness_probe import build_stiffness_probe
 
     rows = []
     for f in speed_factors:
         free = load_scenario_text(FREE_MOTION)
         free.probe.period_s = 10.0 / f
         station = build_stiffness_probe(free)
-        _, _, context = simulate(station, free, progress=False)
+        _, _, context = simulate(station, free.duration_s, free.seed, progress=False)
         log = collect_log(station, context)
         row = {
             "speed_factor": f,
@@ -59,11 +60,11 @@ def observer_benchmark(speed_factors=(1, 2, 3, 4), contact_scenario=None, progre
             probe.probe.velocity_deg_per_s = [v * f for v in probe.probe.velocity_deg_per_s]
             probe.probe.arm_stiffness_scale = probe.probe.arm_stiffness_scale or 1.0
             station = build_stiffness_probe(probe)
-            _, _, context = simulate(station, probe, progress=False)
+            _, _, context = simulate(station, probe.duration_s, probe.seed, progress=False)
             log = collect_log(station, context)
             t = log["time_s"]
-            true = at_first(t, log["contact_truth"][:, 3] > 0)
-            force = log["contact_truth"][:, 3]
+            force = true_force_n(log)
+            true = at_first(t, force > 0)
             for name, key in (("gravity", "contact_flags"), ("momentum", "momentum_contact_flags")):
                 mask = log[key].any(axis=1)
                 flagged = at_first(t, mask)

@@ -1,5 +1,4 @@
-"""The task builders by name (scenario -> Diagram), and the Graphviz export of every shipped
-diagram."""
+"""A scenario's diagram (built by its task), and the Graphviz export of every shipped diagram."""
 
 import re
 import subprocess
@@ -7,18 +6,16 @@ from pathlib import Path
 
 from pydrake.systems.framework import Diagram
 
-from tactile_drake.avoidance_diagram import build_tactile_avoidance
-from tactile_drake.press_diagram import build_press
-from tactile_drake.probe_diagram import build_stiffness_probe
-from tactile_drake.scenario import Scenario
+from tactile_drake.paths import examples_dir
+from tactile_drake.scenario import Scenario, load_scenario
 from tactile_drake.station import Station
-
-BUILDERS = {"press": build_press, "stiffness_probe": build_stiffness_probe, "tactile_avoidance": build_tactile_avoidance}
+from tactile_drake.tasks import all_tasks
+from tactile_drake.tasks import task as find_task
 
 
 def build_station(scenario: Scenario, meshcat=None, **options) -> Station:
-    """The task's diagram; `options` go to its builder."""
-    return BUILDERS[scenario.task](scenario, meshcat, **options)
+    """The scenario's diagram, built by its task; `options` go to the task's builder."""
+    return find_task(scenario.task).build(scenario, meshcat, **options)
 
 
 def graphviz_string(diagram: Diagram) -> str:
@@ -45,22 +42,13 @@ def graphviz_string(diagram: Diagram) -> str:
 
 
 def shipped_scenarios() -> dict:
-    """name -> scenario path of every diagram shipped in diagrams/."""
-    from tactile_drake.paths import examples_dir
-
-    scenarios = examples_dir() / "scenarios"
-    return {
-        "press": scenarios / "press_sponge.yaml",
-        "stiffness_probe": scenarios / "stiffness_probe_wood.yaml",
-        "tactile_avoidance": scenarios / "avoid_cylinder.yaml",
-    }
+    """task name -> the path of the scenario whose diagram diagrams/ ships, for every task."""
+    return {task.name: examples_dir() / "scenarios" / task.shipped_scenario for task in all_tasks()}
 
 
 def write_diagrams(out_dir: Path) -> list:
     """Writes `<name>.dot` and `<name>.svg` (when Graphviz's `dot` is there) for every shipped
     diagram; returns the paths written."""
-    from tactile_drake.scenario import load_scenario
-
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []

@@ -13,9 +13,10 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
+from tactile_drake.arms import ARM_NAMES, arm_description
 from tactile_drake.materials import custom_material, material_by_name
+from tactile_drake.tasks import TASK_NAMES
 
-TASKS = ("press", "stiffness_probe", "tactile_avoidance")
 SHAPES = ("box", "cylinder", "sphere", "table")
 
 
@@ -61,7 +62,7 @@ class SensorSpec:
 
 @dataclasses.dataclass
 class PressSpec:
-    # Joint angles at t = 0 (joints 1-4), degrees.
+    # Joint angles at t = 0 (one per joint of the arm), degrees.
     start_angles_deg: typing.List[float] = dataclasses.field(
         default_factory=lambda: [0.0, 0.0, 0.0, 100.0]
     )
@@ -79,7 +80,7 @@ class PressSpec:
 
 @dataclasses.dataclass
 class ProbeSpec:
-    # Joint angles at t = 0 (joints 1-4), degrees.
+    # Joint angles at t = 0 (one per joint of the arm), degrees.
     start_angles_deg: typing.List[float] = dataclasses.field(
         default_factory=lambda: [0.0, 0.0, 0.0, 100.0]
     )
@@ -93,7 +94,7 @@ class ProbeSpec:
     arm_stiffness_scale: float = 0.0
     # constant_velocity (the probe) or sinusoid: start + amplitude sin(2 pi t / period).
     motion: str = "constant_velocity"
-    # Amplitudes of the sinusoid (joints 1-4), degrees.
+    # Amplitudes of the sinusoid (one per joint), degrees.
     amplitude_deg: typing.List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0, 0.0])
     # Period of the sinusoid, seconds.
     period_s: float = 8.0
@@ -107,9 +108,9 @@ class ProbeSpec:
 
 @dataclasses.dataclass
 class AvoidanceSpec:
-    # Joint angles at t = 0 (joints 1-4), degrees.
+    # Joint angles at t = 0 (one per joint of the arm), degrees.
     start_angles_deg: typing.List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0, 30.0])
-    # The target as joint angles (joints 1-4), degrees; empty when `target_tip_m` gives it.
+    # The target as joint angles (one per joint), degrees; empty when `target_tip_m` gives it.
     target_angles_deg: typing.List[float] = dataclasses.field(default_factory=list)
     # Or the target as a tip position [x, y, z] in the arm's plane (y = 0), metres.
     target_tip_m: typing.List[float] = dataclasses.field(default_factory=list)
@@ -124,10 +125,10 @@ class AvoidanceSpec:
     probe_speed_deg_per_s: float = 3.0
     # The contact force magnitude held while following the outline, newtons.
     force_setpoint_n: float = 2.0
-    # Joint impedance stiffness against safe objects (joints 1-4), Nm/rad; 0.3 times against
+    # Joint impedance stiffness against safe objects (one per joint), Nm/rad; 0.3 times against
     # dangerous ones.
     stiffness_nm_per_rad: typing.List[float] = dataclasses.field(default_factory=lambda: [60.0, 60.0, 30.0, 30.0])
-    # Desired inertia of the joint impedance (joints 1-4), kg m^2: no less than the links' own
+    # Desired inertia of the joint impedance (one per joint), kg m^2: no less than the links' own
     # (about 0.3 about the shoulder, 0.05 about the elbow), or the inertial torques that the
     # gravity observer reads as external drive the arm into chatter on a rigid object.
     inertia_kg_m2: typing.List[float] = dataclasses.field(default_factory=lambda: [0.4, 0.4, 0.1, 0.1])
@@ -140,9 +141,9 @@ class AvoidanceSpec:
 
 @dataclasses.dataclass
 class Scenario:
-    # tsetserukou (more arms come with their tasks).
+    # The arm (tactile_drake/arms/): tsetserukou.
     arm: str = "tsetserukou"
-    # press | stiffness_probe | tactile_avoidance.
+    # The task (tactile_drake/tasks/): press | stiffness_probe | tactile_avoidance.
     task: str = "press"
     # Simulated time, seconds.
     duration_s: float = 6.0
@@ -222,12 +223,26 @@ yaml.SafeDumper.add_representer(
 _SIZE_LENGTHS = {"box": 3, "table": 3, "cylinder": 2, "sphere": 1}
 
 
+def _check_lengths(section, name: str, keys, n: int) -> None:
+    for key in keys:
+        value = getattr(section, key)
+        if len(value) != n:
+            raise ScenarioError(f"{name}.{key}: expected {n} numbers (one per joint of the arm), got {value}")
+
+
+def _check_positive(section, name: str, keys) -> None:
+    for key in keys:
+        if not getattr(section, key) > 0:
+            raise ScenarioError(f"{name}.{key}: must be positive, got {getattr(section, key)!r}")
+
+
 def validate(scenario: Scenario) -> Scenario:
-    """Checks what the types alone do not: names, lengths, signs. Raises ScenarioError."""
-    if scenario.arm != "tsetserukou":
-        raise ScenarioError(f"arm: unknown arm {scenario.arm!r}; available: tsetserukou")
-    if scenario.task not in TASKS:
-        raise ScenarioError(f"task: unknown task {scenario.task!r}; available: {', '.join(TASKS)}")
+    """Checks what the types alone do not: names, lengths (per-joint lists against the arm's
+    joint count), signs; and the section of the scenario's task. Raises ScenarioError."""
+    if scenario.arm not in ARM_NAMES:
+        raise ScenarioError(f"arm: unknown arm {scenario.arm!r}; available: {', '.join(ARM_NAMES)}")
+    if scenario.task not in TASK_NAMES:
+        raise ScenarioError(f"task: unknown task {scenario.task!r}; available: {', '.join(TASK_NAMES)}")
     for key in ("duration_s", "time_step_s"):
         if not getattr(scenario, key) > 0:
             raise ScenarioError(f"{key}: must be positive, got {getattr(scenario, key)!r}")
@@ -254,66 +269,58 @@ def validate(scenario: Scenario) -> Scenario:
         except ValueError as e:
             suffix = ".stiffness_n_per_m" if isinstance(obj.material, CustomMaterial) else ""
             raise ScenarioError(f"{where}.material{suffix}: {e}") from None
+    if not 0 < scenario.sensor.period_s <= 0.01:
+        raise ScenarioError("sensor.period_s: must be in (0, 0.01] s")
+    _SECTION_CHECKS[scenario.task](scenario, arm_description(scenario.arm).num_joints)
+    return scenario
+
+
+def _validate_press(scenario: Scenario, num_joints: int) -> None:
     press = scenario.press
-    for key in ("start_angles_deg", "approach_velocity_deg_per_s"):
-        if len(getattr(press, key)) != 4:
-            raise ScenarioError(f"press.{key}: expected 4 numbers, got {getattr(press, key)}")
-    for key in ("force_setpoint_n", "contact_lever_m", "contact_threshold_nm"):
-        if not getattr(press, key) > 0:
-            raise ScenarioError(f"press.{key}: must be positive, got {getattr(press, key)!r}")
+    _check_lengths(press, "press", ("start_angles_deg", "approach_velocity_deg_per_s"), num_joints)
+    _check_positive(press, "press", ("force_setpoint_n", "contact_lever_m", "contact_threshold_nm"))
     if not press.force_setpoint_n <= 10.0:
         raise ScenarioError("press.force_setpoint_n: at most 10 N keeps the forearm safe")
     if not any(press.approach_velocity_deg_per_s):
         raise ScenarioError("press.approach_velocity_deg_per_s: at least one joint must move")
+
+
+def _validate_probe(scenario: Scenario, num_joints: int) -> None:
     probe = scenario.probe
-    for key in ("start_angles_deg", "velocity_deg_per_s"):
-        if len(getattr(probe, key)) != 4:
-            raise ScenarioError(f"probe.{key}: expected 4 numbers, got {getattr(probe, key)}")
+    _check_lengths(probe, "probe", ("start_angles_deg", "velocity_deg_per_s", "amplitude_deg", "slide_velocity_deg_per_s"), num_joints)
     if probe.motion not in ("constant_velocity", "sinusoid"):
         raise ScenarioError(f"probe.motion: unknown motion {probe.motion!r}; expected constant_velocity or sinusoid")
     if probe.motion == "constant_velocity" and not any(probe.velocity_deg_per_s):
         raise ScenarioError("probe.velocity_deg_per_s: at least one joint must move")
-    if len(probe.amplitude_deg) != 4:
-        raise ScenarioError(f"probe.amplitude_deg: expected 4 numbers, got {probe.amplitude_deg}")
-    if len(probe.slide_velocity_deg_per_s) != 4:
-        raise ScenarioError(f"probe.slide_velocity_deg_per_s: expected 4 numbers, got {probe.slide_velocity_deg_per_s}")
     if not 0 < probe.slide_force_n <= 10.0:
         raise ScenarioError(f"probe.slide_force_n: must be in (0, 10] N, got {probe.slide_force_n!r}")
-    if not probe.period_s > 0:
-        raise ScenarioError(f"probe.period_s: must be positive, got {probe.period_s!r}")
-    if not probe.safety_torque_nm > 0:
-        raise ScenarioError(f"probe.safety_torque_nm: must be positive, got {probe.safety_torque_nm!r}")
+    _check_positive(probe, "probe", ("period_s", "safety_torque_nm"))
     if not probe.arm_stiffness_scale >= 0:
         raise ScenarioError("probe.arm_stiffness_scale: must be 0 (calibrate) or positive")
-    if scenario.task == "tactile_avoidance":
-        _validate_avoidance(scenario.avoidance)
-    if not 0 < scenario.sensor.period_s <= 0.01:
-        raise ScenarioError("sensor.period_s: must be in (0, 0.01] s")
-    return scenario
 
 
-def _validate_avoidance(avoidance: AvoidanceSpec) -> None:
-    for key in ("start_angles_deg", "stiffness_nm_per_rad", "inertia_kg_m2"):
-        if len(getattr(avoidance, key)) != 4:
-            raise ScenarioError(f"avoidance.{key}: expected 4 numbers, got {getattr(avoidance, key)}")
+def _validate_avoidance(scenario: Scenario, num_joints: int) -> None:
+    avoidance = scenario.avoidance
+    _check_lengths(avoidance, "avoidance", ("start_angles_deg", "stiffness_nm_per_rad", "inertia_kg_m2"), num_joints)
     for key in ("stiffness_nm_per_rad", "inertia_kg_m2"):
         if min(getattr(avoidance, key)) <= 0:
             raise ScenarioError(f"avoidance.{key}: must be positive, got {getattr(avoidance, key)}")
     if bool(avoidance.target_angles_deg) == bool(avoidance.target_tip_m):
         raise ScenarioError("avoidance: give the target as target_angles_deg or as target_tip_m, not both")
-    if avoidance.target_angles_deg and len(avoidance.target_angles_deg) != 4:
-        raise ScenarioError(f"avoidance.target_angles_deg: expected 4 numbers, got {avoidance.target_angles_deg}")
+    if avoidance.target_angles_deg:
+        _check_lengths(avoidance, "avoidance", ("target_angles_deg",), num_joints)
     if avoidance.target_tip_m and (len(avoidance.target_tip_m) != 3 or avoidance.target_tip_m[1] != 0):
         raise ScenarioError(f"avoidance.target_tip_m: expected [x, 0, z] in the arm's plane, got {avoidance.target_tip_m}")
     if avoidance.elbow_sign not in (1.0, -1.0):
         raise ScenarioError(f"avoidance.elbow_sign: expected 1 or -1, got {avoidance.elbow_sign!r}")
-    for key in ("approach_speed_deg_per_s", "speed_deg_per_s", "probe_speed_deg_per_s", "target_tolerance_m"):
-        if not getattr(avoidance, key) > 0:
-            raise ScenarioError(f"avoidance.{key}: must be positive, got {getattr(avoidance, key)!r}")
+    _check_positive(avoidance, "avoidance", ("approach_speed_deg_per_s", "speed_deg_per_s", "probe_speed_deg_per_s", "target_tolerance_m"))
     if not 0 < avoidance.force_setpoint_n <= 5.0:
         raise ScenarioError(f"avoidance.force_setpoint_n: must be in (0, 5] N, got {avoidance.force_setpoint_n!r}")
-    if not avoidance.arm_stiffness_scale > 0:
-        raise ScenarioError(f"avoidance.arm_stiffness_scale: must be positive, got {avoidance.arm_stiffness_scale!r}")
+    _check_positive(avoidance, "avoidance", ("arm_stiffness_scale",))
+
+
+# Each task's section of the scenario, checked when the scenario runs that task.
+_SECTION_CHECKS = {"press": _validate_press, "stiffness_probe": _validate_probe, "tactile_avoidance": _validate_avoidance}
 
 
 def resolve_material(material):

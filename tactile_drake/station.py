@@ -1,7 +1,7 @@
-"""The parts every task's diagram shares: the elastic arm's plant with its springs, drives and
-sensors; the observers; the line contact locator; the loggers; and the built `Station` a runner
-reads. The task builders (`press_diagram.py`, `probe_diagram.py`, `avoidance_diagram.py`) put
-their controllers between these."""
+"""The parts every task's diagram shares: the arm's plant (built from its description in
+`tactile_drake/arms/`) with its springs, drives and sensors; the observers; the line contact
+locator; the loggers; and the built `Station` a runner reads. Each task's builder
+(`tasks/<task>.py`) puts its controllers between these."""
 
 import dataclasses
 
@@ -12,7 +12,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput, RandomSource
 
 from tactile_drake.arm_model import ArmModel
-from tactile_drake.arms import ElasticArm, add_arm, elastic_arm
+from tactile_drake.arms.elastic import ElasticArm, add_arm, elastic_arm
 from tactile_drake.objects import add_object
 from tactile_drake.scenario import Scenario
 from tactile_drake.sensor_model import TorqueSensorModel

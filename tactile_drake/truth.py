@@ -10,9 +10,18 @@ from pydrake.systems.framework import LeafSystem
 from tactile_drake.contact_probe import ContactProbe
 from tactile_drake.objects import PlacedObject, outward_normal_O
 
-# Layout of the truth vector: force on the arm (3), its magnitude (1), the contact's centre of
-# pressure (3, see centre_of_pressure), the mean contact normal pointing into the arm (3), the number of contacts (1) and
-# the index of the arm body that carries the largest force (1; -1 without contact).
+# Layout of the truth vector, by name: the total force the world exerts on the arm, its magnitude,
+# the contact's centre of pressure (see centre_of_pressure), the mean contact normal pointing into
+# the arm, the number of contacts, and the index of the arm body that carries the largest force
+# (-1 without contact). World frame, newtons and metres.
+TRUTH = {
+    "force_W": slice(0, 3),
+    "force_n": 3,
+    "centre_of_pressure_W": slice(4, 7),
+    "normal_W": slice(7, 10),
+    "contact_count": 10,
+    "body_index": 11,
+}
 TRUTH_SIZE = 12
 
 
@@ -69,18 +78,18 @@ class ContactTruth(LeafSystem):
             bodies.append(int(info.bodyB_index() if b else info.bodyA_index()))
             points.append(info.contact_point())
         out = np.zeros(TRUTH_SIZE)
-        out[11] = -1
+        out[TRUTH["body_index"]] = -1
         if forces:
             total = np.sum(forces, axis=0)
             weights = np.array([np.linalg.norm(f) for f in forces])
             weights = weights / weights.sum() if weights.sum() > 0 else np.full(len(forces), 1 / len(forces))
             magnitude = np.linalg.norm(total)
-            out[0:3] = total
-            out[3] = magnitude
-            out[4:7] = centre_of_pressure(np.array(forces), np.array(moments), np.array(points), weights)
-            out[7:10] = total / magnitude if magnitude > 0 else 0.0
-            out[10] = len(forces)
-            out[11] = bodies[int(np.argmax(weights))]
+            out[TRUTH["force_W"]] = total
+            out[TRUTH["force_n"]] = magnitude
+            out[TRUTH["centre_of_pressure_W"]] = centre_of_pressure(np.array(forces), np.array(moments), np.array(points), weights)
+            out[TRUTH["normal_W"]] = total / magnitude if magnitude > 0 else 0.0
+            out[TRUTH["contact_count"]] = len(forces)
+            out[TRUTH["body_index"]] = bodies[int(np.argmax(weights))]
         output.SetFromVector(out)
 
 

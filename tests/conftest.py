@@ -20,3 +20,13 @@ def press_run(tmp_path_factory):
     meshcat = Meshcat(MeshcatParams(host="localhost"))
     result = run(load_scenario(PRESS_SCENARIO), out, meshcat=meshcat, html_path=out / "press.html", progress=False)
     return out, result
+
+
+def full_tier_except(values, *default) -> list:
+    """Parameters of a test: those in `default` run in the default tier, the others only in the
+    full tier (marker `full`, `scripts/test --full`). A tuple value is one set of arguments."""
+
+    def param(value, *marks):
+        return pytest.param(*value, marks=marks) if isinstance(value, tuple) else pytest.param(value, marks=marks)
+
+    return [param(v) if v in default else param(v, pytest.mark.full) for v in values]

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 from pydrake.multibody.plant import MultibodyPlant
 
-from tactile_drake.arms import TSETSERUKOU, add_arm, elastic_arm, forearm_contact_stiffness_n_per_m, set_arm_angles
+from tactile_drake.arms.elastic import add_arm, elastic_arm, set_arm_angles
+from tactile_drake.arms.tsetserukou import TSETSERUKOU_JOINTS, forearm_contact_stiffness_n_per_m
 from tactile_drake.arm_model import ArmModel, planar_gravity_torque_nm
 
 L1, L2 = 0.308, 0.241
@@ -83,10 +84,10 @@ def test_mass_error_scales_gravity():
 def test_spring_stiffness_gives_seed_k_r():
     # Seed eq. (4) with its worked inputs reduces to k = dtau / (P_C^2 dtheta): 0.0293 Nm over
     # 2.758e-4 rad at P_C = 0.175 m gives 3468.6 N/m; our elbow spring gives that at P_C.
-    k_joint = TSETSERUKOU.spring_stiffness_nm_per_rad[3]
+    k_joint = TSETSERUKOU_JOINTS.spring_stiffness_nm_per_rad[3]
     assert k_joint / 0.175**2 == pytest.approx(3468.6, rel=0.01)
     # and equal full-scale deflection: k_s proportional to the sensor ranges
-    ratio = TSETSERUKOU.spring_stiffness_nm_per_rad / TSETSERUKOU.sensor_full_scale_nm
+    ratio = TSETSERUKOU_JOINTS.spring_stiffness_nm_per_rad / TSETSERUKOU_JOINTS.sensor_full_scale_nm
     np.testing.assert_allclose(ratio, ratio[3], rtol=0.01)
     # Both springs in series at mid-forearm, elbow at 90 degrees: of the order of k_r.
     k = forearm_contact_stiffness_n_per_m([0, 0, 0, np.pi / 2], 0.12)

@@ -12,10 +12,11 @@ from pathlib import Path
 
 import pytest
 
-from tactile_drake.runner import SUMMARY_KEYS, run
+from tactile_drake.runner import run
+from tactile_drake.scoring import SUMMARY_KEYS
 from tactile_drake.scenario import load_scenario
 
-from conftest import ROOT
+from conftest import ROOT, full_tier_except
 
 SCENARIOS = ROOT / "examples" / "scenarios"
 MATERIALS = ("sponge", "rubber_sponge", "rubber", "wood", "aluminium")
@@ -49,7 +50,10 @@ def check_reach_and_force(summary):
     assert summary["stages_reached"] == ["free", "back_off", "probe", "follow", "reached"]
 
 
-@pytest.mark.parametrize("material", MATERIALS)
+# The default tier runs each task and scenario on one representative material (wood), and the
+# cases with a code path of their own (the sponge box's pivot); the full tier the rest.
+@pytest.mark.xdist_group("cylinder_wood")  # test_summary_has_the_design_keys reads the wood run
+@pytest.mark.parametrize("material", full_tier_except(MATERIALS, "wood"))
 def test_round_obstacle(material, out_dir):
     """(a) A log across the forearm's path: reached, force held, outline traced within 5 mm."""
     summary = avoidance("cylinder", material, f"{out_dir}/cylinder_{material}")
@@ -61,7 +65,7 @@ def test_round_obstacle(material, out_dir):
     assert summary["contour_pivot_time_s"] is None
 
 
-@pytest.mark.parametrize("material", MATERIALS)
+@pytest.mark.parametrize("material", full_tier_except(MATERIALS, "sponge"))
 def test_box_vertex(material, out_dir):
     """(b) A box on one edge: reached, force held, the arc traced over its vertex within 5 mm
     and the vertex found within 1 cm, where the touch lines meet."""
@@ -74,6 +78,7 @@ def test_box_vertex(material, out_dir):
         assert summary["contour_pivot_time_s"] is not None
 
 
+@pytest.mark.xdist_group("cylinder_wood")
 def test_summary_has_the_design_keys(out_dir):
     summary = avoidance("cylinder", "wood", f"{out_dir}/cylinder_wood")
     assert set(SUMMARY_KEYS) <= set(summary)
@@ -107,6 +112,7 @@ HALF_SIZE_M = {"cylinder": 0.09, "box": 0.06}
 ROBUSTNESS = [("cylinder", m) for m in ("sponge", "wood", "aluminium")] + [("box", m) for m in ("sponge", "rubber_sponge", "wood", "aluminium")]
 
 
+@pytest.mark.full
 @pytest.mark.parametrize("variation", sorted(VARIATIONS))
 @pytest.mark.parametrize("shape, material", ROBUSTNESS)
 def test_moved_and_resized_obstacle(shape, material, variation, out_dir):
@@ -134,7 +140,7 @@ def reach_into_box(material: str, out_dir: str):
 
 # Not sponge: while the elbow probes, the forearm presses the soft corner in and slides off it
 # down the wall's outer face, and the force never reaches the probe's upper level.
-@pytest.mark.parametrize("material", [m for m in MATERIALS if m != "sponge"])
+@pytest.mark.parametrize("material", full_tier_except([m for m in MATERIALS if m != "sponge"], "wood"))
 def test_reach_into_a_box(material, out_dir):
     """(d) A cramped case: over the far wall's top and down into the box to a tip target, the
     wall's top traced within 5 mm; the near wall and the floor are not touched on the way. (The
@@ -157,7 +163,7 @@ def table_top(material: str, out_dir: str):
     return run(scenario, out_dir, progress=False, plots=False).summary
 
 
-@pytest.mark.parametrize("material", MATERIALS)
+@pytest.mark.parametrize("material", full_tier_except(MATERIALS, "wood"))
 def test_table_top(material, out_dir):
     """(c) The forearm's rounded tip slides along a table top (seed Fig. 8): reached, the force
     held, the top traced within 5 mm over at least 8 cm (the slide at force is 10-14 cm), the
@@ -171,7 +177,7 @@ def test_table_top(material, out_dir):
 
 # The extremes of stiffness and wood. Measured: the force peaks at 0.4 N on sponge, 1.4 N on wood
 # and 4.2 N on aluminium (the impact of the approach at 6 deg/s).
-@pytest.mark.parametrize("material", ("sponge", "wood", "aluminium"))
+@pytest.mark.parametrize("material", full_tier_except(("sponge", "wood", "aluminium"), "wood"))
 def test_first_contact_on_the_upper_arm_blocks_the_target(material, out_dir):
     """Issue 4: a thin log under the upper arm. The shoulder feels it and the elbow does not:
     the tracker recognises the upper arm, turns the shoulder off the log and holds, the force

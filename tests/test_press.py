@@ -10,7 +10,8 @@ from pydrake.systems.analysis import Simulator
 from tactile_drake.diagrams import build_station
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.materials import LIBRARY
-from tactile_drake.runner import SUMMARY_KEYS, collect_log
+from tactile_drake.scoring import SUMMARY_KEYS, true_force_n
+from tactile_drake.simulation import collect_log
 from tactile_drake.scenario import load_scenario_text
 
 
@@ -42,7 +43,7 @@ def test_static_hold_sensor_reads_spring_and_gravity():
     assert np.all(np.abs(reading.mean(axis=0) - gravity) < accuracy)
     # Nothing touches the arm and it holds still; the motors jitter a little on the encoders'
     # quantised rates (7.9e-6 rad per 1 ms sample is 7.9e-3 rad/s).
-    assert log["contact_truth"][:, 3].max() == 0.0
+    assert true_force_n(log).max() == 0.0
     v = x[:, arm.num_positions :]
     assert np.abs(v[:, arm.link_v]).max() < 5e-3
     assert np.abs(v[:, arm.motor_v]).max() < 0.05

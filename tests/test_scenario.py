@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-from tactile_drake.runner import SUMMARY_KEYS
+from tactile_drake.scoring import SUMMARY_KEYS
 from tactile_drake.scenario import ScenarioError, load_scenario_text
 
 GOOD_OBJECT = "{name: block, shape: box, size_m: [0.1, 0.1, 0.1], position_m: [0.12, 0, -0.385], material: sponge}"

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from tactile_drake.arms import TSETSERUKOU
+from tactile_drake.arms.tsetserukou import TSETSERUKOU_JOINTS
 from tactile_drake.sensor_model import (
     TorqueSensorModel,
     calibrate_from_weights,
@@ -13,7 +13,7 @@ from tactile_drake.sensor_model import (
     weights_on_lever_calibration,
 )
 
-FS = TSETSERUKOU.sensor_full_scale_nm
+FS = TSETSERUKOU_JOINTS.sensor_full_scale_nm
 
 
 def test_nonlinearity_hand_worked():

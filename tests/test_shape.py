@@ -82,7 +82,7 @@ def test_find_vertex_in_a_cluster_of_points():
 def test_distance_to_several_outlines_is_to_the_nearest():
     """Two unit squares side by side, 3 apart: a point 0.1 outside the second's left side is
     0.1 from the outlines, though 1.9 from the first's."""
-    from tactile_drake.avoidance_summary import distance_to_outlines
+    from tactile_drake.contour import distance_to_outlines
 
     square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]])
     points = [[2.9, 0.5], [0.5, 0.5]]
@@ -112,7 +112,7 @@ def test_vertex_from_touch_lines_not_the_sunken_cluster():
     left it at +15 degrees, each time at 0.2 N, its axis 30 - 6.32 = 23.68 mm above the vertex;
     while sliding, the points sank 10 mm below it (an indentation misjudged). The vertex is the
     touch lines' meeting, not the cluster; without touch lines, it is the cluster."""
-    from tactile_drake.avoidance_summary import estimate_vertex
+    from tactile_drake.contour import estimate_vertex
     from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
 
     vertex, radius = np.array([0.3, -0.2]), 0.03
@@ -169,7 +169,7 @@ def test_points_of_a_pivot_are_the_vertex():
     is (2, 4) and they become the vertex (y kept); those at 1 and 5 s stay. Points on an arc
     tangent to both lines are no pivot; nor is a vertex from the cluster. The touch times come
     from the log's touch lines."""
-    from tactile_drake.avoidance_summary import pivot_window_s, points_over_vertex, touch_times_s
+    from tactile_drake.contour import pivot_window_s, points_over_vertex, touch_times_s
     from tactile_drake.systems.line_contact_locator import TOUCH_LINE, TOUCH_LINE_SIZE
 
     vertex = np.array([0.3, -0.3])

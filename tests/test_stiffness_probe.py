@@ -4,16 +4,17 @@ for each material (seed 000 III-B), with k_r calibrated on aluminium by the same
 import numpy as np
 import pytest
 
-from tactile_drake.runner import SUMMARY_KEYS, run
+from tactile_drake.runner import run
+from tactile_drake.scoring import SUMMARY_KEYS
 from tactile_drake.scenario import load_scenario
 
-from conftest import ROOT
+from conftest import ROOT, full_tier_except
 
 PROBE = ROOT / "examples" / "scenarios" / "stiffness_probe_wood.yaml"
 CLASS = {"sponge": "safe", "rubber_sponge": "safe", "rubber": "dangerous", "wood": "dangerous", "aluminium": "dangerous"}
 
 
-@pytest.mark.parametrize("material", ["sponge", "rubber_sponge", "rubber", "wood", "aluminium"])
+@pytest.mark.parametrize("material", full_tier_except(["sponge", "rubber_sponge", "rubber", "wood", "aluminium"], "wood"))
 def test_probe_estimates_against_truth(tmp_path, material):
     scenario = load_scenario(PROBE)
     scenario.objects[0].material = material
@@ -46,6 +47,7 @@ def test_post_position_matches_the_example():
     np.testing.assert_allclose(post_position_m(0.12), [0.2219, 0.0, -0.3891], atol=1e-4)
 
 
+@pytest.mark.full
 @pytest.mark.parametrize(
     "distance_m, material",
     [(0.06, "sponge"), (0.06, "wood"), (0.18, "sponge"), (0.18, "wood"), (0.12, {"stiffness_n_per_m": 300.0}), (0.12, {"stiffness_n_per_m": 8000.0})],
@@ -69,7 +71,7 @@ def test_probe_along_the_forearm_and_custom_stiffness(tmp_path, distance_m, mate
 # Not sponge: its post wraps round the forearm by a centimetre at 2 N, and the slow settling of
 # that push moves the lines' meeting by its change over a 1 degree turn: 19 mm at first, then
 # 4.6-7 mm (issue 3 stays open on it).
-@pytest.mark.parametrize("material", ["rubber_sponge", "wood", "aluminium"])
+@pytest.mark.parametrize("material", full_tier_except(["rubber_sponge", "wood", "aluminium"], "wood"))
 def test_slide_along_the_post_finds_the_contact_where_the_lines_meet(tmp_path, material):
     """After the estimate the shoulder moves on at 1.5 deg/s, less the part that would press the
     post in or lift off it (the elbow turns with it), while the elbow trims the push to 2 N: the
@@ -84,3 +86,23 @@ def test_slide_along_the_post_finds_the_contact_where_the_lines_meet(tmp_path, m
     assert len(summary["contact_points_lines_m"]) >= 4
     assert summary["contact_point_lines_error_max_m"] <= 0.005
     assert summary["max_contact_force_n"] < 10.0
+
+
+def test_calibration_is_keyed_on_what_changes_it():
+    """The aluminium calibration is shared by runs that differ only in the material, the
+    duration or the slide after the estimate; a moved post or another time step is its own."""
+    import copy
+
+    from tactile_drake.tasks.stiffness_probe import calibration_key
+
+    base = load_scenario(PROBE)
+    same = copy.deepcopy(base)
+    same.objects[0].material = "sponge"
+    same.duration_s = 10.0
+    same.probe.slide_velocity_deg_per_s = [1.5, 0.0, 0.0, 0.0]
+    assert calibration_key(same) == calibration_key(base)
+    moved = copy.deepcopy(base)
+    moved.objects[0].position_m = post_position_m(0.06).tolist()
+    finer = copy.deepcopy(base)
+    finer.time_step_s = 0.0005
+    assert len({calibration_key(base), calibration_key(moved), calibration_key(finer)}) == 3

@@ -3,7 +3,7 @@
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from tactile_drake.arms import ElasticArm
+from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.sensor_model import quantize
 
 

@@ -2,10 +2,11 @@
 
 import numpy as np
 
-from tactile_drake.arms import ElasticArm
+from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.joint_impedance import discrete_critically_damped_impedance, impedance_step
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
-from tactile_drake.systems.press_controller import TSETSERUKOU_PRESS_GAINS, PressGains, motor_pd_torque_nm
+from tactile_drake.arms.description import MotorLoopGains
+from tactile_drake.systems.press_controller import motor_pd_torque_nm
 
 # Against a dangerous object the arm softens (seed 000 IV: a compliant arm limits the force on
 # what it must not strike); against a safe one it keeps the nominal stiffness.
@@ -44,12 +45,12 @@ class JointImpedanceController(DiscreteBlocksSystem):
         compliant_angles_rad: theta_c.
     """
 
-    def __init__(self, arm: ElasticArm, inertia_kg_m2, hold_torque_nm, gains: PressGains = TSETSERUKOU_PRESS_GAINS, period_s: float = 0.001):
+    def __init__(self, arm: ElasticArm, inertia_kg_m2, hold_torque_nm, gains: MotorLoopGains | None = None, period_s: float = 0.001):
         super().__init__()
         n = arm.num_joints
         self._k_s = arm.params.spring_stiffness_nm_per_rad
         self._inertia = np.broadcast_to(np.asarray(inertia_kg_m2, dtype=float), (n,)).copy()
-        self._gains = gains
+        self._gains = gains or arm.description.default_gains
         self._period_s = period_s
         self._cache = {}
         self._desired_port = self.DeclareVectorInputPort("desired_angles_rad", n)

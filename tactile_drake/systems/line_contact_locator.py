@@ -24,8 +24,18 @@ CAPACITY = 2000
 # On the tip, a point is kept each time the tip has moved this far along the surface.
 TIP_SPACING_M = 0.001
 # A touch line: [valid, t, elbow xyz, axis xyz, force] (1, s, m, -, N).
+# A gathered point's row in the `points` output, after the leading count: time (s) and position
+# (m, world frame).
+POINT = {"time_s": 0, "position_m": slice(1, 4), "x_m": 1, "y_m": 2, "z_m": 3}
+POINT_SIZE = 4
 TOUCH_LINE = {"valid": 0, "time_s": 1, "elbow_m": slice(2, 5), "axis": slice(5, 8), "force_n": 8}
 TOUCH_LINE_SIZE = 9
+
+
+def unpack_points(packed) -> np.ndarray:
+    """The `points` output as rows (see POINT): the first `count` of its CAPACITY slots."""
+    packed = np.asarray(packed, dtype=float)
+    return packed[1:].reshape(-1, POINT_SIZE)[: int(packed[0])]
 
 
 def surface_line(elbow, axis, push_direction, radius_m, indentation_m=0.0):
@@ -127,11 +137,11 @@ class LineContactLocator(LeafSystem):
         empty_touch = np.zeros(TOUCH_LINE_SIZE)
         self.DeclareAbstractState(
             AbstractValue.Make(
-                {"lines": [], "points": np.zeros((CAPACITY, 4)), "count": 0, "first_touch": empty_touch, "release": empty_touch, "touching": empty_touch, "slid": False}
+                {"lines": [], "points": np.zeros((CAPACITY, POINT_SIZE)), "count": 0, "first_touch": empty_touch, "release": empty_touch, "touching": empty_touch, "slid": False}
             )
         )
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
-        self.DeclareVectorOutputPort("points", 1 + 4 * CAPACITY, self._calc_points, {self.all_state_ticket()})
+        self.DeclareVectorOutputPort("points", 1 + POINT_SIZE * CAPACITY, self._calc_points, {self.all_state_ticket()})
         self.DeclareVectorOutputPort("touch_lines", 2 * TOUCH_LINE_SIZE, self._calc_touch_lines, {self.all_state_ticket()})
 
     def _update(self, context, state):
@@ -175,7 +185,7 @@ class LineContactLocator(LeafSystem):
             return
         point = tip_surface_point(tip, push, self._radius, indentation)
         count = memory["count"]
-        if count and np.linalg.norm(point - memory["points"][count - 1, 1:]) < TIP_SPACING_M:
+        if count and np.linalg.norm(point - memory["points"][count - 1, POINT["position_m"]]) < TIP_SPACING_M:
             return
         points = memory["points"].copy()
         points[count] = (context.get_time(), *point)

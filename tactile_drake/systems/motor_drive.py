@@ -3,7 +3,7 @@
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from tactile_drake.arms import ElasticArm
+from tactile_drake.arms.elastic import ElasticArm
 
 
 def coulomb_friction_nm(velocity_rad_per_s, friction_nm, regularization_rad_per_s):

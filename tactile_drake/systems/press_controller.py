@@ -1,27 +1,12 @@
 """The `press` task's controller: approach an object with the forearm, then hold a set force."""
 
-import dataclasses
-
 import numpy as np
 
-from tactile_drake.arms import ElasticArm
+from tactile_drake.arms.description import MotorLoopGains
+from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 
 APPROACH, PRESS = 0, 1
-
-
-@dataclasses.dataclass(frozen=True)
-class PressGains:
-    motor_stiffness_nm_per_rad: np.ndarray  # motor-side position loop, per joint
-    motor_damping_nm_s_per_rad: np.ndarray
-    force_gain_rad_per_nm_s: float = 0.3  # reference rate per newton-metre of torque error
-    max_press_rate_rad_per_s: float = 0.2
-
-
-TSETSERUKOU_PRESS_GAINS = PressGains(
-    motor_stiffness_nm_per_rad=np.array([600.0, 600.0, 300.0, 300.0]),
-    motor_damping_nm_s_per_rad=np.array([4.8, 4.8, 1.7, 1.7]),
-)
 
 
 def motor_pd_torque_nm(reference, angle, rate, stiffness, damping, feedforward):
@@ -65,7 +50,7 @@ class PressController(DiscreteBlocksSystem):
         force_setpoint_n, contact_lever_m: the set force and where on the forearm it acts.
         contact_threshold_nm: the external torque that ends the approach.
         hold_torque_nm: the command until the first sample (the start pose's gravity torque).
-        gains: the position and force loops.
+        gains: the position and force loops; None takes the arm's default gains.
         period_s: the control period.
         ramp_s: the approach velocity rises smoothly from zero over this time.
     """
@@ -80,7 +65,7 @@ class PressController(DiscreteBlocksSystem):
         contact_lever_m: float,
         contact_threshold_nm: float,
         hold_torque_nm,
-        gains: PressGains = TSETSERUKOU_PRESS_GAINS,
+        gains: MotorLoopGains | None = None,
         period_s: float = 0.001,
         ramp_s: float = 0.5,
     ):
@@ -91,7 +76,7 @@ class PressController(DiscreteBlocksSystem):
         self._direction = float(np.sign(self._velocity[press_joint]) or 1.0)
         self._setpoint_nm = force_setpoint_n * contact_lever_m
         self._threshold_nm = contact_threshold_nm
-        self._gains = gains
+        self._gains = gains or arm.description.default_gains
         self._period_s = period_s
         self._ramp_s = ramp_s
         self._angles_port = self.DeclareVectorInputPort("motor_angles_rad", n)

@@ -6,11 +6,12 @@ import functools
 import numpy as np
 
 from tactile_drake.arm_model import ArmModel
-from tactile_drake.arms import ElasticArm
+from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.contour_following import along_surface_rate, contact_normal_in_joint_space
 from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
-from tactile_drake.systems.press_controller import TSETSERUKOU_PRESS_GAINS, PressGains, motor_pd_torque_nm, press_reference_rate
+from tactile_drake.arms.description import MotorLoopGains
+from tactile_drake.systems.press_controller import motor_pd_torque_nm, press_reference_rate
 
 APPROACH, SLIDE, HOLD = 0, 1, 2
 # The slide's push counts as steady once it has stayed within this fraction of its set torque
@@ -81,7 +82,7 @@ class ProbeController(DiscreteBlocksSystem):
         velocity_rad_per_s,
         hold_torque_nm,
         safety_torque_nm,
-        gains: PressGains = TSETSERUKOU_PRESS_GAINS,
+        gains: MotorLoopGains | None = None,
         period_s: float = 0.001,
         ramp_s: float = 0.5,
         reference=None,
@@ -106,7 +107,7 @@ class ProbeController(DiscreteBlocksSystem):
         self._model = ArmModel(arm.name)
         self._joint = press_joint
         self._direction = float(np.sign(np.asarray(velocity_rad_per_s)[press_joint]) or 1.0)
-        self._gains = gains
+        self._gains = gains or arm.description.default_gains
         self._period_s = period_s
         self._angles_port = self.DeclareVectorInputPort("motor_angles_rad", n)
         self._rates_port = self.DeclareVectorInputPort("motor_velocities_rad_per_s", n)

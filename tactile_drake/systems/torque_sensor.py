@@ -3,7 +3,7 @@
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from tactile_drake.arms import ElasticArm
+from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.sensor_model import TorqueSensorModel, sensor_reading_nm
 
 

@@ -1,0 +1,18 @@
+"""The arm registry: one module per arm, each an `ArmDescription` (see `description.py`).
+
+Adding an arm means adding its model under `models/`, one module here, and its line in `ARMS`.
+"""
+
+from tactile_drake.arms.description import ArmDescription
+from tactile_drake.arms.tsetserukou import TSETSERUKOU
+
+ARMS = {description.name: description for description in (TSETSERUKOU,)}
+ARM_NAMES = tuple(ARMS)
+
+
+def arm_description(name: str) -> ArmDescription:
+    """The description of the arm `name`; ValueError naming the known arms otherwise."""
+    try:
+        return ARMS[name]
+    except KeyError:
+        raise ValueError(f"unknown arm {name!r}; available: {', '.join(ARM_NAMES)}") from None

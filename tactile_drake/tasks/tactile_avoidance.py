@@ -1,0 +1,344 @@
+"""The `tactile_avoidance` task (seed 000 section IV): reach for a target, meet an unknown obstacle,
+measure it, soften, follow its outline at constant force, reach the target, and come away with
+the obstacle's outline. Its diagram, its summary (the estimates against the truth) and its plots."""
+
+from pathlib import Path
+
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder
+
+from tactile_drake.arm_model import ArmModel
+from tactile_drake.arms.elastic import ElasticArm
+from tactile_drake.contour import (
+    IN_PLANE,
+    XZ,
+    distance_to_outlines,
+    estimate_vertex,
+    gathered_points,
+    pivot_window_s,
+    points_over_vertex,
+    reconstruct_contour,
+    to_3d,
+    touch_times_s,
+    touches,
+)
+from tactile_drake.contour_following import planar_inverse_kinematics
+from tactile_drake.outline import true_outlines_xz, true_vertices_xz
+from tactile_drake.plotting import plt
+from tactile_drake.scenario import AvoidanceSpec, Scenario
+from tactile_drake.scoring import common_contact_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
+from tactile_drake.station import (
+    Station,
+    add_elastic_arm_plant,
+    add_line_locator,
+    add_observers,
+    finish,
+    set_resting_start,
+)
+from tactile_drake.systems.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
+from tactile_drake.systems.contour_tracker import BLOCKED, FAULT, FOLLOW, REACHED, STAGE_NAMES, ContourTracker, ContourTrackerParams
+from tactile_drake.systems.joint_impedance_controller import JointImpedanceController
+from tactile_drake.systems.line_contact_locator import POINT
+from tactile_drake.tasks import Task
+
+
+def target_angles_rad(arm: ElasticArm, avoidance: AvoidanceSpec) -> np.ndarray:
+    """The target as link angles: given, or from the tip position by the planar inverse
+    kinematics (joints 2 and 3 at 0)."""
+    if avoidance.target_angles_deg:
+        return np.radians(avoidance.target_angles_deg)
+    x, _, z = avoidance.target_tip_m
+    theta1, theta4 = planar_inverse_kinematics(
+        x, z, arm.params.upper_arm_length_m, arm.params.forearm_length_m, avoidance.elbow_sign
+    )
+    return np.array([theta1, 0.0, 0.0, theta4])
+
+
+def avoidance_estimator_params(arm: ElasticArm, probe_stiffness_nm_per_rad: float, scale: float) -> StiffnessProbeParams:
+    """The estimator's model of the arm's stiffness while it probes: the elbow's spring (its
+    motor angle is the measurement) and, at the other joints, spring, motor position loop and the
+    stiff probing impedance in series."""
+    k_s = arm.params.spring_stiffness_nm_per_rad
+    k_p = arm.description.default_gains.motor_stiffness_nm_per_rad
+    joint = arm.description.pressing_joint
+    joint_stiffness = 1.0 / (1.0 / k_s + 1.0 / k_p + 1.0 / probe_stiffness_nm_per_rad)
+    joint_stiffness[joint] = k_s[joint]
+    return StiffnessProbeParams(joint=joint, joint_stiffness_nm_per_rad=joint_stiffness, arm_stiffness_scale=scale)
+
+
+def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
+    """The `tactile_avoidance` task: observers, contact estimator, contour tracker, joint
+    impedance and the gatherer of contact points, on the elastic arm.
+
+    Args:
+        scenario: a validated scenario with task `tactile_avoidance`.
+        meshcat: a pydrake Meshcat to draw to, or None.
+    """
+    builder = DiagramBuilder()
+    parts = add_elastic_arm_plant(builder, scenario)
+    arm, encoders = parts.arm, parts.encoders
+    avoidance = scenario.avoidance
+    period = scenario.sensor.period_s
+    link_start = np.radians(avoidance.start_angles_deg)
+    set_resting_start(parts.plant, arm, link_start)
+    gravity_observer, momentum_observer = add_observers(builder, scenario, parts)
+    target = target_angles_rad(arm, avoidance)
+    tracker_params = ContourTrackerParams(
+        target_rad=target,
+        moving_joints=(np.abs(target - link_start) > 1e-9).astype(float),
+        speed_rad_per_s=np.radians(avoidance.speed_deg_per_s),
+        approach_speed_rad_per_s=np.radians(avoidance.approach_speed_deg_per_s),
+        force_setpoint_n=avoidance.force_setpoint_n,
+        nominal_stiffness_nm_per_rad=np.asarray(avoidance.stiffness_nm_per_rad, dtype=float),
+        probe_speed_rad_per_s=np.radians(avoidance.probe_speed_deg_per_s),
+    )
+    estimator = builder.AddNamedSystem(
+        "contact_estimator",
+        ContactEstimator(
+            ArmModel(arm.name),
+            avoidance_estimator_params(arm, tracker_params.probe_stiffness_nm_per_rad, avoidance.arm_stiffness_scale),
+            period,
+        ),
+    )
+    tracker = builder.AddNamedSystem("contour_tracker", ContourTracker(ArmModel(arm.name), link_start, tracker_params, period))
+    impedance = builder.AddNamedSystem(
+        "joint_impedance_controller",
+        JointImpedanceController(arm, avoidance.inertia_kg_m2, ArmModel(arm.name).torque_nm(link_start), period_s=period),
+    )
+
+    external = gravity_observer.GetOutputPort("external_torque_nm")
+    link_angles = gravity_observer.GetOutputPort("link_angles_rad")
+    builder.Connect(encoders.GetOutputPort("motor_angles_rad"), estimator.GetInputPort("motor_angles_rad"))
+    builder.Connect(gravity_observer.GetOutputPort("contact"), estimator.GetInputPort("contact"))
+    for system in (estimator, tracker):
+        builder.Connect(external, system.GetInputPort("external_torque_nm"))
+        builder.Connect(link_angles, system.GetInputPort("link_angles_rad"))
+    # The arm moves at several degrees per second: the momentum observer's flag does not mistake
+    # its accelerations for contact, where the gravity observer's does (issue 3's benchmark). Its
+    # torque estimate lags by 1/K = 40 ms, which the force loop and the impedance cannot take.
+    builder.Connect(momentum_observer.GetOutputPort("contact"), tracker.GetInputPort("contact"))
+    builder.Connect(tracker.GetOutputPort("measure"), estimator.GetInputPort("measure"))
+    for name in ("estimate", "contact_distance_m", "push_direction", "contact_force_n"):
+        builder.Connect(estimator.GetOutputPort(name), tracker.GetInputPort(name))
+    builder.Connect(tracker.GetOutputPort("desired_angles_rad"), impedance.GetInputPort("desired_angles_rad"))
+    builder.Connect(tracker.GetOutputPort("stiffness_nm_per_rad"), impedance.GetInputPort("stiffness_nm_per_rad"))
+    for name in ("external_torque_nm", "model_gravity_torque_nm"):
+        builder.Connect(gravity_observer.GetOutputPort(name), impedance.GetInputPort(name))
+    for name in ("motor_angles_rad", "motor_velocities_rad_per_s"):
+        builder.Connect(encoders.GetOutputPort(name), impedance.GetInputPort(name))
+    builder.Connect(impedance.GetOutputPort("motor_torque_command_nm"), parts.drive.GetInputPort("motor_torque_command_nm"))
+    lines = add_line_locator(
+        builder, "contact_point_gatherer", arm, period, link_angles, tracker.GetOutputPort("following"), estimator.GetOutputPort("push_direction")
+    )
+    builder.Connect(tracker.GetOutputPort("indentation_m"), lines.GetInputPort("indentation_m"))
+    builder.Connect(tracker.GetOutputPort("contact_distance_m"), lines.GetInputPort("contact_distance_m"))
+    builder.Connect(estimator.GetOutputPort("contact_force_n"), lines.GetInputPort("contact_force_n"))
+
+    logs = {
+        "estimate": estimator.GetOutputPort("estimate"),
+        "contact_distance_m": estimator.GetOutputPort("contact_distance_m"),
+        "contact_force_estimate_n": tracker.GetOutputPort("contact_force_n"),
+        "stage": tracker.GetOutputPort("stage"),
+        "desired_angles_rad": tracker.GetOutputPort("desired_angles_rad"),
+        "stiffness_nm_per_rad": tracker.GetOutputPort("stiffness_nm_per_rad"),
+        "compliant_angles_rad": impedance.GetOutputPort("compliant_angles_rad"),
+    }
+    observers = (gravity_observer, momentum_observer)
+    final_ports = {"line_points": lines.GetOutputPort("points"), "touch_lines": lines.GetOutputPort("touch_lines")}
+    return finish(builder, scenario, parts, observers, logs, meshcat, final_ports)
+
+
+def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
+    """The DESIGN.md keys of an avoidance run, and the figures behind them; the contour's control
+    points and its linear, arc and B-spline curves (for the plot) too."""
+    summary = common_contact_summary(scenario, station, log, status, rtf)
+    t = log["time_s"]
+    stage = log["stage"][:, 0].astype(int)
+    force = true_force_n(log)
+    if (stage == FAULT).any():
+        summary["status"] = "fault_stop" if status == "ok" else status
+    estimate = log["estimate"][-1]
+    if estimate[ESTIMATE["done"]]:
+        done = int(np.argmax(log["estimate"][:, ESTIMATE["done"]] > 0))
+        touching = np.flatnonzero(force[: done + 1] > 0)
+        k_true = true_stiffness_at(station, log, int(touching[-1]), along_force=True) if len(touching) else None
+        k_o = float(estimate[ESTIMATE["object_stiffness_n_per_m"]])
+        summary.update(
+            stiffness_estimate_n_per_m=k_o,
+            stiffness_true_n_per_m=k_true,
+            classification="dangerous" if estimate[ESTIMATE["dangerous"]] else "safe",
+            classification_true=true_class(k_true),
+            stiffness_estimate_time_s=float(t[done]),
+        )
+
+    # Contact points from successive forearm lines, and the truth at their times.
+    points = gathered_points(log)
+    true_points = []
+    for time_s in points[:, POINT["time_s"]]:
+        i = min(int(np.searchsorted(t, time_s)), len(t) - 1)
+        if force[i] > 0:
+            true_points.append(true_contact_point_at(station, log, i).tolist())
+    summary["contact_points_estimated_m"] = points[:, POINT["position_m"]].tolist()
+    summary["contact_points_true_m"] = true_points
+
+    # The vertex, if the forearm pivoted over one (from what the arm measured, on any object), and
+    # the contour of the traced outline, the points of such a pivot being that vertex.
+    params = station.arm.params
+    vertex, cluster, method, touch_lines = estimate_vertex(points[:, IN_PLANE], touches(log), estimate, params.forearm_radius_m, params.forearm_length_m) if len(points) else (None, None, None, [])
+    pivot_s = pivot_window_s(points, method, touch_lines, touch_times_s(log))
+    traced = points_over_vertex(points, vertex, pivot_s) if pivot_s else points
+    summary["contour_pivot_time_s"] = list(pivot_s) if pivot_s else None
+    summary["contour_pivot_point_m"] = to_3d([vertex])[0] if pivot_s else None
+    outlines = true_outlines_xz(station.objects)
+    contour = reconstruct_contour(traced[:, IN_PLANE]) if len(traced) else {}
+    if contour:
+        # The B-spline is the estimate; the control points and the other two curves are for the plot.
+        summary.update(
+            contour_estimated_m=to_3d(contour["bspline"]),
+            contour_control_points_m=to_3d(contour["control"]),
+            contour_linear_m=to_3d(contour["linear"]),
+            contour_arc_m=to_3d(contour["arc"]),
+        )
+    if contour and outlines:
+        errors = distance_to_outlines(contour["bspline"], outlines)
+        summary.update(
+            contour_error_max_m=float(errors.max()),
+            contour_error_rms_m=float(np.sqrt(np.mean(errors**2))),
+            contour_points_error_rms_m=float(np.sqrt(np.mean(distance_to_outlines(points[:, IN_PLANE], outlines) ** 2))),
+            contour_traced_span_m=float(np.linalg.norm(contour["control"][-1] - contour["control"][0])),
+        )
+    boxes = [obj for obj in station.objects if obj.spec.shape == "box"]  # a table top has no vertex in reach
+    if boxes and len(points):
+        corners = np.vstack([true_vertices_xz(obj) for obj in boxes])
+        summary["vertex_estimated_m"] = None if vertex is None else to_3d([vertex])[0]
+        summary["vertex_cluster_m"] = None if cluster is None else to_3d([cluster])[0]
+        summary["vertex_method"] = method
+        summary["touch_lines_m"] = [[to_3d([p])[0], to_3d([u])[0]] for p, u in touch_lines]
+        if vertex is not None:
+            nearest = corners[int(np.argmin(np.linalg.norm(corners - vertex, axis=1)))]
+            summary["vertex_true_m"] = to_3d([nearest])[0]
+            summary["vertex_error_m"] = float(np.linalg.norm(nearest - vertex))
+
+    # The target, and how near the tip came to it (truth: the plant's link angles).
+    model = ArmModel(station.arm.name)
+    target = target_angles_rad(station.arm, scenario.avoidance)
+    target_tip = model.forearm_line_m(target)[1]
+    final_tip = model.forearm_line_m(log["plant_state"][-1][station.arm.link_q])[1]
+    error = float(np.linalg.norm(final_tip - target_tip))
+    following = (stage == FOLLOW) & (force > 0)
+    summary.update(
+        target_reached=bool(error <= scenario.avoidance.target_tolerance_m),
+        target_blocked_by="upper_arm" if (stage == BLOCKED).any() else None,
+        final_position_error_m=error,
+        target_tip_m=target_tip.tolist(),
+        contact_force_setpoint_n=scenario.avoidance.force_setpoint_n,
+        mean_contact_force_n=float(force[following].mean()) if following.any() else None,
+        following_time_s=float(following.sum() * (t[1] - t[0])) if len(t) > 1 else 0.0,
+        stages_reached=[STAGE_NAMES[s] for s in sorted(set(stage.tolist()))],
+        reached_time_s=float(t[np.argmax(stage == REACHED)]) if (stage == REACHED).any() else None,
+    )
+    return summary
+
+
+def plot_avoidance(log: dict, summary: dict, out_dir, station: Station) -> list:
+    """Seed 000 Fig. 7 b-d: the whole scene, then the contact points and the summary's linear,
+    arc and quadratic B-spline interpolations over the true outlines (one per object); and the
+    contact force over time with the set value, the stages shaded. Writes `contour.png` and
+    `force.png`; returns their paths."""
+    out_dir = Path(out_dir)
+    outlines_xz = true_outlines_xz(station.objects)
+    points = gathered_points(log)[:, IN_PLANE]
+    pivot_s = summary.get("contour_pivot_time_s")
+    curves = {"control": "contour_control_points_m", "linear": "contour_linear_m", "arc": "contour_arc_m", "bspline": "contour_estimated_m"}
+    contour = {kind: np.asarray(summary[key])[:, XZ] for kind, key in curves.items()} if summary.get("contour_estimated_m") else {}
+    fig = plt.figure(figsize=(20, 5))
+    scene = fig.add_subplot(1, 4, 1)
+    _plot_scene(scene, log, summary, outlines_xz, points)
+    first = fig.add_subplot(1, 4, 2)
+    axes = [first] + [fig.add_subplot(1, 4, i, sharex=first, sharey=first) for i in (3, 4)]
+    for ax, kind, title in zip(axes, ("linear", "arc", "bspline"), ("linear (Fig. 7 b)", "arc (Fig. 7 c)", "quadratic B-spline, eq. 9 (Fig. 7 d)")):
+        for index, outline in enumerate(outlines_xz):
+            ax.plot(outline[:, 0], outline[:, 1], "k", lw=1, label="true outline" if index == 0 else None)
+        ax.plot(points[:, 0], points[:, 1], ".", color="C7", ms=3, label="contact points")
+        if contour:
+            ax.plot(contour["control"][:, 0], contour["control"][:, 1], "o", color="C1", ms=4, mfc="none", label="control points")
+            ax.plot(contour[kind][:, 0], contour[kind][:, 1], "C3", lw=2, label=kind)
+        for index, (point, axis) in enumerate(summary.get("touch_lines_m") or []):
+            # The first touch's and the release's surface lines, 6 cm either side of where they meet.
+            middle = np.asarray(summary.get("vertex_estimated_m") or point)
+            along = (middle - np.asarray(point)) @ np.asarray(axis)
+            ends = np.asarray(point) + np.outer([along - 0.06, along + 0.06], axis)
+            ax.plot(ends[:, 0], ends[:, 2], "--", color="C2", lw=1, label="first touch, release" if index == 0 else None)
+        vertex = summary.get("vertex_estimated_m")
+        if vertex:
+            ax.plot(vertex[0], vertex[2], "x", color="C2", ms=12, mew=2, label="vertex found")
+        ax.set_title(title)
+        ax.set_xlabel("x [m]")
+        ax.set_aspect("equal")
+        if len(points):
+            span = max(np.ptp(points[:, 0]), np.ptp(points[:, 1]), 0.05)
+            centre = points.mean(axis=0)
+            ax.set_xlim(centre[0] - span, centre[0] + span)
+            ax.set_ylim(centre[1] - span, centre[1] + span)
+    axes[0].legend(fontsize=8)
+    error = summary.get("contour_error_max_m")
+    pivot = f" (those of {pivot_s[0]:.1f}-{pivot_s[1]:.1f} s, a pivot over the vertex, are the vertex)" if pivot_s else ""
+    fig.suptitle(f"contour from the forearm's contact points{pivot}" + (f": B-spline within {1e3 * error:.1f} mm of the surface" if error is not None else ""))
+    fig.tight_layout()
+    contour_path = out_dir / "contour.png"
+    fig.savefig(contour_path, dpi=90)
+    plt.close(fig)
+
+    t = log["time_s"]
+    stage = log["stage"][:, 0].astype(int)
+    fig, ax = plt.subplots(figsize=(10, 4))
+    ax.plot(t, true_force_n(log), "C3", label="contact force (truth)")
+    ax.plot(t, log["contact_force_estimate_n"][:, 0], "C0", lw=0.8, alpha=0.7, label="contact force (estimate)")
+    setpoint = summary.get("contact_force_setpoint_n")
+    if setpoint:
+        ax.axhline(setpoint, color="k", ls="--", lw=1, label="set force")
+    for index, name in enumerate(STAGE_NAMES):
+        on = stage == index
+        if on.any():
+            ax.fill_between(t, 0, 1, where=on, transform=ax.get_xaxis_transform(), alpha=0.08, color=f"C{index}", label=f"stage: {name}")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("force [N]")
+    ax.legend(fontsize=7, ncol=3)
+    fig.tight_layout()
+    force_path = out_dir / "force.png"
+    fig.savefig(force_path, dpi=90)
+    plt.close(fig)
+    return [contour_path, force_path]
+
+
+def _plot_scene(ax, log, summary, outlines_xz, points):
+    """The whole scene in the arm's plane: every object's outline, the arm at the start and at
+    the end, the tip's path (the plant's angles: truth, for the picture) and the contact points."""
+    model = ArmModel(summary["arm"])
+    angles = log["plant_state"][:, model.arm.link_q]
+    for outline in outlines_xz:
+        ax.fill(outline[:, 0], outline[:, 1], color="0.85", ec="k", lw=1)
+    tips = np.array([model.forearm_line_m(q)[1][XZ] for q in angles[:: max(1, len(angles) // 400)]])
+    ax.plot(tips[:, 0], tips[:, 1], "C0", lw=1, label="tip's path")
+    for q, style, label in ((angles[0], "C7", "arm at the start"), (angles[-1], "C0", "arm at the end")):
+        elbow, tip = model.forearm_line_m(q)
+        ax.plot([0.0, elbow[0], tip[0]], [0.0, elbow[2], tip[2]], style, lw=4, alpha=0.6, solid_capstyle="round", label=label)
+    ax.plot(points[:, 0], points[:, 1], ".", color="C3", ms=3, label="contact points")
+    target = summary.get("target_tip_m")
+    if target:
+        ax.plot(target[0], target[2], "*", color="C2", ms=12, label="target")
+    ax.set_title("the scene")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("z [m]")
+    ax.set_aspect("equal")
+    ax.legend(fontsize=7, loc="upper right")
+
+
+TASK = Task(
+    name="tactile_avoidance",
+    build=build_tactile_avoidance,
+    summarize=summarize_tactile_avoidance,
+    plot=plot_avoidance,
+    arms=("tsetserukou",),
+    shipped_scenario="avoid_cylinder.yaml",
+)
