@@ -39,7 +39,7 @@ def main(default_scenario: str = "avoid_cylinder.yaml", description: str = __doc
     result = run(load_scenario(scenario_path), out, meshcat=meshcat, html_path=out / "avoidance.html")
     s = result.summary
     k, k_true = s["stiffness_estimate_n_per_m"], s["stiffness_true_n_per_m"]
-    print(f"status {s['status']}; stages: {' -> '.join(s['stages_reached'])}")
+    print(f"status {s['status']}; stages: {' -> '.join(s['stages_reached'])}; ended at {s['end_time_s']:.1f} s of at most {s['duration_s']:.0f}")
     if k is None:
         print("object stiffness not measured (the elbow never probed it)")
     else:

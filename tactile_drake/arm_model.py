@@ -61,29 +61,42 @@ class ArmModel:
                 )
         self._forearm = plant.GetBodyByName("forearm", instance)
         self._v = np.zeros(plant.num_velocities())
+        self._q_set = None  # the link angles the context holds (see _set)
+        self._at_q = {}  # results that depend on those angles alone, until they change
 
     @property
     def arm(self):
         return self._arm
 
     def _set(self, link_angles_rad, link_velocities_rad_per_s=None):
-        set_arm_angles(self._plant, self._context, self._arm, link_angles_rad)
-        self._v[:] = 0.0
-        if link_velocities_rad_per_s is not None:
-            self._v[self._arm.link_v] = link_velocities_rad_per_s
-        self._plant.SetVelocities(self._context, self._v)
+        """Puts the model at these angles and rates (0 if None). Unchanged values leave the
+        context alone, so that Drake's caches (poses, Jacobians, the mass matrix) still hold:
+        several systems evaluate one model at the same angles in a tick."""
+        q = np.asarray(link_angles_rad, dtype=float)
+        v = np.zeros(len(q)) if link_velocities_rad_per_s is None else np.asarray(link_velocities_rad_per_s, dtype=float)
+        if self._q_set is None or not np.array_equal(q, self._q_set):
+            set_arm_angles(self._plant, self._context, self._arm, q)
+            self._q_set = q.copy()
+            self._at_q.clear()
+        if not np.array_equal(v, self._v[self._arm.link_v]):
+            self._v[self._arm.link_v] = v
+            self._plant.SetVelocities(self._context, self._v)
 
     def torque_nm(self, link_angles_rad) -> np.ndarray:
         """The torque each joint's sensor carries to hold the links still at these angles."""
         self._set(link_angles_rad)
-        # Drake's tau_g is the generalized force of gravity; the spring must supply -tau_g.
-        return -self._plant.CalcGravityGeneralizedForces(self._context)[self._arm.link_v]
+        if "gravity" not in self._at_q:
+            # Drake's tau_g is the generalized force of gravity; the spring must supply -tau_g.
+            self._at_q["gravity"] = -self._plant.CalcGravityGeneralizedForces(self._context)[self._arm.link_v]
+        return self._at_q["gravity"].copy()
 
     def mass_matrix(self, link_angles_rad) -> np.ndarray:
         """M(q) of the links (the motors' block is separate: see the model file)."""
         self._set(link_angles_rad)
-        link = self._arm.link_v
-        return self._plant.CalcMassMatrix(self._context)[np.ix_(link, link)]
+        if "mass" not in self._at_q:
+            link = self._arm.link_v
+            self._at_q["mass"] = self._plant.CalcMassMatrix(self._context)[np.ix_(link, link)]
+        return self._at_q["mass"].copy()
 
     def coriolis_torque_nm(self, link_angles_rad, link_velocities_rad_per_s) -> np.ndarray:
         """C(q, v) v of the links (Drake's bias term without gravity)."""

@@ -74,6 +74,31 @@ def _cmd_diagrams(args) -> int:
 
 
 def _cmd_bench(args) -> int:
+    if args.which == "observers":
+        return _bench_observers(args)
+    from tactile_drake.bench_tasks import MATERIALS, benchmark
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    quiet = (lambda message: print(message, file=sys.stderr)) if args.json else print
+    result = benchmark(args.repeats, tuple(args.materials or MATERIALS), args.quick, progress=quiet)
+    (out / "bench.json").write_text(json.dumps(result, indent=2) + "\n")
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    machine = result["machine"]
+    print(f"\n{machine['cores']} cores, {machine['cpu']}, drake {machine['drake']}; median of {args.repeats}")
+    print(f"{'case':<30} {'real-time factor':>16} {'stock':>8} {'ours / stock':>13} {'simulated s':>12}")
+    for name, row in result["tasks"].items():
+        print(f"{name:<30} {row['real_time_factor']:16.2f} {row['stock_real_time_factor']:8.2f} {row['ratio_vs_stock']:13.2f} {row['simulated_s']:12.1f}")
+    print("\nour systems on the main demo, per tick (under cProfile): " + ", ".join(f"{m} {us:.0f} us" for m, us in result["per_system_us"].items()))
+    scaling = result["scaling"]
+    print(f"wall time per simulated second, largest over smallest from {min(scaling['simulated_time'], key=float)} to {max(scaling['simulated_time'], key=float)} s: {scaling['simulated_time_linearity']:.2f}")
+    print(f"wrote {out / 'bench.json'}")
+    return 0
+
+
+def _bench_observers(args) -> int:
     from tactile_drake.bench import observer_benchmark, write_observer_benchmark
     from tactile_drake.paths import examples_dir
     from tactile_drake.scenario import load_scenario
@@ -108,8 +133,15 @@ def main(argv=None) -> int:
     diagrams.add_argument("--out", default="diagrams", help="output folder (default diagrams/)")
     diagrams.set_defaults(func=_cmd_diagrams)
     bench = sub.add_parser("bench", help="benchmarks, measured side by side in one run")
-    bench.add_argument("which", choices=["observers"], help="observers: gravity vs momentum over arm speeds")
-    bench.add_argument("--speeds", type=float, nargs="+", default=[1, 2, 3, 4], help="speed factors")
+    bench.add_argument(
+        "which", nargs="?", default="tasks", choices=["tasks", "observers"],
+        help="tasks (default): every shipped task against the plant alone, per-system costs, scaling; observers: gravity vs momentum over arm speeds",
+    )
+    bench.add_argument("--json", action="store_true", help="tasks: print the results as one JSON object")
+    bench.add_argument("--repeats", type=int, default=3, help="tasks: runs of each case (the median is reported)")
+    bench.add_argument("--materials", nargs="+", help="tasks: the avoidance's materials (default: all five)")
+    bench.add_argument("--quick", action="store_true", help="tasks: every run cut to 0.6 s simulated (checks that the bench runs)")
+    bench.add_argument("--speeds", type=float, nargs="+", default=[1, 2, 3, 4], help="observers: speed factors")
     bench.add_argument("--out", default="out/bench", help="output folder")
     bench.set_defaults(func=_cmd_bench)
     args = parser.parse_args(argv)

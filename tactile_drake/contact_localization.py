@@ -14,12 +14,31 @@ def perpendicular_basis(axis):
     return np.column_stack([b1, np.cross(a, b1)])
 
 
-def locate_on_link(external_torque_nm, jacobian_at_0, jacobian_at_1, axis_W, length_m, weights=None, samples=2001):
+def _fit_along_link(A0, A1, b, d):
+    """For each d: the least-squares force (two components in the basis perpendicular to the
+    axis) for tau = A(d) f with A(d) = A0 + d A1, and the residual |A f - b|."""
+    A = A0[None] + d[:, None, None] * A1[None]  # len(d) x n x 2
+    AtA = np.einsum("kni,knj->kij", A, A)
+    Atb = np.einsum("kni,n->ki", A, b)
+    det = AtA[:, 0, 0] * AtA[:, 1, 1] - AtA[:, 0, 1] * AtA[:, 1, 0]
+    det = np.where(np.abs(det) < 1e-18, 1e-18, det)
+    f0 = (AtA[:, 1, 1] * Atb[:, 0] - AtA[:, 0, 1] * Atb[:, 1]) / det
+    f1 = (AtA[:, 0, 0] * Atb[:, 1] - AtA[:, 1, 0] * Atb[:, 0]) / det
+    residual = np.linalg.norm(np.einsum("kni,ki->kn", A, np.column_stack([f0, f1])) - b, axis=1)
+    return residual, f0, f1
+
+
+def locate_on_link(external_torque_nm, jacobian_at_0, jacobian_at_1, axis_W, length_m, weights=None, samples=2001, stride=40):
     """The point on a link's axis, and the force perpendicular to the axis, that best explain the
     external joint torques: tau_ext = J(d)^T F, with J(d) = J0 + d (J1 - J0) the translational
     Jacobian of the axis point d metres along the link (linear in d), F perpendicular to the axis.
     For a contact force along the surface normal, a point on the axis and the surface point it
     covers have the same moment, so d is the contact's distance along the link.
+
+    d is the best of `samples` points evenly spaced over the link, found by a bounded local
+    search: every `stride`-th point first, then every point within `stride` of the best of those
+    (2 stride + samples / stride fits instead of `samples`; the same point wherever the residual
+    has one minimum within any `stride` points, as it has for a single contact).
 
     Args:
         external_torque_nm: tau_ext, one per joint.
@@ -27,6 +46,8 @@ def locate_on_link(external_torque_nm, jacobian_at_0, jacobian_at_1, axis_W, len
         axis_W: the link's unit axis direction (from its joint toward its end).
         length_m: the link's length; d is searched in [0, length].
         weights: per-joint weights of the fit (e.g. 1 / sensor full scale).
+        samples: the points over the link; stride: the coarse search's spacing, in points (1
+            searches every point).
     Returns:
         (d in m, F in N as a 3-vector, relative residual |W (J^T F - tau)| / |W tau|).
     """
@@ -37,17 +58,14 @@ def locate_on_link(external_torque_nm, jacobian_at_0, jacobian_at_1, axis_W, len
     A1 = ((jacobian_at_1 - jacobian_at_0).T @ B) * w[:, None]
     b = tau * w
     d = np.linspace(0.0, length_m, samples)
-    A = A0[None] + d[:, None, None] * A1[None]  # samples x n x 2
-    AtA = np.einsum("kni,knj->kij", A, A)
-    Atb = np.einsum("kni,n->ki", A, b)
-    det = AtA[:, 0, 0] * AtA[:, 1, 1] - AtA[:, 0, 1] * AtA[:, 1, 0]
-    det = np.where(np.abs(det) < 1e-18, 1e-18, det)
-    f0 = (AtA[:, 1, 1] * Atb[:, 0] - AtA[:, 0, 1] * Atb[:, 1]) / det
-    f1 = (AtA[:, 0, 0] * Atb[:, 1] - AtA[:, 1, 0] * Atb[:, 0]) / det
-    residual = np.linalg.norm(np.einsum("kni,ki->kn", A, np.column_stack([f0, f1])) - b, axis=1)
+    coarse = np.unique(np.append(np.arange(0, samples, max(stride, 1)), samples - 1))
+    residual, _, _ = _fit_along_link(A0, A1, b, d[coarse])
+    centre = int(coarse[int(np.argmin(residual))])
+    near = np.arange(max(centre - stride, 0), min(centre + stride, samples - 1) + 1)
+    residual, f0, f1 = _fit_along_link(A0, A1, b, d[near])
     best = int(np.argmin(residual))
     force = B @ np.array([f0[best], f1[best]])
-    return float(d[best]), force, float(residual[best] / max(np.linalg.norm(b), 1e-12))
+    return float(d[near[best]]), force, float(residual[best] / max(np.linalg.norm(b), 1e-12))
 
 
 def force_at_point(external_torque_nm, jacobian, weights=None):

@@ -34,15 +34,16 @@ def object_pose(spec: ObjectSpec) -> RigidTransform:
     return RigidTransform(RollPitchYaw(np.radians(spec.rpy_deg)), np.asarray(spec.position_m))
 
 
-def add_object(plant: MultibodyPlant, spec: ObjectSpec) -> PlacedObject:
-    """Registers `spec` as compliant-hydroelastic collision and visual geometry on the world."""
+def add_object(plant: MultibodyPlant, spec: ObjectSpec, resolution_scale: float = 1.0) -> PlacedObject:
+    """Registers `spec` as compliant-hydroelastic collision and visual geometry on the world, its
+    mesh resolution hint OBJECT_MESH_RESOLUTION_M times `resolution_scale`."""
     material = resolve_material(spec.material)
     shape = "box" if spec.shape == "table" else spec.shape
     modulus = calibrated_pressure_gradient(material.stiffness_n_per_m) * shape_depth_m(
         shape, spec.size_m
     )
     props = ProximityProperties()
-    AddCompliantHydroelasticProperties(OBJECT_MESH_RESOLUTION_M, modulus, props)
+    AddCompliantHydroelasticProperties(OBJECT_MESH_RESOLUTION_M * resolution_scale, modulus, props)
     mu = material.friction_coefficient
     AddContactMaterial(
         material.hunt_crossley_dissipation_s_per_m, None, CoulombFriction(mu, mu), props

@@ -40,8 +40,10 @@ def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True
     station = task.build(scenario, meshcat, **options)
     status, wall_s, context = simulate(station, scenario.duration_s, scenario.seed, progress)
     log = collect_log(station, context)
-    summary = task.summarize(scenario, station, log, status, float(context.get_time()) / wall_s)
-    summary.update(options)
+    end_s = float(context.get_time())
+    summary = task.summarize(scenario, station, log, status, end_s / wall_s)
+    # duration_s is the bound; a run ends earlier, a settle time after its task is over.
+    summary.update(options, end_time_s=end_s)
     summary = json_ready(summary)
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
     np.savez_compressed(out_dir / "log.npz", **log)

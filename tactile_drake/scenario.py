@@ -151,6 +151,9 @@ class Scenario:
     seed: int = 0
     # Time step of the discrete plant (SAP), seconds.
     time_step_s: float = 0.001
+    # Multiplies the hydroelastic mesh resolution hint of the arm's links (2 mm) and of every
+    # object (5 mm): above 1 is coarser and faster, below 1 finer.
+    contact_resolution_scale: float = 1.0
     # The objects in the world.
     objects: typing.List[ObjectSpec] = dataclasses.field(default_factory=list)
     # The torque sensor and encoder model.
@@ -243,7 +246,7 @@ def validate(scenario: Scenario) -> Scenario:
         raise ScenarioError(f"arm: unknown arm {scenario.arm!r}; available: {', '.join(ARM_NAMES)}")
     if scenario.task not in TASK_NAMES:
         raise ScenarioError(f"task: unknown task {scenario.task!r}; available: {', '.join(TASK_NAMES)}")
-    for key in ("duration_s", "time_step_s"):
+    for key in ("duration_s", "time_step_s", "contact_resolution_scale"):
         if not getattr(scenario, key) > 0:
             raise ScenarioError(f"{key}: must be positive, got {getattr(scenario, key)!r}")
     names = set()

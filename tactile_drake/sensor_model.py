@@ -43,7 +43,10 @@ def nonlinearity_nm(torque_nm, full_scale_nm, fraction):
 def quantize(value, resolution):
     """Rounds to the nearest multiple of `resolution` (elementwise; 0 leaves a value as it is)."""
     value = np.asarray(value, dtype=float)
-    resolution = np.broadcast_to(np.asarray(resolution, dtype=float), value.shape)
+    resolution = np.asarray(resolution, dtype=float)
+    if resolution.shape == value.shape and (resolution > 0).all():  # the sensors' case, at 1 kHz
+        return np.round(value / resolution) * resolution
+    resolution = np.broadcast_to(resolution, value.shape)
     safe = np.where(resolution > 0, resolution, 1.0)
     return np.where(resolution > 0, np.round(value / safe) * safe, value)
 

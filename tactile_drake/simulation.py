@@ -1,21 +1,30 @@
-"""Simulating a built station: the Simulator set-up with a progress bar, the check for a diverged
-plant, and the loggers' data as arrays."""
+"""Simulating a built station: the Simulator with a progress bar and a monitor that ends the run
+when its task is over or the plant diverged, and the loggers' data as arrays."""
 
 import time
 
 import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import EventStatus
 
 from tactile_drake.progress import ProgressBar
 from tactile_drake.station import Station
 
 
-def simulate(station: Station, duration_s: float, seed: int, progress: bool = True):
-    """Simulates `duration_s` from the station's default state, the noise seeded by `seed`.
+# How long a run goes on after its task is over (the terminal stage first reached): the arm
+# settles and the logs show it at rest.
+SETTLE_S = 1.0
+
+
+def simulate(station: Station, duration_s: float, seed: int, progress: bool = True, settle_s: float = SETTLE_S):
+    """Simulates from the station's default state, the noise seeded by `seed`, for `duration_s`
+    at most: a monitor ends the run `settle_s` after the station's task is over (its `finished`
+    test first holds), or as soon as the plant's state is not finite.
 
     Returns (status, wall time in s, simulator context); status is ok, diverged (the plant's state
-    went non-finite or the plant failed) or interrupted (Ctrl-C).
+    went non-finite or the plant failed) or interrupted (Ctrl-C). The context's time is where the
+    run ended.
     """
     simulator = Simulator(station.diagram)
     context = simulator.get_mutable_context()
@@ -23,21 +32,15 @@ def simulate(station: Station, duration_s: float, seed: int, progress: bool = Tr
     if station.visualizer is not None:
         station.visualizer.StartRecording(False)
     bar = ProgressBar(duration_s) if progress else None
+    plant_context = station.plant.GetMyContextFromRoot(context)
+    monitor = _Monitor(station, plant_context, settle_s, bar, duration_s)
+    simulator.set_monitor(monitor)
     status = "ok"
     start = time.perf_counter()
-    simulator.Initialize()
-    plant_context = station.plant.GetMyContextFromRoot(context)
-    chunk_s = max(duration_s / 100.0, 0.01)
     try:
-        t = 0.0
-        while t < duration_s - 1e-9:
-            t = min(t + chunk_s, duration_s)
-            simulator.AdvanceTo(t)
-            if not np.all(np.isfinite(station.plant.GetPositionsAndVelocities(plant_context))):
-                status = "diverged"
-                break
-            if bar:
-                bar.update(t)
+        simulator.Initialize()
+        simulator.AdvanceTo(duration_s)
+        status = monitor.status
     except KeyboardInterrupt:
         status = "interrupted"
     except RuntimeError as e:
@@ -45,12 +48,44 @@ def simulate(station: Station, duration_s: float, seed: int, progress: bool = Tr
         print(f"\nsimulation stopped: {str(e).splitlines()[0]}")
     finally:
         if bar:
+            bar.update(context.get_time())
             bar.close()
     wall_s = time.perf_counter() - start
     if station.visualizer is not None:
         station.visualizer.StopRecording()
         station.visualizer.PublishRecording()
     return status, wall_s, context
+
+
+class _Monitor:
+    """The Simulator's monitor, called after every step: stops the run where the plant's state is
+    not finite, or `settle_s` after the task is over; moves the progress bar on."""
+
+    def __init__(self, station: Station, plant_context, settle_s: float, bar, duration_s: float):
+        self._plant, self._plant_context = station.plant, plant_context
+        self._diagram = station.diagram
+        self._finished = station.finished
+        self._settle_s = settle_s
+        self._bar = bar
+        self._bar_step_s = max(duration_s / 100.0, 0.01)
+        self._next_bar_s = self._bar_step_s
+        self.finished_at_s = None
+        self.status = "ok"
+
+    def __call__(self, root_context):
+        t = root_context.get_time()
+        if self._bar is not None and t >= self._next_bar_s:
+            self._bar.update(t)
+            self._next_bar_s = t + self._bar_step_s
+        if not np.isfinite(self._plant.GetPositionsAndVelocities(self._plant_context)).all():
+            self.status = "diverged"
+            return EventStatus.ReachedTermination(self._diagram, "the plant's state is not finite")
+        if self._finished is not None:
+            if self.finished_at_s is None and self._finished(root_context):
+                self.finished_at_s = t
+            if self.finished_at_s is not None and t >= self.finished_at_s + self._settle_s - 1e-9:
+                return EventStatus.ReachedTermination(self._diagram, "the task is over")
+        return EventStatus.Succeeded()
 
 
 def collect_log(station: Station, context) -> dict:

@@ -4,12 +4,14 @@ locator; the loggers; and the built `Station` a runner reads. Each task's builde
 (`tasks/<task>.py`) puts its controllers between these."""
 
 import dataclasses
+import typing
 
 import numpy as np
 from pydrake.common import RandomDistribution
+from pydrake.geometry import ProximityProperties, RoleAssign
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Adder, LogVectorOutput, RandomSource
+from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, RandomSource
 
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.arms.elastic import ElasticArm, add_arm, elastic_arm
@@ -21,7 +23,7 @@ from tactile_drake.systems.gravity_observer import GravityObserver
 from tactile_drake.systems.line_contact_locator import MIN_TURN_RAD, PAIR_TURN_RAD, LineContactLocator
 from tactile_drake.systems.momentum_observer import MomentumObserver
 from tactile_drake.systems.motor_drive import MotorDrive
-from tactile_drake.systems.torque_sensor import TorqueSensor
+from tactile_drake.systems.torque_sensor import TorqueSensor, spring_force_matrix
 from tactile_drake.truth import ContactTruth
 
 
@@ -36,6 +38,9 @@ class Station:
     loggers: dict  # signal name -> VectorLogSink
     visualizer: object = None  # MeshcatVisualizer, where a Meshcat was given
     final_ports: dict = dataclasses.field(default_factory=dict)  # name -> port read once, at the end
+    # (root context) -> whether the task is over (its terminal stage reached); None for a task
+    # that runs its whole duration. The simulation stops a settle time after it first holds.
+    finished: typing.Callable | None = None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -50,6 +55,7 @@ class ArmParts:
     encoders: Encoders
     drive: MotorDrive
     truth: ContactTruth  # the plant's contact results, for the logs and scores only
+    model: ArmModel  # the one model of the arm that every system of the diagram evaluates
 
 
 def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmParts:
@@ -61,7 +67,8 @@ def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmPar
     )
     plant, scene_graph = AddMultibodyPlant(config, builder)
     instance = add_arm(plant, scenario.arm)
-    objects = [add_object(plant, spec) for spec in scenario.objects]
+    scale_resolution_hints(plant, scene_graph, instance, scenario.contact_resolution_scale)
+    objects = [add_object(plant, spec, scenario.contact_resolution_scale) for spec in scenario.objects]
     plant.Finalize()
     arm = elastic_arm(plant, instance)
 
@@ -88,21 +95,39 @@ def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmPar
     builder.Connect(noise.get_output_port(0), sensor.GetInputPort("noise"))
     builder.Connect(state, encoders.GetInputPort("plant_state"))
     builder.Connect(state, drive.GetInputPort("plant_state"))
-    builder.Connect(sensor.GetOutputPort("generalized_force"), forces.get_input_port(0))
+    # The spring members couple each motor to its link: linear in the state, so a C++ MatrixGain
+    # (evaluated at every plant step) rather than the sensor's Python.
+    springs = builder.AddNamedSystem("spring_members", MatrixGain(spring_force_matrix(arm)))
+    builder.Connect(state, springs.get_input_port())
+    builder.Connect(springs.get_output_port(), forces.get_input_port(0))
     builder.Connect(drive.GetOutputPort("friction_generalized_force"), forces.get_input_port(1))
     builder.Connect(forces.get_output_port(), plant.get_applied_generalized_force_input_port())
     builder.Connect(drive.GetOutputPort("actuation"), plant.get_actuation_input_port())
     builder.Connect(plant.get_contact_results_output_port(), truth.GetInputPort("contact_results"))
-    return ArmParts(plant, scene_graph, arm, objects, sensor, encoders, drive, truth)
+    return ArmParts(plant, scene_graph, arm, objects, sensor, encoders, drive, truth, ArmModel(arm.name))
+
+
+def scale_resolution_hints(plant, scene_graph, instance, scale: float) -> None:
+    """Multiplies the hydroelastic resolution hint of every collision geometry of the model
+    `instance` by `scale` (before Finalize); 1 leaves the model file's."""
+    if scale == 1.0:
+        return
+    inspector = scene_graph.model_inspector()
+    for index in plant.GetBodyIndices(instance):
+        for geometry in plant.GetCollisionGeometriesForBody(plant.get_body(index)):
+            props = ProximityProperties(inspector.GetProximityProperties(geometry))
+            if props.HasProperty("hydroelastic", "resolution_hint"):
+                props.UpdateProperty("hydroelastic", "resolution_hint", scale * props.GetProperty("hydroelastic", "resolution_hint"))
+                scene_graph.AssignRole(plant.get_source_id(), geometry, props, RoleAssign.kReplace)
 
 
 def add_observers(builder, scenario: Scenario, parts: ArmParts):
     """The gravity and momentum observers, on the encoders and torque sensors."""
-    period, arm, encoders, sensor = scenario.sensor.period_s, parts.arm, parts.encoders, parts.sensor
+    period, encoders, sensor = scenario.sensor.period_s, parts.encoders, parts.sensor
     observers = []
     for name, system in (
-        ("gravity_observer", GravityObserver(ArmModel(arm.name), period_s=period)),
-        ("momentum_observer", MomentumObserver(ArmModel(arm.name), period_s=period)),
+        ("gravity_observer", GravityObserver(parts.model, period_s=period)),
+        ("momentum_observer", MomentumObserver(parts.model, period_s=period)),
     ):
         observer = builder.AddNamedSystem(name, system)
         builder.Connect(encoders.GetOutputPort("motor_angles_rad"), observer.GetInputPort("motor_angles_rad"))
@@ -126,6 +151,7 @@ def log_common(builder, period, parts: ArmParts, gravity_observer, momentum_obse
         "impact": gravity_observer.GetOutputPort("impact"),
         "momentum_external_torque_nm": momentum_observer.GetOutputPort("external_torque_nm"),
         "momentum_contact_flags": momentum_observer.GetOutputPort("contact_flags"),
+        "motor_command_nm": parts.drive.GetOutputPort("actuation"),
         "contact_truth": parts.truth.GetOutputPort("truth"),
     }
     loggers = {}
@@ -140,10 +166,11 @@ def log_ports(builder, loggers: dict, ports: dict, period_s: float) -> None:
         loggers[name].set_name(f"log_{name}")
 
 
-def finish(builder, scenario, parts: ArmParts, observers, logs: dict, meshcat, final_ports: dict | None = None) -> Station:
+def finish(builder, scenario, parts: ArmParts, observers, logs: dict, meshcat, final_ports: dict | None = None, finished=None) -> Station:
     """The end of every task's builder: the loggers (those of every task, then the task's own
     `logs`, name -> port), Meshcat (where given), the build and its name. `final_ports` (name ->
-    port) are read once, at the end of the run."""
+    port) are read once, at the end of the run; `finished` says when the task is over
+    (`entry_in`), None to run the whole duration."""
     period = scenario.sensor.period_s
     loggers = log_common(builder, period, parts, *observers)
     log_ports(builder, loggers, logs, period)
@@ -154,13 +181,25 @@ def finish(builder, scenario, parts: ArmParts, observers, logs: dict, meshcat, f
         visualizer = add_meshcat(builder, parts.plant, parts.scene_graph, meshcat)
     diagram = builder.Build()
     diagram.set_name(f"{scenario.task}_{scenario.arm}")
-    return Station(diagram, parts.plant, parts.arm, parts.objects, loggers, visualizer, dict(final_ports or {}))
+    return Station(diagram, parts.plant, parts.arm, parts.objects, loggers, visualizer, dict(final_ports or {}), finished)
 
 
-def set_resting_start(plant, arm: ElasticArm, link_angles_rad) -> np.ndarray:
+def entry_in(port, index: int, values):
+    """A Station's `finished` test: entry `index` of the vector output `port` is one of `values`
+    (a stage, a done flag)."""
+    system, wanted = port.get_system(), frozenset(float(v) for v in values)
+
+    def finished(root_context) -> bool:
+        return float(port.Eval(system.GetMyContextFromRoot(root_context))[index]) in wanted
+
+    return finished
+
+
+def set_resting_start(parts: ArmParts, link_angles_rad) -> np.ndarray:
     """Default state: links at `link_angles_rad`, each motor ahead by the spring deflection that
     carries the model gravity torque, so the arm starts at rest. Returns the motor angles."""
-    deflection = ArmModel(arm.name).torque_nm(link_angles_rad) / arm.params.spring_stiffness_nm_per_rad
+    plant, arm = parts.plant, parts.arm
+    deflection = parts.model.torque_nm(link_angles_rad) / arm.params.spring_stiffness_nm_per_rad
     motor_angles = np.asarray(link_angles_rad) + deflection
     for i, name in enumerate(arm.params.joint_names):
         plant.GetJointByName(name, arm.model_instance).set_default_angle(link_angles_rad[i])
@@ -168,11 +207,11 @@ def set_resting_start(plant, arm: ElasticArm, link_angles_rad) -> np.ndarray:
     return motor_angles
 
 
-def add_line_locator(builder, name: str, arm: ElasticArm, period_s: float, link_angles, contact, push_direction, min_turn_rad=MIN_TURN_RAD, pair_turn_rad=PAIR_TURN_RAD):
+def add_line_locator(builder, name: str, model: ArmModel, period_s: float, link_angles, contact, push_direction, min_turn_rad=MIN_TURN_RAD, pair_turn_rad=PAIR_TURN_RAD):
     """The LineContactLocator (seed 000 III-C) on the link angles, gathering while `contact`
     is 1, each line moved against `push_direction`, a point every `min_turn_rad` of turn from
     lines `pair_turn_rad` apart."""
-    lines = builder.AddNamedSystem(name, LineContactLocator(ArmModel(arm.name), period_s, min_turn_rad, pair_turn_rad))
+    lines = builder.AddNamedSystem(name, LineContactLocator(model, period_s, min_turn_rad, pair_turn_rad))
     builder.Connect(link_angles, lines.GetInputPort("link_angles_rad"))
     builder.Connect(contact, lines.GetInputPort("contact"))
     builder.Connect(push_direction, lines.GetInputPort("push_direction"))

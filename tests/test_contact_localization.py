@@ -233,3 +233,21 @@ def test_offset_noise_over_the_turn_between_paired_lines():
     stored = [line(a) for a in (0.0, 0.5, 1.0, 1.5, 2.0, 2.5)]
     assert partner_line(stored, line(3.0)[1], np.radians(2.0)) is stored[2]
     assert partner_line(stored[3:], line(3.0)[1], np.radians(2.0)) is None
+
+
+@pytest.mark.parametrize("d_true", [0.0, 0.013, 0.05, 0.12, 0.19, 0.241])
+def test_bounded_search_finds_the_full_grid_point(model, d_true):
+    """The coarse-then-local search returns the point that searching all 2001 points would."""
+    link = np.radians([30.0, 5.0, -10.0, 60.0])
+    _, J0 = model.forearm_point_jacobian(link, 0.0)
+    _, J1 = model.forearm_point_jacobian(link, 1.0)
+    elbow, tip = model.forearm_line_m(link)
+    axis = (tip - elbow) / np.linalg.norm(tip - elbow)
+    J = J0 + d_true * (J1 - J0)
+    push = np.cross(axis, [0.0, 1.0, 0.0])
+    tau = J.T @ (2.0 * push / np.linalg.norm(push)) + np.array([0.003, -0.002, 0.001, 0.002])
+    fast = locate_on_link(tau, J0, J1, axis, 0.241)
+    full = locate_on_link(tau, J0, J1, axis, 0.241, stride=1)
+    assert fast[0] == full[0]
+    np.testing.assert_array_equal(fast[1], full[1])
+    assert fast[2] == full[2]

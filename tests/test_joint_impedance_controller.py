@@ -9,7 +9,6 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from tactile_drake.arm_model import ArmModel
 from tactile_drake.station import add_elastic_arm_plant, add_observers, set_resting_start
 from tactile_drake.scenario import load_scenario
 from tactile_drake.systems.joint_impedance_controller import JointImpedanceController, stiffness_for_class
@@ -28,11 +27,11 @@ def _hold_force(elbow_stiffness, offset_deg=4.0):
     parts = add_elastic_arm_plant(builder, scenario)
     arm, encoders, drive, truth = parts.arm, parts.encoders, parts.drive, parts.truth
     start = np.radians([30.0, 0.0, 0.0, 30.5])
-    set_resting_start(parts.plant, arm, start)
+    set_resting_start(parts, start)
     gravity_observer, _ = add_observers(builder, scenario, parts)
     desired = start - np.radians([0.0, 0.0, 0.0, 0.5 + offset_deg])
     controller = builder.AddSystem(
-        JointImpedanceController(arm, inertia_kg_m2=0.05, hold_torque_nm=ArmModel().torque_nm(start))
+        JointImpedanceController(arm, inertia_kg_m2=0.05, hold_torque_nm=parts.model.torque_nm(start))
     )
     # Hold still while the observers tare (50 ms), then move the elbow's goal into the post.
     goal = PiecewisePolynomial.FirstOrderHold([0.0, 0.2, 1.2, 10.0], np.column_stack([start, start, desired, desired]))

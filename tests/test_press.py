@@ -67,3 +67,26 @@ def test_press_demo_against_truth(press_run):
     assert centroid[0] == pytest.approx(0.12, abs=0.01)
     for name in ("press.png", "log.npz"):
         assert (out / name).is_file()
+
+
+def test_contact_resolution_scale_multiplies_every_hint():
+    """The scenario's contact_resolution_scale doubles the arm's 2 mm and the objects' 5 mm."""
+    from tactile_drake.objects import OBJECT_MESH_RESOLUTION_M
+
+    def hints(scale):
+        scenario = load_scenario_text(
+            f"contact_resolution_scale: {scale}\nobjects: [{{name: block, shape: box, size_m: [0.1, 0.1, 0.1], position_m: [0.12, 0, -0.385], material: sponge}}]"
+        )
+        station = build_station(scenario)
+        inspector = station.diagram.GetSubsystemByName("scene_graph").model_inspector()
+        found = {}
+        for geometry in inspector.GetAllGeometryIds():
+            props = inspector.GetProximityProperties(geometry)
+            if props is not None and props.HasProperty("hydroelastic", "resolution_hint"):
+                found[inspector.GetName(geometry)] = props.GetProperty("hydroelastic", "resolution_hint")
+        return found
+
+    one, two = hints(1.0), hints(2.0)
+    assert one["block"] == OBJECT_MESH_RESOLUTION_M and two["block"] == 2 * OBJECT_MESH_RESOLUTION_M
+    forearm = next(name for name in one if "forearm" in name)
+    assert one[forearm] == 0.002 and two[forearm] == 0.004

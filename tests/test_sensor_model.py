@@ -67,3 +67,25 @@ def test_weights_calibration_recovers_the_seed_nonlinearity(joint):
     assert cal.gain == pytest.approx(1.0, abs=0.01)
     assert cal.offset_nm == pytest.approx(0.0, abs=0.002 * FS[joint])
     assert cal.nonlinearity_fraction_of_full_scale == pytest.approx(0.025, abs=0.002)
+
+
+def test_spring_force_matrix_is_the_spring_torque_on_both_sides():
+    """G x puts +tau_s on each link and -tau_s on its motor, tau_s = k_s (q_m - q_l) + d_s (v_m - v_l)."""
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from tactile_drake.arms.elastic import add_arm, elastic_arm
+    from tactile_drake.systems.torque_sensor import spring_force_matrix, spring_torque_nm
+
+    plant = MultibodyPlant(0.0)
+    instance = add_arm(plant)
+    plant.Finalize()
+    arm = elastic_arm(plant, instance)
+    x = np.random.default_rng(3).standard_normal(arm.num_positions + arm.num_velocities)
+    force = spring_force_matrix(arm) @ x
+    tau = spring_torque_nm(arm, x)
+    np.testing.assert_allclose(force[arm.link_v], tau, rtol=1e-12)
+    np.testing.assert_allclose(force[arm.motor_v], -tau, rtol=1e-12)
+    # by hand at the elbow: k = 106 Nm/rad, d = 0.05 Nm s/rad
+    q, v = x[: arm.num_positions], x[arm.num_positions :]
+    elbow = 106.0 * (q[arm.motor_q[3]] - q[arm.link_q[3]]) + 0.05 * (v[arm.motor_v[3]] - v[arm.link_v[3]])
+    assert force[arm.link_v[3]] == pytest.approx(elbow, rel=1e-12)

@@ -19,6 +19,7 @@ from tactile_drake.stiffness import (
     object_stiffness_n_per_m,
     total_stiffness_n_per_m,
 )
+from tactile_drake.systems.abstract_state import AppendOnlyRows, ReplacedEntries
 
 # The estimate vector.
 ESTIMATE_FIELDS = (
@@ -149,16 +150,15 @@ class ContactEstimator(LeafSystem):
 
     @classmethod
     def _empty(cls):
-        # numpy buffers, not lists: Drake copies abstract state at every update.
-        return {
-            "samples": np.zeros((cls.CAPACITY, 4)),  # motor angle, resisting torque, P_C, the joint's lever
-            "count": 0,
-            "above": 0,
-            "estimate": np.zeros(len(ESTIMATE_FIELDS)),
-            "distance": 0.0,
-            "push": np.zeros(3),
-            "force_n": 0.0,
-        }
+        return ReplacedEntries(
+            # motor angle, resisting torque, P_C, the joint's lever; O(1) to copy (abstract_state.py)
+            samples=AppendOnlyRows(cls.CAPACITY, 4),
+            above=0,
+            estimate=np.zeros(len(ESTIMATE_FIELDS)),
+            distance=0.0,
+            push=np.zeros(3),
+            force_n=0.0,
+        )
 
     def locate(self, external_torque_nm, link_angles_rad):
         """(P_C, force on the arm, contact point on the surface, J at P_C, relative residual,
@@ -181,7 +181,7 @@ class ContactEstimator(LeafSystem):
         return d, force, point, J0 + d * (J1 - J0), residual, on_tip
 
     def _update(self, context, state):
-        memory = dict(context.get_abstract_state(0).get_value())
+        memory = ReplacedEntries(context.get_abstract_state(0).get_value())
         if not self._contact_port.Eval(context)[0]:
             if memory["force_n"]:
                 memory["force_n"] = 0.0
@@ -198,20 +198,18 @@ class ContactEstimator(LeafSystem):
             memory["distance"] = d
             state.get_mutable_abstract_state(0).set_value(memory)
             return
-        count = memory["count"]
-        if count >= self.CAPACITY:
+        if memory["samples"].full:
             return
-        samples = memory["samples"].copy()
         # The push on the measuring joint resists its motion: its size is |tau_ext,j|.
         lever = abs(float(J[:, j] @ memory["push"]))  # P_C for a force normal to the link
-        samples[count] = (self._angles_port.Eval(context)[j], abs(external[j]), d, lever)
-        memory.update(samples=samples, count=count + 1, distance=d)
+        resisting = abs(external[j])
+        memory.update(samples=memory["samples"].append((self._angles_port.Eval(context)[j], resisting, d, lever)), distance=d)
         lo, hi = self._params.force_window_n
         # Past the upper level for a few samples in a row, with a plausible, well-fitting contact.
         plausible = (0.01 < d < self._length - 0.005 or on_tip) and residual < 0.2
-        memory["above"] = memory["above"] + 1 if plausible and samples[count, 1] >= hi * lever else 0
+        memory["above"] = memory["above"] + 1 if plausible and resisting >= hi * lever else 0
         if memory["above"] >= 5:
-            angles, resisting, distances, levers = samples[: count + 1].T
+            angles, resisting, distances, levers = memory["samples"].rows().T
             window = (resisting >= lo * levers) & (resisting <= hi * levers)
             d = float(np.median(distances[window])) if window.any() else d
             _, J = self._model.forearm_point_jacobian(link, d)

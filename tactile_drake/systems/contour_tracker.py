@@ -80,6 +80,12 @@ class ContourTrackerParams:
     target_tolerance_rad: float = 0.01  # desired and measured angles this near the target: reached
 
 
+def task_finished(stage: int, since_s: float, time_s: float, clear_s: float) -> bool:
+    """Whether the avoidance is over: reached, fault-stopped, or blocked with the flag down for
+    `clear_s` (since `since_s`, -1 while it is up), the upper arm turned off the object."""
+    return stage in (REACHED, FAULT) or (stage == BLOCKED and since_s >= 0 and time_s - since_s >= clear_s)
+
+
 @dataclasses.dataclass
 class _Tick:
     """What one update of the tracker read (once) and what its stage's step decided."""
@@ -153,6 +159,8 @@ class ContourTracker(DiscreteBlocksSystem):
         contact_distance_m: the contact's distance from the elbow that the following uses (the
             estimator's, or the last one where the torques cannot tell it); the forearm's length
             means its rounded tip. For the shape gatherer, so that both agree on the place.
+        finished: 1 once the task is over: the target reached, a fault stop, or blocked and
+            turned off the object (its flag down for `back_off_clear_s`).
 
     While following, |F| is read from the elbow's torque at the estimator's torque-ratio contact
     distance: the shoulder's sensor carries the arm's weight, so its non-linearity shifts its
@@ -175,7 +183,7 @@ class ContourTracker(DiscreteBlocksSystem):
         self._declare_blocks(
             {"desired": n, "rate": n, "stiffness": n, "stage": 1, "press_sign": 1, "since": 1,
              "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1, "follow_start": 1, "force_integral": 1, "push": 3, "over_limit": 1,
-             "held_since": 1, "torque_sum": n},
+             "held_since": 1, "torque_sum": n, "finished": 1},
             initial={"desired": start_angles_rad, "stiffness": params.nominal_stiffness_nm_per_rad, "stage": FREE},
         )
         # The joints that carry the upper arm: those before the elbow that move.
@@ -190,6 +198,7 @@ class ContourTracker(DiscreteBlocksSystem):
             ("indentation_m", "indentation"),
             ("contact_force_n", "force"),
             ("contact_distance_m", "distance"),
+            ("finished", "finished"),
         ):
             self._declare_block_output(port, block)
 
@@ -395,6 +404,7 @@ class ContourTracker(DiscreteBlocksSystem):
             following=float(stage == FOLLOW and tick.contact and steady),
             force=force,
             force_integral=x["force_integral"] if stage == FOLLOW else 0.0,
+            finished=float(task_finished(stage, tick.since, tick.t, p.back_off_clear_s)),
         )
         self._write_blocks(discrete_state, x)
 

@@ -1,5 +1,7 @@
 """Joint impedance control of an elastic-joint arm (seed 000 section IV, eqs. 10-14)."""
 
+import functools
+
 import numpy as np
 
 from tactile_drake.arms.elastic import ElasticArm
@@ -52,7 +54,8 @@ class JointImpedanceController(DiscreteBlocksSystem):
         self._inertia = np.broadcast_to(np.asarray(inertia_kg_m2, dtype=float), (n,)).copy()
         self._gains = gains or arm.description.default_gains
         self._period_s = period_s
-        self._cache = {}
+        # A stiffness blend passes through many values: keep the latest few discretisations.
+        self._matrices = functools.lru_cache(maxsize=64)(self._discretise)
         self._desired_port = self.DeclareVectorInputPort("desired_angles_rad", n)
         self._stiffness_port = self.DeclareVectorInputPort("stiffness_nm_per_rad", n)
         self._external_port = self.DeclareVectorInputPort("external_torque_nm", n)
@@ -64,11 +67,8 @@ class JointImpedanceController(DiscreteBlocksSystem):
         self._declare_block_output("motor_torque_command_nm", "command")
         self._declare_block_output("compliant_angles_rad", "compliant")
 
-    def _matrices(self, stiffness, inertia):
-        key = (float(stiffness), float(inertia))
-        if key not in self._cache:
-            self._cache[key] = discrete_critically_damped_impedance(stiffness, inertia, self._period_s)
-        return self._cache[key]
+    def _discretise(self, stiffness: float, inertia: float):
+        return discrete_critically_damped_impedance(stiffness, inertia, self._period_s)
 
     def _update(self, context, discrete_state):
         desired = self._desired_port.Eval(context)
@@ -81,7 +81,7 @@ class JointImpedanceController(DiscreteBlocksSystem):
         gravity = self._gravity_port.Eval(context)
         deflection, rate = x["deflection"], x["rate"]
         for i, (k, j) in enumerate(zip(stiffness, self._inertia)):
-            A_d, B_d = self._matrices(k, j)
+            A_d, B_d = self._matrices(float(k), float(j))
             deflection[i], rate[i] = impedance_step([deflection[i], rate[i]], external[i], A_d, B_d)
         compliant = desired + deflection
         motor_reference = motor_reference_for_link(compliant, gravity, self._k_s)

@@ -8,6 +8,7 @@ from pydrake.systems.framework import LeafSystem
 
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.contact_localization import line_intersection
+from tactile_drake.systems.abstract_state import AppendOnlyRows, ReplacedEntries
 
 # A point every this much of the forearm's turn.
 MIN_TURN_RAD = np.radians(0.5)
@@ -137,7 +138,7 @@ class LineContactLocator(LeafSystem):
         empty_touch = np.zeros(TOUCH_LINE_SIZE)
         self.DeclareAbstractState(
             AbstractValue.Make(
-                {"lines": [], "points": np.zeros((CAPACITY, POINT_SIZE)), "count": 0, "first_touch": empty_touch, "release": empty_touch, "touching": empty_touch, "slid": False}
+                ReplacedEntries(lines=[], points=AppendOnlyRows(CAPACITY, POINT_SIZE), first_touch=empty_touch, release=empty_touch, touching=empty_touch, slid=False)
             )
         )
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
@@ -145,7 +146,7 @@ class LineContactLocator(LeafSystem):
         self.DeclareVectorOutputPort("touch_lines", 2 * TOUCH_LINE_SIZE, self._calc_touch_lines, {self.all_state_ticket()})
 
     def _update(self, context, state):
-        memory = dict(context.get_abstract_state(0).get_value())
+        memory = ReplacedEntries(context.get_abstract_state(0).get_value())
         sliding = bool(self._contact_port.Eval(context)[0])
         force = self._force_port.Eval(context)[0] if self._force_port.HasValue(context) else 0.0
         if not sliding and force <= 0.0 and not memory["lines"] and not memory["touching"][0]:
@@ -171,29 +172,29 @@ class LineContactLocator(LeafSystem):
             memory["lines"] = [line]
         elif turn_rad(memory["lines"][-1][1], axis) >= self._min_turn_rad:
             point = surface_point_from_lines(partner_line(memory["lines"], axis, self._pair_turn_rad), line, self._length)
-            if point is not None and memory["count"] < CAPACITY:
-                points = memory["points"].copy()
-                points[memory["count"]] = (context.get_time(), *point)
-                memory.update(points=points, count=memory["count"] + 1)
+            if point is not None and not memory["points"].full:
+                memory["points"] = memory["points"].append((context.get_time(), *point))
             memory["lines"] = (memory["lines"] + [line])[-LINE_HISTORY:]
         state.get_mutable_abstract_state(0).set_value(memory)
 
     def _add_tip_point(self, context, memory, tip, push, indentation):
         """On the tip: its surface point, if it has moved on from the last one (`memory` updated)."""
         memory["lines"] = []  # a line from the tip's time would not meet the next one at a contact
-        if np.linalg.norm(push) < 1e-9 or memory["count"] >= CAPACITY:
+        points = memory["points"]
+        if np.linalg.norm(push) < 1e-9 or points.full:
             return
         point = tip_surface_point(tip, push, self._radius, indentation)
-        count = memory["count"]
-        if count and np.linalg.norm(point - memory["points"][count - 1, POINT["position_m"]]) < TIP_SPACING_M:
+        if len(points) and np.linalg.norm(point - points.rows()[-1, POINT["position_m"]]) < TIP_SPACING_M:
             return
-        points = memory["points"].copy()
-        points[count] = (context.get_time(), *point)
-        memory.update(points=points, count=count + 1)
+        memory["points"] = points.append((context.get_time(), *point))
 
     def _calc_points(self, context, output):
         memory = context.get_abstract_state(0).get_value()
-        output.SetFromVector(np.concatenate([[memory["count"]], memory["points"].ravel()]))
+        points = memory["points"]
+        packed = np.zeros(1 + POINT_SIZE * CAPACITY)
+        packed[0] = len(points)
+        packed[1 : 1 + POINT_SIZE * len(points)] = points.rows().ravel()
+        output.SetFromVector(packed)
 
     def _calc_touch_lines(self, context, output):
         memory = context.get_abstract_state(0).get_value()

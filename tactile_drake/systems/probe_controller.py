@@ -73,6 +73,7 @@ class ProbeController(DiscreteBlocksSystem):
             joints), while the pressing joint trims the force to `slide_force_n` (seed 000
             III-C: the forearm rolls along the object); None holds still.
         press_joint: the joint that presses (for the slide's force loop).
+        arm_model: the model of the arm to evaluate (the station's shared one); None makes one.
     """
 
     def __init__(
@@ -83,6 +84,7 @@ class ProbeController(DiscreteBlocksSystem):
         hold_torque_nm,
         safety_torque_nm,
         gains: MotorLoopGains | None = None,
+        arm_model: ArmModel | None = None,
         period_s: float = 0.001,
         ramp_s: float = 0.5,
         reference=None,
@@ -104,7 +106,7 @@ class ProbeController(DiscreteBlocksSystem):
         if self._slide is not None:
             self._slide_joints = (self._slide != 0.0).astype(float)
             self._slide_joints[press_joint] = 1.0
-        self._model = ArmModel(arm.name)
+        self._model = arm_model or ArmModel(arm.name)
         self._joint = press_joint
         self._direction = float(np.sign(np.asarray(velocity_rad_per_s)[press_joint]) or 1.0)
         self._gains = gains or arm.description.default_gains

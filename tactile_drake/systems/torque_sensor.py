@@ -16,19 +16,34 @@ def spring_torque_nm(arm: ElasticArm, x) -> np.ndarray:
     )
 
 
+def spring_force_matrix(arm: ElasticArm) -> np.ndarray:
+    """G with G x the spring members' generalized force on the plant (nv x (nq + nv)), x = [q; v]:
+    +tau_s on each link, -tau_s on its motor (`spring_torque_nm`). Linear, so that a C++ MatrixGain
+    carries the coupling at every plant step instead of a Python calculation."""
+    nq, p = arm.num_positions, arm.params
+    G = np.zeros((arm.num_velocities, nq + arm.num_velocities))
+    for i, (k, d) in enumerate(zip(p.spring_stiffness_nm_per_rad, p.spring_damping_nm_s_per_rad)):
+        row = np.zeros(nq + arm.num_velocities)
+        row[arm.motor_q[i]], row[arm.link_q[i]] = k, -k
+        row[nq + arm.motor_v[i]], row[nq + arm.link_v[i]] = d, -d
+        G[arm.link_v[i]] += row
+        G[arm.motor_v[i]] -= row
+    return G
+
+
 class TorqueSensor(LeafSystem):
     """The optical torque sensors of seed 000 (section II), each on a spring member between the
     harmonic drive's output (motor side) and the link.
 
     The spring torque tau_s = k_s (theta_m - theta_l) + d_s (omega_m - omega_l) is the physics that
-    couples the two sides: it drives the link by +tau_s and the motor by -tau_s. The reading is
-    tau_s through `sensor_model.sensor_reading_nm`: non-linearity, noise, saturation, quantisation.
+    couples the two sides: it drives the link by +tau_s and the motor by -tau_s (a MatrixGain of
+    `spring_force_matrix` in the station carries that). The reading is tau_s through
+    `sensor_model.sensor_reading_nm`: non-linearity, noise, saturation, quantisation.
 
     Input ports:
         plant_state: the plant's [q; v] (rad, rad/s).
         noise: standard normal samples, one per joint (a RandomSource fixes the sample rate).
     Output ports:
-        generalized_force: spring torques as a plant generalized force (Nm), nv entries.
         measured_torque_nm: the sensors' readings, one per joint.
         spring_torque_nm: the true spring torques (ground truth, for logs and scores only).
     """
@@ -42,19 +57,11 @@ class TorqueSensor(LeafSystem):
             "plant_state", arm.num_positions + arm.num_velocities
         )
         self._noise_port = self.DeclareVectorInputPort("noise", n)
-        self.DeclareVectorOutputPort("generalized_force", arm.num_velocities, self._calc_force)
         self.DeclareVectorOutputPort("measured_torque_nm", n, self._calc_reading)
         self.DeclareVectorOutputPort("spring_torque_nm", n, self._calc_spring)
 
     def _spring(self, context):
         return spring_torque_nm(self._arm, self._state_port.Eval(context))
-
-    def _calc_force(self, context, output):
-        tau = self._spring(context)
-        force = np.zeros(self._arm.num_velocities)
-        force[self._arm.link_v] = tau
-        force[self._arm.motor_v] = -tau
-        output.SetFromVector(force)
 
     def _calc_reading(self, context, output):
         output.SetFromVector(

@@ -6,7 +6,6 @@ from pathlib import Path
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 
-from tactile_drake.arm_model import ArmModel
 from tactile_drake.plotting import plt
 from tactile_drake.scenario import Scenario
 from tactile_drake.scoring import at_first, common_contact_summary, true_class, true_force_n, true_stiffness_at
@@ -28,7 +27,7 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
     arm, encoders = parts.arm, parts.encoders
     press = scenario.press
     link_start = np.radians(press.start_angles_deg)
-    motor_start = set_resting_start(parts.plant, arm, link_start)
+    motor_start = set_resting_start(parts, link_start)
     gravity_observer, momentum_observer = add_observers(builder, scenario, parts)
     controller = builder.AddNamedSystem(
         "press_controller",
@@ -40,7 +39,7 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
             force_setpoint_n=press.force_setpoint_n,
             contact_lever_m=press.contact_lever_m,
             contact_threshold_nm=press.contact_threshold_nm,
-            hold_torque_nm=ArmModel(arm.name).torque_nm(link_start),
+            hold_torque_nm=parts.model.torque_nm(link_start),
             period_s=scenario.sensor.period_s,
         ),
     )

@@ -10,7 +10,6 @@ from pathlib import Path
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 
-from tactile_drake.arm_model import ArmModel
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.arms.tsetserukou import TSETSERUKOU
 from tactile_drake.plotting import plt
@@ -22,6 +21,7 @@ from tactile_drake.station import (
     add_elastic_arm_plant,
     add_line_locator,
     add_observers,
+    entry_in,
     finish,
     set_resting_start,
 )
@@ -61,12 +61,12 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
     arm, encoders = parts.arm, parts.encoders
     probe = scenario.probe
     link_start = np.radians(probe.start_angles_deg)
-    motor_start = set_resting_start(parts.plant, arm, link_start)
+    motor_start = set_resting_start(parts, link_start)
     gravity_observer, momentum_observer = add_observers(builder, scenario, parts)
     period = scenario.sensor.period_s
     scale = probe.arm_stiffness_scale if arm_stiffness_scale is None else arm_stiffness_scale
     estimator = builder.AddNamedSystem(
-        "contact_estimator", ContactEstimator(ArmModel(arm.name), probe_estimator_params(arm, scale or 1.0), period)
+        "contact_estimator", ContactEstimator(parts.model, probe_estimator_params(arm, scale or 1.0), period)
     )
     reference = None
     if probe.motion == "sinusoid":
@@ -82,9 +82,10 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
             reference=reference,
             slide_velocity_rad_per_s=np.radians(probe.slide_velocity_deg_per_s) if any(probe.slide_velocity_deg_per_s) else None,
             slide_force_n=probe.slide_force_n,
-            hold_torque_nm=ArmModel(arm.name).torque_nm(link_start),
+            hold_torque_nm=parts.model.torque_nm(link_start),
             safety_torque_nm=np.full(arm.num_joints, probe.safety_torque_nm),
             press_joint=arm.description.pressing_joint,
+            arm_model=parts.model,
             period_s=period,
         ),
     )
@@ -104,7 +105,7 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
     lines = add_line_locator(
         builder,
         "line_contact_locator",
-        arm,
+        parts.model,
         period,
         gravity_observer.GetOutputPort("link_angles_rad"),
         controller.GetOutputPort("sliding"),
@@ -120,7 +121,9 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
         "probe_phase": controller.GetOutputPort("phase"),
     }
     observers = (gravity_observer, momentum_observer)
-    return finish(builder, scenario, parts, observers, logs, meshcat, {"line_points": lines.GetOutputPort("points")})
+    # Over once the estimate is made, unless the forearm then slides along the object.
+    finished = None if any(probe.slide_velocity_deg_per_s) else entry_in(estimator.GetOutputPort("estimate"), ESTIMATE["done"], (1.0,))
+    return finish(builder, scenario, parts, observers, logs, meshcat, {"line_points": lines.GetOutputPort("points")}, finished)
 
 
 # The aluminium calibrations of this process, by what changes their result (see calibration_key).
@@ -151,7 +154,7 @@ def arm_stiffness_scale(scenario: Scenario) -> float:
         aluminium.probe.arm_stiffness_scale = 1.0
         aluminium.probe.slide_velocity_deg_per_s = [0.0] * len(aluminium.probe.slide_velocity_deg_per_s)
         station = build_stiffness_probe(aluminium)
-        status, _, context = simulate(station, aluminium.duration_s, aluminium.seed, progress=False)
+        status, _, context = simulate(station, aluminium.duration_s, aluminium.seed, progress=False, settle_s=0.0)
         estimate = collect_log(station, context)["estimate"][-1]
         if status != "ok" or not estimate[ESTIMATE["done"]]:
             raise RuntimeError(

@@ -32,6 +32,7 @@ from tactile_drake.station import (
     add_elastic_arm_plant,
     add_line_locator,
     add_observers,
+    entry_in,
     finish,
     set_resting_start,
 )
@@ -80,7 +81,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
     avoidance = scenario.avoidance
     period = scenario.sensor.period_s
     link_start = np.radians(avoidance.start_angles_deg)
-    set_resting_start(parts.plant, arm, link_start)
+    set_resting_start(parts, link_start)
     gravity_observer, momentum_observer = add_observers(builder, scenario, parts)
     target = target_angles_rad(arm, avoidance)
     tracker_params = ContourTrackerParams(
@@ -91,19 +92,20 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         force_setpoint_n=avoidance.force_setpoint_n,
         nominal_stiffness_nm_per_rad=np.asarray(avoidance.stiffness_nm_per_rad, dtype=float),
         probe_speed_rad_per_s=np.radians(avoidance.probe_speed_deg_per_s),
+        probe_joint=arm.description.pressing_joint,
     )
     estimator = builder.AddNamedSystem(
         "contact_estimator",
         ContactEstimator(
-            ArmModel(arm.name),
+            parts.model,
             avoidance_estimator_params(arm, tracker_params.probe_stiffness_nm_per_rad, avoidance.arm_stiffness_scale),
             period,
         ),
     )
-    tracker = builder.AddNamedSystem("contour_tracker", ContourTracker(ArmModel(arm.name), link_start, tracker_params, period))
+    tracker = builder.AddNamedSystem("contour_tracker", ContourTracker(parts.model, link_start, tracker_params, period))
     impedance = builder.AddNamedSystem(
         "joint_impedance_controller",
-        JointImpedanceController(arm, avoidance.inertia_kg_m2, ArmModel(arm.name).torque_nm(link_start), period_s=period),
+        JointImpedanceController(arm, avoidance.inertia_kg_m2, parts.model.torque_nm(link_start), period_s=period),
     )
 
     external = gravity_observer.GetOutputPort("external_torque_nm")
@@ -128,7 +130,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         builder.Connect(encoders.GetOutputPort(name), impedance.GetInputPort(name))
     builder.Connect(impedance.GetOutputPort("motor_torque_command_nm"), parts.drive.GetInputPort("motor_torque_command_nm"))
     lines = add_line_locator(
-        builder, "contact_point_gatherer", arm, period, link_angles, tracker.GetOutputPort("following"), estimator.GetOutputPort("push_direction")
+        builder, "contact_point_gatherer", parts.model, period, link_angles, tracker.GetOutputPort("following"), estimator.GetOutputPort("push_direction")
     )
     builder.Connect(tracker.GetOutputPort("indentation_m"), lines.GetInputPort("indentation_m"))
     builder.Connect(tracker.GetOutputPort("contact_distance_m"), lines.GetInputPort("contact_distance_m"))
@@ -145,7 +147,8 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
     }
     observers = (gravity_observer, momentum_observer)
     final_ports = {"line_points": lines.GetOutputPort("points"), "touch_lines": lines.GetOutputPort("touch_lines")}
-    return finish(builder, scenario, parts, observers, logs, meshcat, final_ports)
+    finished = entry_in(tracker.GetOutputPort("finished"), 0, (1.0,))
+    return finish(builder, scenario, parts, observers, logs, meshcat, final_ports, finished)
 
 
 def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:

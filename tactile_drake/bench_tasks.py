@@ -1,0 +1,306 @@
+"""`tactile-drake bench`: what each shipped task costs, beside what its physics alone costs.
+
+For each task (and, for tactile avoidance, each material from sponge to aluminium) it runs the
+shipped scenario with our systems, then the same plant, objects, contact model and time step
+with our systems replaced by a stock C++ stand-in (`stock_stand_in`), side by side in one
+process, several times: the real-time factor of each, their ratio, and the cost of each of our
+systems per tick (`per_system_us`). The scaling study times the press over 5-60 s simulated,
+with 1, 5 and 20 untouched objects in the scene, and the sponge log at three hydroelastic
+resolutions. Nothing here is a timed test: machines are noisy, so only ratios measured side by
+side mean anything.
+"""
+
+import copy
+import cProfile
+import dataclasses
+import pstats
+import subprocess
+import sys
+import time
+
+import numpy as np
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
+
+from tactile_drake.arms.elastic import add_arm, elastic_arm
+from tactile_drake.diagrams import build_station
+from tactile_drake.objects import add_object
+from tactile_drake.runner import run
+from tactile_drake.paths import examples_dir
+from tactile_drake.scenario import Scenario, load_scenario
+from tactile_drake.simulation import collect_log, simulate
+from tactile_drake.station import scale_resolution_hints
+from tactile_drake.systems.torque_sensor import spring_force_matrix
+from tactile_drake.tasks import all_tasks
+
+MATERIALS = ("sponge", "rubber_sponge", "rubber", "wood", "aluminium")
+
+
+def shipped_scenario(task_name: str) -> Scenario:
+    """The scenario a task ships (its diagram's in diagrams/), with the task's options applied
+    (the stiffness probe's calibration is taken as 1: the bench times the probe, not it)."""
+    task = next(t for t in all_tasks() if t.name == task_name)
+    scenario = load_scenario(examples_dir() / "scenarios" / task.shipped_scenario)
+    if task_name == "stiffness_probe":
+        scenario.probe.arm_stiffness_scale = scenario.probe.arm_stiffness_scale or 1.0
+    return scenario
+
+
+@dataclasses.dataclass
+class Timed:
+    wall_s: float
+    simulated_s: float
+
+    @property
+    def real_time_factor(self) -> float:
+        return self.simulated_s / self.wall_s
+
+
+def run_ours(scenario: Scenario):
+    """One run of the scenario's diagram: (Timed, station, log)."""
+    station = build_station(scenario)
+    _, wall_s, context = simulate(station, scenario.duration_s, scenario.seed, progress=False)
+    return Timed(wall_s, float(context.get_time())), station, collect_log(station, context)
+
+
+def stock_stand_in(scenario: Scenario, default_positions, log: dict):
+    """The same plant (arm, objects, contact model, time step, start state) driven by stock C++
+    systems only: the spring members as a MatrixGain on the plant state, and the motors by the
+    commands our run logged (a TrajectorySource, held) plus a C++ PD (MatrixGains and an Adder) on
+    the motor angles our run went through, so that the arm makes the same motion and contacts.
+    Returns (diagram, plant)."""
+    builder = DiagramBuilder()
+    config = MultibodyPlantConfig(time_step=scenario.time_step_s, contact_model="hydroelastic_with_fallback", discrete_contact_approximation="sap")
+    plant, scene_graph = AddMultibodyPlant(config, builder)
+    instance = add_arm(plant, scenario.arm)
+    scale_resolution_hints(plant, scene_graph, instance, scenario.contact_resolution_scale)
+    for spec in scenario.objects:
+        add_object(plant, spec, scenario.contact_resolution_scale)
+    plant.Finalize()
+    plant.SetDefaultPositions(default_positions)
+    arm = elastic_arm(plant, instance)
+    nq, nv, n = arm.num_positions, arm.num_velocities, arm.num_joints
+    spring = builder.AddSystem(MatrixGain(spring_force_matrix(arm)))
+    builder.Connect(plant.get_state_output_port(), spring.get_input_port())
+    builder.Connect(spring.get_output_port(), plant.get_applied_generalized_force_input_port())
+    t = log["time_s"]
+    x = log["plant_state"]
+    motor = np.hstack([x[:, arm.motor_q], x[:, nq + arm.motor_v]])  # samples x 2n
+    commands = builder.AddSystem(TrajectorySource(PiecewisePolynomial.ZeroOrderHold(t, log["motor_command_nm"].T)))
+    reference = builder.AddSystem(TrajectorySource(PiecewisePolynomial.FirstOrderHold(t, motor.T)))
+    gains = arm.description.default_gains
+    K = np.hstack([np.diag(gains.motor_stiffness_nm_per_rad), np.diag(gains.motor_damping_nm_s_per_rad)])
+    select = np.zeros((2 * n, nq + nv))
+    select[np.arange(n), arm.motor_q] = 1.0
+    select[n + np.arange(n), nq + arm.motor_v] = 1.0
+    feedback = builder.AddSystem(MatrixGain(-K @ select))
+    feedforward = builder.AddSystem(MatrixGain(K))
+    total = builder.AddSystem(Adder(3, n))
+    builder.Connect(plant.get_state_output_port(), feedback.get_input_port())
+    builder.Connect(reference.get_output_port(), feedforward.get_input_port())
+    builder.Connect(commands.get_output_port(), total.get_input_port(0))
+    builder.Connect(feedback.get_output_port(), total.get_input_port(1))
+    builder.Connect(feedforward.get_output_port(), total.get_input_port(2))
+    builder.Connect(total.get_output_port(), plant.get_actuation_input_port())
+    LogVectorOutput(plant.get_state_output_port(), builder, scenario.sensor.period_s)
+    return builder.Build(), plant
+
+
+def run_stock(scenario: Scenario, station, log: dict, simulated_s: float) -> Timed:
+    """The stock stand-in over the same simulated time as our run."""
+    default = station.plant.GetPositions(station.plant.CreateDefaultContext())
+    diagram, _ = stock_stand_in(scenario, default, log)
+    simulator = Simulator(diagram)
+    start = time.perf_counter()
+    simulator.AdvanceTo(simulated_s)
+    return Timed(time.perf_counter() - start, simulated_s)
+
+
+def per_system_us(scenario: Scenario) -> dict:
+    """Each of our systems' cost per tick (period of the sensors), in µs, measured under cProfile
+    on one run: the time of the callbacks that Drake calls in the system's module (its updates,
+    its output calculations, and the C++ they call), over the ticks simulated. The profiler slows
+    Python down, so these are upper figures; `share_of_wall` is each one's part of the run."""
+    station = build_station(scenario)
+    profiler = cProfile.Profile()
+    profiler.enable()
+    _, wall_s, context = simulate(station, scenario.duration_s, scenario.seed, progress=False)
+    profiler.disable()
+    ticks = float(context.get_time()) / scenario.sensor.period_s
+    stats = pstats.Stats(profiler).stats
+    by_module = {}
+    for (filename, _, _), (_, _, _, _, callers) in stats.items():
+        if "tactile_drake" not in filename:
+            continue
+        from_drake = [ct for caller, (_, _, _, ct) in callers.items() if caller[0] == "~"]
+        if from_drake:
+            module = filename.split("tactile_drake/")[-1].removesuffix(".py")
+            by_module[module] = by_module.get(module, 0.0) + sum(from_drake)
+    total_s = sum(by_module.values())
+    return {
+        "per_tick_us": {m: round(1e6 * s / ticks, 1) for m, s in sorted(by_module.items(), key=lambda kv: -kv[1])},
+        "share_of_wall": {m: round(s / wall_s, 3) for m, s in sorted(by_module.items(), key=lambda kv: -kv[1])},
+        "ours_share_of_wall": round(total_s / wall_s, 3),
+    }
+
+
+def _spread(values) -> dict:
+    v = np.asarray(values, dtype=float)
+    return {"median": float(np.median(v)), "min": float(v.min()), "max": float(v.max())}
+
+
+def task_benchmark(scenario: Scenario, repeats: int) -> dict:
+    """Ours and the stock stand-in, alternated `repeats` times in this process."""
+    ours, stock = [], []
+    for _ in range(repeats):
+        timed, station, log = run_ours(scenario)
+        ours.append(timed)
+        stock.append(run_stock(scenario, station, log, timed.simulated_s))
+    rtf = _spread([t.real_time_factor for t in ours])
+    stock_rtf = _spread([t.real_time_factor for t in stock])
+    ratios = [o.wall_s / s.wall_s for o, s in zip(ours, stock)]
+    return {
+        "real_time_factor": rtf["median"],
+        "stock_real_time_factor": stock_rtf["median"],
+        "ratio_vs_stock": float(np.median(ratios)),
+        "real_time_factor_spread": rtf,
+        "stock_real_time_factor_spread": stock_rtf,
+        "wall_s": _spread([t.wall_s for t in ours]),
+        "simulated_s": ours[0].simulated_s,
+        "repeats": repeats,
+    }
+
+
+def benchmark_cases(materials=MATERIALS) -> dict:
+    """name -> scenario: every shipped task, tactile avoidance on each material."""
+    cases = {"press": shipped_scenario("press"), "stiffness_probe": shipped_scenario("stiffness_probe")}
+    log = shipped_scenario("tactile_avoidance")
+    for material in materials:
+        scenario = copy.deepcopy(log)
+        scenario.objects[0].material = material
+        cases[f"tactile_avoidance_{material}"] = scenario
+    return cases
+
+
+def _peak_rss_mb_of(code: str) -> float:
+    """Peak resident memory (MB) of a fresh Python running `code`."""
+    probe = code + "\nimport resource; print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
+    return int(out.stdout.strip().splitlines()[-1]) / 1024.0
+
+
+# Simulated times, object counts and resolution scales of the scaling study; `quick` ones for the
+# test that the bench runs and reports every key.
+DURATIONS_S = (5.0, 15.0, 30.0, 60.0)
+OBJECT_COUNTS = (1, 5, 20)
+RESOLUTION_SCALES = (0.5, 1.0, 2.0)
+QUICK_DURATION_S = 0.6
+
+
+def scaling(repeats: int = 1, quick: bool = False) -> dict:
+    """Cost against simulated time (the press, which holds its force to the end: wall time per
+    simulated second, peak memory of a fresh process, and the logs' own size), against the number
+    of untouched objects, and the sponge log at three hydroelastic resolution hints (speed, and
+    what the coarser or finer contact does to the force and the contour)."""
+    press = shipped_scenario("press")
+    durations = (QUICK_DURATION_S, 2 * QUICK_DURATION_S) if quick else DURATIONS_S
+    by_time = {}
+    for duration in durations:
+        scenario = copy.deepcopy(press)
+        scenario.duration_s = duration
+        walls = [run_ours(scenario)[0].wall_s for _ in range(repeats)]
+        code = (
+            "from tactile_drake.bench_tasks import shipped_scenario, run_ours\n"
+            f"s = shipped_scenario('press'); s.duration_s = {duration}\nrun_ours(s)"
+        )
+        wall = float(np.median(walls))
+        by_time[str(duration)] = {
+            "wall_s": wall,
+            "wall_s_per_simulated_s": wall / duration,
+            "peak_rss_mb": _peak_rss_mb_of(code),
+            "log_mb": duration / press.sensor.period_s * _log_width(press) * 8 / 1e6,
+        }
+    per_s = [v["wall_s_per_simulated_s"] for v in by_time.values()]
+    rss = [v["peak_rss_mb"] - v["log_mb"] for v in by_time.values()]
+    by_objects = {}
+    for count in OBJECT_COUNTS:
+        scenario = copy.deepcopy(press)
+        scenario.duration_s = QUICK_DURATION_S if quick else 5.0
+        scenario.objects = scenario.objects + [_far_sphere(i) for i in range(count - 1)]
+        by_objects[str(count)] = {"wall_s": float(np.median([run_ours(scenario)[0].wall_s for _ in range(repeats)]))}
+    by_resolution = {}
+    for scale in RESOLUTION_SCALES:
+        scenario = shipped_scenario("tactile_avoidance")
+        scenario.objects[0].material = "sponge"
+        scenario.contact_resolution_scale = scale
+        if quick:
+            scenario.duration_s = QUICK_DURATION_S
+        start = time.perf_counter()
+        summary = run(scenario, f"out/bench/resolution_{scale}", progress=False, plots=False).summary
+        by_resolution[str(scale)] = {
+            "wall_s": time.perf_counter() - start,
+            "real_time_factor": summary["real_time_factor"],
+            "end_time_s": summary["end_time_s"],
+            "max_contact_force_n": summary["max_contact_force_n"],
+            "mean_contact_force_n": summary["mean_contact_force_n"],
+            "contour_error_max_m": summary["contour_error_max_m"],
+            "stiffness_estimate_n_per_m": summary["stiffness_estimate_n_per_m"],
+            "target_reached": summary["target_reached"],
+        }
+    return {
+        "simulated_time": by_time,
+        # the largest over the smallest wall time per simulated second (1 is linear)
+        "simulated_time_linearity": float(max(per_s) / min(per_s)),
+        # peak memory less the logs' own size, largest less smallest (MB)
+        "memory_beyond_logs_growth_mb": float(max(rss) - min(rss)),
+        "objects": by_objects,
+        "resolution_hint_scale": by_resolution,
+    }
+
+
+def machine() -> dict:
+    """Cores, CPU model, drake and Python versions: what the figures were measured on."""
+    import importlib.metadata
+    import os
+    import platform
+
+    model = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")), platform.processor()) if os.path.exists("/proc/cpuinfo") else platform.processor()
+    return {"cores": os.cpu_count(), "cpu": model, "drake": importlib.metadata.version("drake"), "python": platform.python_version()}
+
+
+def benchmark(repeats: int = 3, materials=MATERIALS, quick: bool = False, progress=print) -> dict:
+    """The whole bench: every case's times against its stock stand-in, our systems' costs on the
+    main demo's diagram (the wooden log), and the scaling study."""
+    cases = benchmark_cases(materials)
+    tasks = {}
+    for name, scenario in cases.items():
+        if quick:
+            scenario.duration_s = min(scenario.duration_s, QUICK_DURATION_S)
+        tasks[name] = task_benchmark(scenario, repeats)
+        progress(f"{name}: real-time factor {tasks[name]['real_time_factor']:.2f}, stock {tasks[name]['stock_real_time_factor']:.2f}, ratio {tasks[name]['ratio_vs_stock']:.2f}")
+    main = next(s for n, s in cases.items() if n.startswith("tactile_avoidance"))
+    systems = per_system_us(main)
+    progress("per-system costs measured")
+    return {
+        "tasks": tasks,
+        "per_system_us": systems["per_tick_us"],
+        "per_system_share_of_wall": systems["share_of_wall"],
+        "ours_share_of_wall": systems["ours_share_of_wall"],
+        "scaling": scaling(1, quick),
+        "machine": machine(),
+    }
+
+
+def _log_width(scenario: Scenario) -> int:
+    station = build_station(scenario)
+    return sum(logger.get_input_port().size() for logger in station.loggers.values()) + 1
+
+
+def _far_sphere(i: int):
+    from tactile_drake.scenario import ObjectSpec
+
+    return ObjectSpec(name=f"far_sphere_{i}", shape="sphere", size_m=[0.03], position_m=[1.0 + 0.1 * i, 1.0, 0.0], material="wood")
+

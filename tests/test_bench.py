@@ -1,0 +1,28 @@
+"""`tactile-drake bench` runs and reports every key (its figures are for the README and the
+notes, never asserted: a benchmark is no timed test)."""
+
+import json
+import subprocess
+import sys
+
+
+def test_bench_reports_every_key(tmp_path):
+    result = subprocess.run(
+        [sys.executable, "-m", "tactile_drake.cli", "bench", "--json", "--quick", "--repeats", "1", "--materials", "wood", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    report = json.loads(result.stdout)
+    assert set(report) >= {"tasks", "per_system_us", "scaling", "machine"}
+    assert set(report["tasks"]) == {"press", "stiffness_probe", "tactile_avoidance_wood"}
+    for row in report["tasks"].values():
+        for key in ("real_time_factor", "stock_real_time_factor", "ratio_vs_stock", "real_time_factor_spread", "simulated_s"):
+            assert key in row, key
+        assert row["real_time_factor"] > 0 and row["stock_real_time_factor"] > 0
+    assert "systems/contact_estimator" in report["per_system_us"]
+    assert set(report["scaling"]) >= {"simulated_time", "simulated_time_linearity", "objects", "resolution_hint_scale"}
+    assert set(report["scaling"]["objects"]) == {"1", "5", "20"}
+    assert set(report["scaling"]["resolution_hint_scale"]) == {"0.5", "1.0", "2.0"}
+    assert json.loads((tmp_path / "bench.json").read_text()) == report
