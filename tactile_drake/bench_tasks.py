@@ -135,7 +135,10 @@ def per_system_us(scenario: Scenario) -> dict:
     for (filename, _, _), (_, _, _, _, callers) in stats.items():
         if "tactile_drake" not in filename:
             continue
-        from_drake = [ct for caller, (_, _, _, ct) in callers.items() if caller[0] == "~"]
+        # Drake calls a system's callbacks from C++, which the profiler does not see: their caller
+        # is `simulate` (which called AdvanceTo), or pydrake's wrappers. A call from another of our
+        # functions is counted in that function.
+        from_drake = [ct for caller, (_, _, _, ct) in callers.items() if "tactile_drake" not in caller[0] or caller[2] == "simulate"]
         if from_drake:
             module = filename.split("tactile_drake/")[-1].removesuffix(".py")
             by_module[module] = by_module.get(module, 0.0) + sum(from_drake)

@@ -83,10 +83,13 @@ def test_contact_resolution_scale_multiplies_every_hint():
         for geometry in inspector.GetAllGeometryIds():
             props = inspector.GetProximityProperties(geometry)
             if props is not None and props.HasProperty("hydroelastic", "resolution_hint"):
-                found[inspector.GetName(geometry)] = props.GetProperty("hydroelastic", "resolution_hint")
+                frame = inspector.GetName(inspector.GetFrameId(geometry))
+                found[(frame, inspector.GetName(geometry))] = props.GetProperty("hydroelastic", "resolution_hint")
         return found
 
     one, two = hints(1.0), hints(2.0)
-    assert one["block"] == OBJECT_MESH_RESOLUTION_M and two["block"] == 2 * OBJECT_MESH_RESOLUTION_M
-    forearm = next(name for name in one if "forearm" in name)
-    assert one[forearm] == 0.002 and two[forearm] == 0.004
+    block = ("world", "block")
+    assert one[block] == OBJECT_MESH_RESOLUTION_M and two[block] == 2 * OBJECT_MESH_RESOLUTION_M
+    arm = [key for key in one if key[0].startswith("tsetserukou::")]
+    assert {frame for frame, _ in arm} == {"tsetserukou::upper_arm", "tsetserukou::forearm"}
+    assert all(one[key] == 0.002 and two[key] == 0.004 for key in arm)
