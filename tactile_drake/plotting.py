@@ -1,9 +1,13 @@
-"""Matplotlib for figures written to files: the non-interactive backend, set before pyplot loads.
-Each task's plots live in its module under `tasks/`; they import `plt` from here."""
+"""Matplotlib for figures written to files. Each task's plots live in its module under `tasks/`
+and call `pyplot()` when they draw: matplotlib is loaded then (with its non-interactive
+backend), not whenever a task's diagram is built (it costs a process about 25 MB and a second)."""
 
-import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+def pyplot():
+    """matplotlib.pyplot with the Agg backend."""
+    import matplotlib
 
-__all__ = ["plt"]
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 
-from tactile_drake.plotting import plt
+from tactile_drake.plotting import pyplot
 from tactile_drake.scenario import Scenario
 from tactile_drake.scoring import at_first, common_contact_summary, true_class, true_force_n, true_stiffness_at
 from tactile_drake.station import Station, add_elastic_arm_plant, add_observers, finish, set_resting_start
@@ -88,6 +88,7 @@ def plot_press(log: dict, summary: dict, out_dir, station: Station) -> list:
     contact force against its set value, and the joint angles."""
     t = log["time_s"]
     labels, pressing = station.arm.description.joint_labels, station.arm.description.pressing_joint
+    plt = pyplot()
     fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
     ax = axes[0]
     for j, style in ((0, "C0"), (pressing, "C1")):

@@ -12,7 +12,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.arms.tsetserukou import TSETSERUKOU
-from tactile_drake.plotting import plt
+from tactile_drake.plotting import pyplot
 from tactile_drake.scenario import Scenario
 from tactile_drake.scoring import at_first, common_contact_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
 from tactile_drake.simulation import collect_log, simulate
@@ -234,6 +234,7 @@ def plot_stiffness_probe(log: dict, summary: dict, out_dir, station: Station) ->
     (Fig. 5), with the estimator's torque levels, and the true contact force over time."""
     t = log["time_s"]
     j = station.arm.description.pressing_joint
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     contact = log["contact_flags"].any(axis=1)
     ax = axes[0]
@@ -262,6 +263,7 @@ def plot_stiffness_study(logs: dict, summaries: dict, out_dir, j: int = TSETSERU
     """Seed 000 Figs. 5 and 4 for a set of probes: torque against angle per material (a-e),
     d tau / dt on aluminium (f), measured against model gravity torque and the error (Fig. 4),
     all at joint `j` (the elbow)."""
+    plt = pyplot()
     fig, axes = plt.subplots(2, 4, figsize=(16, 7))
     for ax, (material, log) in zip(axes.flat[:5], logs.items()):
         contact = log["contact_flags"].any(axis=1)

@@ -24,7 +24,7 @@ from tactile_drake.contour import (
 )
 from tactile_drake.contour_following import planar_inverse_kinematics
 from tactile_drake.outline import true_outlines_xz, true_vertices_xz
-from tactile_drake.plotting import plt
+from tactile_drake.plotting import pyplot
 from tactile_drake.scenario import AvoidanceSpec, Scenario
 from tactile_drake.scoring import common_contact_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
 from tactile_drake.station import (
@@ -254,6 +254,7 @@ def plot_avoidance(log: dict, summary: dict, out_dir, station: Station) -> list:
     pivot_s = summary.get("contour_pivot_time_s")
     curves = {"control": "contour_control_points_m", "linear": "contour_linear_m", "arc": "contour_arc_m", "bspline": "contour_estimated_m"}
     contour = {kind: np.asarray(summary[key])[:, XZ] for kind, key in curves.items()} if summary.get("contour_estimated_m") else {}
+    plt = pyplot()
     fig = plt.figure(figsize=(20, 5))
     scene = fig.add_subplot(1, 4, 1)
     _plot_scene(scene, log, summary, outlines_xz, points)
