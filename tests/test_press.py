@@ -49,6 +49,7 @@ def test_static_hold_sensor_reads_spring_and_gravity():
     assert np.abs(v[:, arm.motor_v]).max() < 0.05
 
 
+@pytest.mark.xdist_group("press_run")  # one run of the demo per worker: keep its readers on one
 def test_press_demo_against_truth(press_run):
     out, result = press_run
     summary = json.loads((out / "summary.json").read_text())

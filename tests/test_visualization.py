@@ -8,6 +8,7 @@ from browser import static_html_scene_paths
 
 
 @pytest.mark.skipif(shutil.which("chromium") is None and not __import__("os").path.exists("/usr/bin/chromium"), reason="needs Debian's chromium (apt-get install chromium)")
+@pytest.mark.xdist_group("press_run")
 def test_recording_shows_arm_and_object(press_run):
     out, _ = press_run
     html = out / "press.html"
