@@ -26,27 +26,22 @@ from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, Traje
 from pydrake.trajectories import PiecewisePolynomial
 
 from tactile_drake.arms.elastic import add_arm, elastic_arm
-from tactile_drake.diagrams import build_station
+from tactile_drake.diagrams import build_station, shipped_scenarios
 from tactile_drake.objects import add_object
 from tactile_drake.runner import run
-from tactile_drake.paths import examples_dir
 from tactile_drake.scenario import Scenario, load_scenario
 from tactile_drake.simulation import collect_log, simulate
 from tactile_drake.station import scale_resolution_hints
 from tactile_drake.systems.torque_sensor import spring_force_matrix
-from tactile_drake.tasks import all_tasks
 
 MATERIALS = ("sponge", "rubber_sponge", "rubber", "wood", "aluminium")
 
 
 def shipped_scenario(task_name: str) -> Scenario:
-    """The scenario a task ships (its diagram's in diagrams/), with the task's options applied
-    (the stiffness probe's calibration is taken as 1: the bench times the probe, not it)."""
-    task = next(t for t in all_tasks() if t.name == task_name)
-    scenario = load_scenario(examples_dir() / "scenarios" / task.shipped_scenario)
-    if task_name == "stiffness_probe":
-        scenario.probe.arm_stiffness_scale = scenario.probe.arm_stiffness_scale or 1.0
-    return scenario
+    """The scenario a task ships (its diagram's in diagrams/). The bench builds it without the
+    task's `prepare` (the stiffness probe's builder then takes k_r unscaled): it times the run,
+    not the calibration."""
+    return load_scenario(shipped_scenarios()[task_name])
 
 
 @dataclasses.dataclass
@@ -210,6 +205,7 @@ def scaling(repeats: int = 1, quick: bool = False) -> dict:
     what the coarser or finer contact does to the force and the contour)."""
     press = shipped_scenario("press")
     durations = (QUICK_DURATION_S, 2 * QUICK_DURATION_S) if quick else DURATIONS_S
+    log_bytes_per_s = _log_width(press) * 8 / press.sensor.period_s
     by_time = {}
     for duration in durations:
         scenario = copy.deepcopy(press)
@@ -224,7 +220,7 @@ def scaling(repeats: int = 1, quick: bool = False) -> dict:
             "wall_s": wall,
             "wall_s_per_simulated_s": wall / duration,
             "peak_rss_mb": _peak_rss_mb_of(code),
-            "log_mb": duration / press.sensor.period_s * _log_width(press) * 8 / 1e6,
+            "log_mb": duration * log_bytes_per_s / 1e6,
         }
     per_s = [v["wall_s_per_simulated_s"] for v in by_time.values()]
     rss = [v["peak_rss_mb"] - v["log_mb"] for v in by_time.values()]
