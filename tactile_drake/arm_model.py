@@ -20,7 +20,8 @@ import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable, SpatialInertia
 
-from tactile_drake.arms.elastic import add_arm, elastic_arm, set_arm_angles
+from tactile_drake.arms.elastic import elastic_arm, set_arm_angles
+from tactile_drake.arms.parse import add_arm
 
 
 def planar_gravity_torque_nm(theta1, theta4, m1, m2, l1, l_m2, l_m4, g=9.81):

@@ -25,7 +25,8 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from tactile_drake.arms.elastic import add_arm, elastic_arm
+from tactile_drake.arms.elastic import elastic_arm
+from tactile_drake.arms.parse import add_arm
 from tactile_drake.diagrams import build_station, shipped_scenarios
 from tactile_drake.objects import add_object
 from tactile_drake.runner import run

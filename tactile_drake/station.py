@@ -14,7 +14,8 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, RandomSource
 
 from tactile_drake.arm_model import ArmModel
-from tactile_drake.arms.elastic import ElasticArm, add_arm, elastic_arm
+from tactile_drake.arms.elastic import ElasticArm, elastic_arm
+from tactile_drake.arms.parse import add_arm
 from tactile_drake.objects import add_object
 from tactile_drake.scenario import Scenario
 from tactile_drake.sensor_model import TorqueSensorModel
@@ -33,7 +34,7 @@ class Station:
 
     diagram: Diagram
     plant: object  # MultibodyPlant
-    arm: ElasticArm
+    arm: object  # ElasticArm or RigidArm (arms/elastic.py, arms/rigid.py)
     objects: list  # of PlacedObject
     loggers: dict  # signal name -> VectorLogSink
     visualizer: object = None  # MeshcatVisualizer, where a Meshcat was given

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 from pydrake.multibody.plant import MultibodyPlant
 
-from tactile_drake.arms.elastic import add_arm, elastic_arm, set_arm_angles
+from tactile_drake.arms.elastic import elastic_arm, set_arm_angles
+from tactile_drake.arms.parse import add_arm
 from tactile_drake.arms.tsetserukou import TSETSERUKOU_JOINTS, forearm_contact_stiffness_n_per_m
 from tactile_drake.arm_model import ArmModel, planar_gravity_torque_nm
 

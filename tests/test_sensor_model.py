@@ -73,7 +73,8 @@ def test_spring_force_matrix_is_the_spring_torque_on_both_sides():
     """G x puts +tau_s on each link and -tau_s on its motor, tau_s = k_s (q_m - q_l) + d_s (v_m - v_l)."""
     from pydrake.multibody.plant import MultibodyPlant
 
-    from tactile_drake.arms.elastic import add_arm, elastic_arm
+    from tactile_drake.arms.elastic import elastic_arm
+    from tactile_drake.arms.parse import add_arm
     from tactile_drake.systems.torque_sensor import spring_force_matrix, spring_torque_nm
 
     plant = MultibodyPlant(0.0)

@@ -55,8 +55,10 @@ class ArmDescription:
     elastic: ElasticJointParameters | None  # the spring members; None for rigid joints
     contact_links: tuple  # bodies whose contacts perception looks for
     sensors: tuple  # of JOINT_TORQUE, WRIST_FORCE_TORQUE
-    default_gains: MotorLoopGains
-    pressing_joint: int  # index of the joint that presses a contact on the last link in (the elbow)
+    # The elastic arm's motor loop and press joint (the index of the joint that presses a contact
+    # on the last link in, the elbow); None for a rigid arm, whose task holds its own gains.
+    default_gains: MotorLoopGains | None = None
+    pressing_joint: int | None = None
 
     @property
     def num_joints(self) -> int:
@@ -67,7 +69,7 @@ class ArmDescription:
             raise ValueError(f"arm {self.name}: {len(self.joint_labels)} joint labels for {self.num_joints} joints")
         if self.elastic is not None and tuple(self.elastic.joint_names) != tuple(self.joint_names):
             raise ValueError(f"arm {self.name}: the elastic parameters name other joints")
-        if not 0 <= self.pressing_joint < self.num_joints:
+        if self.pressing_joint is not None and not 0 <= self.pressing_joint < self.num_joints:
             raise ValueError(f"arm {self.name}: pressing_joint {self.pressing_joint} is not a joint")
         unknown = set(self.sensors) - {JOINT_TORQUE, WRIST_FORCE_TORQUE}
         if unknown:

@@ -7,12 +7,10 @@ axis, coupled only by the torque sensor's spring member (`systems/torque_sensor.
 import dataclasses
 
 import numpy as np
-from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
 
 from tactile_drake.arms import arm_description
 from tactile_drake.arms.description import ArmDescription, ElasticJointParameters
-from tactile_drake.paths import make_parser
 
 
 @dataclasses.dataclass(frozen=True)
@@ -39,17 +37,6 @@ class ElasticArm:
     @property
     def num_joints(self) -> int:
         return len(self.link_q)
-
-
-def add_arm(plant: MultibodyPlant, name: str = "tsetserukou") -> object:
-    """Parses the arm `name` into `plant` and welds its base to the world.
-
-    Returns the model instance; call `elastic_arm(plant, instance)` after `Finalize()`.
-    """
-    description = arm_description(name)
-    (instance,) = make_parser(plant).AddModels(url=description.model_url)
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(description.base_frame, instance), RigidTransform())
-    return instance
 
 
 def elastic_arm(plant: MultibodyPlant, instance) -> ElasticArm:

@@ -1,0 +1,19 @@
+"""Parsing an arm of the registry into a plant: its model file, its base welded to the world."""
+
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import MultibodyPlant
+
+from tactile_drake.arms import arm_description
+from tactile_drake.paths import make_parser
+
+
+def add_arm(plant: MultibodyPlant, name: str = "tsetserukou") -> object:
+    """Parses the arm `name` into `plant` and welds its base to the world.
+
+    Returns the model instance; call `elastic_arm` or `rigid_arm` (plant, instance) after
+    `Finalize()`.
+    """
+    description = arm_description(name)
+    (instance,) = make_parser(plant).AddModels(url=description.model_url)
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(description.base_frame, instance), RigidTransform())
+    return instance
