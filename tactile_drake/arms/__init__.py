@@ -5,8 +5,9 @@ Adding an arm means adding its model under `models/`, one module here, and its l
 
 from tactile_drake.arms.description import ArmDescription
 from tactile_drake.arms.tsetserukou import TSETSERUKOU
+from tactile_drake.arms.wam import WAM
 
-ARMS = {description.name: description for description in (TSETSERUKOU,)}
+ARMS = {description.name: description for description in (TSETSERUKOU, WAM)}
 ARM_NAMES = tuple(ARMS)
 
 
