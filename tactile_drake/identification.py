@@ -2,6 +2,12 @@
 of the base parameters (eqs. 3.7-3.8) and the Coulomb friction from torque ramps. Plain functions
 of recorded numbers; `tactile_drake.wam_experiments` runs the experiments that record them.
 
+Where this departs from the seed: the seed puts the ramps' S into the fit as known. A ramp reads
+S high by the torque the joint gathers between breaking away and being seen to move (here 5-6 %),
+and sign(qd) is correlated with the regressor's columns, so that bias moved the inertial base
+parameters by up to 7 %. The fit therefore estimates S beside the ten base parameters (three more
+columns, the ramps' values its check); with S known exactly the two agree.
+
 What the seed's Psi can and cannot give: `tactile_drake.wam_dynamics` (rank 10, the ten base
 parameters).
 """
@@ -64,18 +70,23 @@ def differentiate(time_s, angles_rad, window_s: float = 0.051, order: int = 3):
     )
 
 
-def stacked_regression(q, qd, qdd, torque_nm, coulomb_nm, geometry: WamGeometry = WamGeometry(), min_rate_rad_per_s: float = MIN_FIT_RATE_RAD_PER_S, viscous_rates=None):
-    """Eq. 3.8: Lambda (rows x 10) and Pi, one row per joint and sample. The weighed forearm's
-    part and the Coulomb friction (identified first, by the ramps) move to the torque's side;
-    rows of joints slower than `min_rate_rad_per_s` are left out. `viscous_rates` (default qd)
-    are the rates the viscous friction acts on: a discrete plant's implicit damping acts on the
-    step's end velocity."""
+def stacked_regression(q, qd, qdd, torque_nm, coulomb_nm=None, geometry: WamGeometry = WamGeometry(), min_rate_rad_per_s: float = MIN_FIT_RATE_RAD_PER_S, viscous_rates=None):
+    """Eq. 3.8: Lambda and Pi, one row per joint and sample. The weighed forearm's part moves to
+    the torque's side, and so does the Coulomb friction where `coulomb_nm` is given (the seed's
+    way, S from the ramps first); with None, three columns sign(qd_i) are appended and the fit
+    gives S beside the ten base parameters. Rows of joints slower than `min_rate_rad_per_s` are
+    left out. `viscous_rates` (default qd) are the rates the viscous friction acts on: a discrete
+    plant's implicit damping acts on the step's end velocity."""
     rows, values = [], []
     for k in range(len(q)):
         lam, known = regressor(q[k], qd[k], qdd[k], geometry)
         if viscous_rates is not None:
             lam[:, NUM_INERTIAL:] = np.diag(viscous_rates[k])
-        pi = torque_nm[k] - known - np.asarray(coulomb_nm) * np.sign(qd[k])
+        if coulomb_nm is None:
+            lam = np.hstack([lam, np.diag(np.sign(qd[k]))])
+            pi = torque_nm[k] - known
+        else:
+            pi = torque_nm[k] - known - np.asarray(coulomb_nm) * np.sign(qd[k])
         keep = np.abs(qd[k]) >= min_rate_rad_per_s
         rows.append(lam[keep])
         values.append(pi[keep])

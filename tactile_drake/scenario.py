@@ -140,8 +140,35 @@ class AvoidanceSpec:
 
 
 @dataclasses.dataclass
+class MinimumImpedanceSpec:
+    # sinusoid (seed 001 Fig. 3a) | quadrant (Fig. 3b) | probing (Figs. 5-6: down, up, step out).
+    experiment: str = "sinusoid"
+    # minimum_impedance (eq. 3.6) | inverse_dynamics (Drake's InverseDynamicsController on the
+    # exact model) | joint_pd (joint PD with gravity compensation on the identified model).
+    controller: str = "minimum_impedance"
+    # The impedance's stiffness K and damping B (diagonal), N/m and N s/m.
+    stiffness_n_per_m: float = 5.0
+    damping_n_s_per_m: float = 1.5
+    # Whether the law feeds the target's acceleration forward (H J^-1 Xdd_o; eq. 3.3 has none).
+    acceleration_feedforward: bool = True
+    # The friction feed-forward's rates: desired (J^-1 Xd_o) | measured (the encoders') | none.
+    friction_feedforward: str = "desired"
+    # The controller's model: identified (noise-free recordings) | identified_noisy | true.
+    model: str = "identified"
+    # The inverse_dynamics controller's natural frequency (critically damped), rad/s.
+    natural_frequency_rad_per_s: float = 20.0
+    # The joint_pd controller's gains per controlled joint (yaw, pitch, elbow), N m/rad, N m s/rad.
+    joint_pd_stiffness_nm_per_rad: typing.List[float] = dataclasses.field(default_factory=lambda: [300.0, 300.0, 100.0])
+    joint_pd_damping_nm_s_per_rad: typing.List[float] = dataclasses.field(default_factory=lambda: [30.0, 30.0, 10.0])
+    # The probing's descent (and ascent) time, s: its peak speed is 1.875 x 0.10 m / down_s.
+    probe_down_s: float = 1.0
+    # The plant's Coulomb friction with stiction (the seed's S); false leaves viscous only.
+    stiction: bool = True
+
+
+@dataclasses.dataclass
 class Scenario:
-    # The arm (tactile_drake/arms/): tsetserukou.
+    # The arm (tactile_drake/arms/): tsetserukou | wam.
     arm: str = "tsetserukou"
     # The task (tactile_drake/tasks/): press | stiffness_probe | tactile_avoidance.
     task: str = "press"
@@ -164,6 +191,8 @@ class Scenario:
     probe: ProbeSpec = dataclasses.field(default_factory=ProbeSpec)
     # The tactile_avoidance task.
     avoidance: AvoidanceSpec = dataclasses.field(default_factory=AvoidanceSpec)
+    # The minimum_impedance task (arm wam).
+    minimum_impedance: MinimumImpedanceSpec = dataclasses.field(default_factory=MinimumImpedanceSpec)
 
 
 def _type_name(t) -> str:
@@ -322,8 +351,28 @@ def _validate_avoidance(scenario: Scenario, num_joints: int) -> None:
     _check_positive(avoidance, "avoidance", ("arm_stiffness_scale",))
 
 
+def _one_of(value, name: str, options) -> None:
+    if value not in options:
+        raise ScenarioError(f"{name}: unknown value {value!r}; expected one of {', '.join(options)}")
+
+
+def _validate_minimum_impedance(scenario: Scenario, num_joints: int) -> None:
+    spec = scenario.minimum_impedance
+    _one_of(spec.experiment, "minimum_impedance.experiment", ("sinusoid", "quadrant", "probing"))
+    _one_of(spec.controller, "minimum_impedance.controller", ("minimum_impedance", "inverse_dynamics", "joint_pd"))
+    _one_of(spec.friction_feedforward, "minimum_impedance.friction_feedforward", ("desired", "measured", "none"))
+    _one_of(spec.model, "minimum_impedance.model", ("identified", "identified_noisy", "true"))
+    _check_positive(spec, "minimum_impedance", ("stiffness_n_per_m", "damping_n_s_per_m", "natural_frequency_rad_per_s", "probe_down_s"))
+    _check_lengths(spec, "minimum_impedance", ("joint_pd_stiffness_nm_per_rad", "joint_pd_damping_nm_s_per_rad"), 3)
+
+
 # Each task's section of the scenario, checked when the scenario runs that task.
-_SECTION_CHECKS = {"press": _validate_press, "stiffness_probe": _validate_probe, "tactile_avoidance": _validate_avoidance}
+_SECTION_CHECKS = {
+    "press": _validate_press,
+    "stiffness_probe": _validate_probe,
+    "tactile_avoidance": _validate_avoidance,
+    "minimum_impedance": _validate_minimum_impedance,
+}
 
 
 def resolve_material(material):

@@ -54,10 +54,12 @@ def json_ready(summary: dict, digits: int = 6) -> dict:
             return x
         if isinstance(x, (list, tuple, np.ndarray)):
             return [rounded(v) for v in x]
+        if isinstance(x, dict):
+            return {str(k): rounded(v) for k, v in x.items()}
         x = float(x)
         return round(x, digits) if math.isfinite(x) else None
 
-    return {k: (v if isinstance(v, (str, bool)) or v is None else rounded(v)) for k, v in summary.items()}
+    return {k: rounded(v) for k, v in summary.items()}
 
 
 def true_force_n(log: dict) -> np.ndarray:

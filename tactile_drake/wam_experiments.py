@@ -42,11 +42,14 @@ SAMPLES = 1600  # N of the seed
 
 @dataclasses.dataclass(frozen=True)
 class Identification:
-    """The identified model: base parameters (noise-free and noisy recordings) and Coulomb S."""
+    """The identified model: base parameters and Coulomb S from the excitation (noise-free and
+    noisy recordings), and the ramps' Coulomb S (the seed's measurement)."""
 
     base_parameters: np.ndarray
     base_parameters_noisy: np.ndarray
-    coulomb_nm: np.ndarray
+    coulomb_nm: np.ndarray  # from the excitation's fit, noise-free
+    coulomb_noisy_nm: np.ndarray
+    ramp_coulomb_nm: np.ndarray  # from the ramps
     breakaway_nm: np.ndarray  # (joint, up/down)
 
     def model(self, noisy: bool = False) -> WamModel:
@@ -54,6 +57,9 @@ class Identification:
 
     def viscous_nm_s_per_rad(self, noisy: bool = False) -> np.ndarray:
         return (self.base_parameters_noisy if noisy else self.base_parameters)[NUM_INERTIAL:]
+
+    def coulomb(self, noisy: bool = False) -> np.ndarray:
+        return self.coulomb_noisy_nm if noisy else self.coulomb_nm
 
 
 def _station(builder, parts, loggers, finished=None) -> Station:
@@ -101,8 +107,9 @@ def run_excitation(time_step_s: float, duration_s: float = EXCITATION_DURATION_S
     return collect_log(station, context)
 
 
-def fit_excitation(log: dict, coulomb_nm, noise: MeasurementNoise | None = None, seed: int = 0, samples: int = SAMPLES) -> np.ndarray:
-    """The base parameters from an excitation's recording, at `samples` instants spread over it.
+def fit_excitation(log: dict, coulomb_nm=None, noise: MeasurementNoise | None = None, seed: int = 0, samples: int = SAMPLES) -> np.ndarray:
+    """The base parameters from an excitation's recording, at `samples` instants spread over it,
+    and, with `coulomb_nm` None, the Coulomb S after them (13 values).
     Noise-free: the plant's own angles and rates; the acceleration of sample k is the step's,
     (v[k+1] - v[k]) / h, which the torque logged at k drives, and the viscous friction acts on
     v[k+1] (SAP's damping is implicit).
@@ -132,14 +139,17 @@ def fit_excitation(log: dict, coulomb_nm, noise: MeasurementNoise | None = None,
 @functools.lru_cache(maxsize=4)
 def identify(time_step_s: float = 0.001, noise: MeasurementNoise = MeasurementNoise(), seed: int = 0) -> Identification:
     """The seed's procedure on the simulated arm: Coulomb S by ramps up and down on each joint,
-    then the base parameters from the excitation, noise-free and noisy. Cached per process."""
+    then the base parameters (and S again: see `tactile_drake.identification`) from the
+    excitation, noise-free and noisy. Cached per process."""
     breakaway = np.array([[run_ramp(j, d, time_step_s) for d in (1.0, -1.0)] for j in range(3)])
-    coulomb = coulomb_from_ramps(breakaway[:, 0], breakaway[:, 1])
     log = run_excitation(time_step_s)
+    clean, noisy = fit_excitation(log), fit_excitation(log, None, noise, seed)
     return Identification(
-        base_parameters=fit_excitation(log, coulomb),
-        base_parameters_noisy=fit_excitation(log, coulomb, noise, seed),
-        coulomb_nm=coulomb,
+        base_parameters=clean[:10],
+        base_parameters_noisy=noisy[:10],
+        coulomb_nm=clean[10:],
+        coulomb_noisy_nm=noisy[10:],
+        ramp_coulomb_nm=coulomb_from_ramps(breakaway[:, 0], breakaway[:, 1]),
         breakaway_nm=breakaway,
     )
 

@@ -11,7 +11,8 @@ class CoulombRamp(LeafSystem):
     (gains per controlled joint), then, from `hold_s` on, drives
     one controlled joint open loop: the PD's torque at that moment (which carries the joint's
     load, gravity included, to within its friction) plus `direction` * `step_nm` more every
-    `step_period_s`. The other joints stay held. The ramp ends when the joint has turned
+    `step_period_s` (0.2 N m/s by default: the seed's 1e-4 N m steps, their pace ours). The
+    other joints stay held. The ramp ends when the joint has turned
     `stop_rad` from where it was (the seed: steps of 1e-4 N m until 2 degrees).
 
     Input ports:
@@ -22,7 +23,8 @@ class CoulombRamp(LeafSystem):
     """
 
     def __init__(self, joint: int, direction: float, hold_angles_rad, stiffness_nm_per_rad, damping_nm_s_per_rad,
-                 hold_s: float = 0.5, step_nm: float = 1e-4, step_period_s: float = 0.001, stop_rad: float = np.radians(2.0)):
+                 hold_s: float = 0.5, step_nm: float = 1e-4, step_period_s: float = 0.0005, stop_rad: float = np.radians(2.0),
+                 update_period_s: float = 0.001):
         super().__init__()
         self._index = ACTIVE_JOINTS[joint]
         self._direction = float(np.sign(direction))
@@ -34,7 +36,9 @@ class CoulombRamp(LeafSystem):
         self._rates = self.DeclareVectorInputPort("joint_velocities_rad_per_s", 4)
         # [started, start time (s), start torque (N m), start angle (rad), done]
         self._latch = self.DeclareDiscreteState(5)
-        self.DeclarePeriodicDiscreteUpdateEvent(step_period_s, 0.0, self._update)
+        # The staircase is a function of time; the latch and the stop are checked every
+        # `update_period_s` (the plant's step, which is what samples the torque).
+        self.DeclarePeriodicDiscreteUpdateEvent(update_period_s, 0.0, self._update)
         self.DeclareVectorOutputPort("actuation_nm", 4, self._calc_actuation)
         self.DeclareVectorOutputPort("ramp", 3, self._calc_ramp)
 
@@ -73,12 +77,12 @@ class CoulombRamp(LeafSystem):
         output.SetFromVector([self._ramp_torque(context, latch), turn, latch[4]])
 
 
-def breakaway_torque_nm(ramp_log, onset_rad: float = np.radians(0.2)) -> float:
+def breakaway_torque_nm(ramp_log, onset_rad: float = np.radians(0.1)) -> float:
     """The ramp's torque where the joint began to slide: the first sample turned `onset_rad` past
-    where the ramp began (beyond the bristles' presliding give, S / k ~ 0.09 degrees). The 2
-    degree mark, where the ramp stops, comes 0.05-0.1 N m later at 0.1 N m/s, as the joint
-    accelerates against its viscous friction; the onset is the friction level. NaN if the joint
-    never moved."""
+    where the ramp began (beyond the bristles' presliding give, S / k <= 0.033 degrees). The 2
+    degree mark, where the ramp stops, comes 0.1-0.2 N m later at 0.2 N m/s, as the joint
+    accelerates against its viscous friction, about sqrt(2 V theta r) past the level; the onset
+    is the friction level to within 2-6 %. NaN if the joint never moved."""
     ramp_log = np.asarray(ramp_log)
     moved = np.abs(ramp_log[:, 1]) >= onset_rad
     return float(ramp_log[np.argmax(moved), 0]) if moved.any() else float("nan")

@@ -1,0 +1,306 @@
+"""The `minimum_impedance` task (seed 001, Desai and Howe): the WAM follows a tip target under
+minimum impedance control (eq. 3.6) on its identified model, or under a stiff controller a Drake
+user would pick; in free space (the sinusoid and the quadrant of Fig. 3) or probing a wooden
+block it does not know about (Figs. 5-6). Its diagram, the identification it runs first, its
+summary and its plots."""
+
+from pathlib import Path
+
+import numpy as np
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.controllers import InverseDynamicsController
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import Multiplexer
+from scipy.signal import butter, lfilter
+
+from tactile_drake.arms.parse import add_arm
+from tactile_drake.arms.wam import ACTIVE_JOINTS, COULOMB_FRICTION_NM, VISCOUS_FRICTION_NM_S_PER_RAD
+from tactile_drake.identification import relative_errors
+from tactile_drake.minimum_impedance import FrictionModel, ImpedanceGains, inverse_kinematics_rad
+from tactile_drake.plotting import pyplot
+from tactile_drake.scenario import Scenario
+from tactile_drake.scoring import SUMMARY_KEYS, at_first
+from tactile_drake.station import Station, log_ports
+from tactile_drake.systems.minimum_impedance_controller import (
+    COMPONENTS,
+    JointPdGravity,
+    JointReference,
+    MinimumImpedanceController,
+    task_space_reference,
+)
+from tactile_drake.tasks import Task
+from tactile_drake.truth import TRUTH
+from tactile_drake.wam_dynamics import GRAVITY_PARAMETERS, NUM_INERTIAL, WamGeometry, WamModel, tip_position_m, true_base_parameters
+from tactile_drake.wam_experiments import identify
+from tactile_drake.wam_station import add_wam_plant, connect_actuation, set_wam_start
+from tactile_drake.wam_trajectories import Probing, Quadrant, Sinusoid
+
+# The seed's Fig. 3a: RMS over one period (8 s) after t = 8 s, the run starting from rest at
+# t = -2 s, so over run time 10-18 s.
+SINUSOID = Sinusoid()
+SINUSOID_WINDOW_S = (10.0, 18.0)
+QUADRANT = Quadrant()
+FORCE_FILTER_HZ = 100.0  # the seed's force plots are filtered at 100 Hz
+LOG_PERIOD_S = 0.001
+
+
+def experiment_target(scenario: Scenario):
+    """The tip target of the scenario's experiment."""
+    spec = scenario.minimum_impedance
+    if spec.experiment == "sinusoid":
+        return SINUSOID
+    if spec.experiment == "quadrant":
+        return QUADRANT
+    return Probing(down_s=spec.probe_down_s, up_s=spec.probe_down_s)
+
+
+def identification_options(scenario: Scenario) -> dict:
+    """The run's options: the identified model (seed 001 section 3.2, run on the simulated arm
+    first and cached per process), unless the scenario asks for the true one."""
+    if scenario.minimum_impedance.model == "true":
+        return {}
+    found = identify(scenario.time_step_s)
+    return {
+        "identified_base_parameters": found.base_parameters.tolist(),
+        "identified_base_parameters_noisy": found.base_parameters_noisy.tolist(),
+        "identified_coulomb_nm": found.coulomb_nm.tolist(),
+        "identified_coulomb_noisy_nm": found.coulomb_noisy_nm.tolist(),
+        "ramp_coulomb_nm": found.ramp_coulomb_nm.tolist(),
+    }
+
+
+def controller_model(scenario: Scenario, options: dict):
+    """(WamModel, FrictionModel) the controller runs on: identified, identified from noisy
+    recordings, or the arm's truth (`model: true`)."""
+    spec = scenario.minimum_impedance
+    if spec.model == "true":
+        beta = _truth_of_plant()
+        return WamModel(beta), FrictionModel(VISCOUS_FRICTION_NM_S_PER_RAD, COULOMB_FRICTION_NM)
+    noisy = spec.model == "identified_noisy"
+    beta = np.asarray(options["identified_base_parameters_noisy" if noisy else "identified_base_parameters"])
+    coulomb = np.asarray(options["identified_coulomb_noisy_nm" if noisy else "identified_coulomb_nm"])
+    return WamModel(beta), FrictionModel(beta[NUM_INERTIAL:], coulomb)
+
+
+def _truth_of_plant() -> np.ndarray:
+    plant = MultibodyPlant(0.0)
+    instance = add_arm(plant, "wam")
+    plant.Finalize()
+    return true_base_parameters(plant, plant.CreateDefaultContext(), instance)
+
+
+def build_minimum_impedance(scenario: Scenario, meshcat=None, **options) -> Station:
+    """The `minimum_impedance` task's diagram: the WAM's plant with its stiction and the
+    scenario's objects, the encoders, and the controller the scenario names, following the
+    experiment's tip target from rest at its start.
+
+    Args:
+        options: the identified model (`identification_options`); needed unless `model: true`.
+    """
+    spec = scenario.minimum_impedance
+    if spec.model != "true" and "identified_base_parameters" not in options:
+        options = identification_options(scenario)
+    builder = DiagramBuilder()
+    parts = add_wam_plant(builder, scenario.time_step_s, scenario.objects, scenario.contact_resolution_scale, stiction=spec.stiction, sensor_period_s=scenario.sensor.period_s)
+    target = experiment_target(scenario)
+    geometry = WamGeometry()
+    start = inverse_kinematics_rad(target(0.0)[0], geometry)
+    set_wam_start(parts, start)
+    model, friction = controller_model(scenario, options)
+    angles, rates = parts.encoders.GetOutputPort("joint_angles_rad"), parts.encoders.GetOutputPort("joint_velocities_rad_per_s")
+    logs = {}
+    if spec.controller == "minimum_impedance":
+        gains = ImpedanceGains(spec.stiffness_n_per_m, spec.damping_n_s_per_m, spec.acceleration_feedforward, spec.friction_feedforward)
+        controller = builder.AddNamedSystem("minimum_impedance_controller", MinimumImpedanceController(model, friction, gains, target))
+        builder.Connect(angles, controller.GetInputPort("joint_angles_rad"))
+        builder.Connect(rates, controller.GetInputPort("joint_velocities_rad_per_s"))
+        actuation = controller.GetOutputPort("actuation_nm")
+        logs["torque_components_nm"] = controller.GetOutputPort("torque_components_nm")
+    else:
+        reference = builder.AddNamedSystem("joint_reference", JointReference(task_space_reference(target, geometry, start)))
+        if spec.controller == "inverse_dynamics":
+            controller = builder.AddNamedSystem("inverse_dynamics_controller", _stock_inverse_dynamics(spec.natural_frequency_rad_per_s))
+            state = builder.AddNamedSystem("encoder_state", Multiplexer([4, 4]))
+            builder.Connect(angles, state.get_input_port(0))
+            builder.Connect(rates, state.get_input_port(1))
+            builder.Connect(state.get_output_port(), controller.get_input_port_estimated_state())
+            builder.Connect(reference.GetOutputPort("desired_state"), controller.get_input_port_desired_state())
+            builder.Connect(reference.GetOutputPort("desired_acceleration"), controller.get_input_port_desired_acceleration())
+            actuation = controller.get_output_port_control()
+        else:
+            controller = builder.AddNamedSystem("joint_pd_gravity", JointPdGravity(model, spec.joint_pd_stiffness_nm_per_rad, spec.joint_pd_damping_nm_s_per_rad))
+            builder.Connect(angles, controller.GetInputPort("joint_angles_rad"))
+            builder.Connect(rates, controller.GetInputPort("joint_velocities_rad_per_s"))
+            builder.Connect(reference.GetOutputPort("desired_state"), controller.GetInputPort("desired_state"))
+            actuation = controller.GetOutputPort("actuation_nm")
+    connect_actuation(builder, parts, actuation)
+    logs.update(
+        plant_state=parts.plant.get_state_output_port(),
+        joint_angles_rad=angles,
+        actuation_nm=actuation,
+        contact_truth=parts.truth.GetOutputPort("truth"),
+    )
+    loggers = {}
+    log_ports(builder, loggers, logs, LOG_PERIOD_S)
+    visualizer = None
+    if meshcat is not None:
+        from tactile_drake.visualization import add_meshcat
+
+        visualizer = add_meshcat(builder, parts.plant, parts.scene_graph, meshcat)
+        meshcat.SetCameraPose([0.6, -1.6, 0.3], [0.5, 0.0, -0.2])
+    diagram = builder.Build()
+    diagram.set_name(f"{scenario.task}_{scenario.arm}")
+    return Station(diagram, parts.plant, parts.arm, parts.objects, loggers, visualizer, {}, None)
+
+
+def _stock_inverse_dynamics(natural_frequency_rad_per_s: float):
+    """Drake's InverseDynamicsController on an exact model of the arm (its own plant): joint
+    PD at the natural frequency, critically damped, no integral term. It has no Coulomb friction
+    compensation."""
+    model = MultibodyPlant(0.0)
+    add_arm(model, "wam")
+    model.Finalize()
+    w = natural_frequency_rad_per_s
+    kp, kd = np.full(4, w**2), np.full(4, 2.0 * w)
+    return InverseDynamicsController(model, kp, np.zeros(4), kd, True)
+
+
+def tip_trajectory(log: dict) -> np.ndarray:
+    """The cap's true centre over the run (from the plant's state: for scores)."""
+    q = log["plant_state"][:, ACTIVE_JOINTS]
+    return np.array([tip_position_m(qk) for qk in q])
+
+
+def filtered_force_n(log: dict, cutoff_hz: float = FORCE_FILTER_HZ) -> np.ndarray:
+    """The true contact force's magnitude through a causal 2nd-order Butterworth low-pass, as the
+    seed's force plots."""
+    t = log["time_s"]
+    b, a = butter(2, cutoff_hz, fs=1.0 / (t[1] - t[0]))
+    return lfilter(b, a, log["contact_truth"][:, TRUTH["force_n"]])
+
+
+def tracking_errors_m(scenario: Scenario, log: dict) -> np.ndarray:
+    """|X - X_o| of the true tip at each logged time."""
+    target = experiment_target(scenario)
+    X_o = np.array([target(t)[0] for t in log["time_s"]])
+    return np.linalg.norm(tip_trajectory(log) - X_o, axis=1)
+
+
+def probing_cycle_figures(scenario: Scenario, log: dict, cycle: int = 1) -> dict:
+    """The impact peak (filtered force's maximum), the impulse and the force after the impact
+    over probing cycle `cycle` (the first starts at rest above the block)."""
+    target = experiment_target(scenario)
+    t = log["time_s"]
+    window = (t >= target.cycle_start_s(cycle)) & (t < target.cycle_start_s(cycle + 1))
+    force = filtered_force_n(log)
+    raw = log["contact_truth"][:, TRUTH["force_n"]]
+    if not window.any() or raw[window].max() <= 0:
+        return {"impact_peak_force_n": 0.0, "impulse_per_cycle_n_s": 0.0, "force_after_impact_n": 0.0}
+    inside = np.flatnonzero(window)
+    touch = inside[np.argmax(raw[inside] > 0)]
+    after = window & (t >= t[touch] + 0.1) & (raw > 0)
+    return {
+        "impact_peak_force_n": float(force[window].max()),
+        "impulse_per_cycle_n_s": float(np.trapezoid(raw[window], t[window])),
+        "force_after_impact_n": float(raw[after].mean()) if after.any() else 0.0,
+        "impact_time_s": float(t[touch]),
+    }
+
+
+def summarize_minimum_impedance(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
+    """The summary of a `minimum_impedance` run: the tracking error (free space) or the probing's
+    forces, the torque components, and the identified model against the arm's truth."""
+    spec = scenario.minimum_impedance
+    summary = dict.fromkeys(SUMMARY_KEYS)
+    t = log["time_s"]
+    force = log["contact_truth"][:, TRUTH["force_n"]]
+    summary.update(
+        task=scenario.task,
+        arm=scenario.arm,
+        duration_s=scenario.duration_s,
+        real_time_factor=rtf,
+        status=status,
+        experiment=spec.experiment,
+        controller=spec.controller,
+        stiffness_n_per_m=spec.stiffness_n_per_m,
+        contact_detected=None,  # this controller senses no contact; it only limits its force
+        first_contact_time_s=at_first(t, force > 0),
+        max_contact_force_n=float(filtered_force_n(log).max()),
+        contact_impulse_n_s=float(np.trapezoid(force, t)),
+    )
+    errors = tracking_errors_m(scenario, log)
+    if spec.experiment == "sinusoid":
+        window = (t >= SINUSOID_WINDOW_S[0]) & (t < SINUSOID_WINDOW_S[1])
+    elif spec.experiment == "quadrant":
+        window = (t >= QUADRANT.rest_s) & (t < QUADRANT.rest_s + QUADRANT.loop_s)
+        summary["quadrant_corner_errors_m"] = [float(errors[np.searchsorted(t, c + 0.05)]) for c in QUADRANT.corner_times_s]
+        summary["quadrant_max_error_m"] = float(errors[window].max())
+    else:
+        target = experiment_target(scenario)
+        window = t < target.rest_s
+        summary.update(probing_cycle_figures(scenario, log))
+    summary["rms_tracking_error_m"] = float(np.sqrt(np.mean(errors[window] ** 2))) if window.any() else None
+    if "torque_components_nm" in log:
+        parts = log["torque_components_nm"].reshape(len(t), len(COMPONENTS), 3)
+        summary["torque_rms_nm"] = {name: np.sqrt((parts[:, i] ** 2).mean(axis=0)).tolist() for i, name in enumerate(COMPONENTS)}
+    if spec.model != "true":
+        summary.update(identification_summary(station, identify(scenario.time_step_s)))
+    return summary
+
+
+def identification_summary(station: Station, found) -> dict:
+    """How far the identified model is from the arm as built (scores only): the largest relative
+    error of the ten base parameters, noise-free and noisy, of the gravity terms (m r) with noise,
+    and of the Coulomb S."""
+    context = station.plant.CreateDefaultContext()
+    truth = true_base_parameters(station.plant, context, station.arm.model_instance)
+    noisy = relative_errors(found.base_parameters_noisy, truth)
+    gravity = [list(noisy.values())[i] for i in GRAVITY_PARAMETERS]
+    return {
+        "identification_base_max_rel_error": max(relative_errors(found.base_parameters, truth).values()),
+        "identification_base_max_rel_error_noisy": max(noisy.values()),
+        "identification_gravity_max_rel_error_noisy": max(gravity),
+        "coulomb_max_rel_error": float(np.max(np.abs(found.ramp_coulomb_nm - COULOMB_FRICTION_NM) / COULOMB_FRICTION_NM)),
+        "coulomb_fit_max_rel_error": float(np.max(np.abs(found.coulomb_nm - COULOMB_FRICTION_NM) / COULOMB_FRICTION_NM)),
+    }
+
+
+def plot_minimum_impedance(log: dict, summary: dict, out_dir, station: Station) -> list:
+    """Tracking (Fig. 3), torque components (Fig. 4) or the probing's force (Fig. 5)."""
+    plt = pyplot()
+    out_dir = Path(out_dir)
+    t = log["time_s"]
+    tip = tip_trajectory(log)
+    paths = []
+    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    axes[0].plot(t, tip[:, 0], label="x")
+    axes[0].plot(t, tip[:, 2], label="z")
+    axes[0].set_ylabel("tip (m)")
+    axes[0].legend()
+    if summary.get("experiment") == "probing":
+        axes[1].plot(t, filtered_force_n(log), label=f"contact force, {FORCE_FILTER_HZ:.0f} Hz")
+        axes[1].set_ylabel("force (N)")
+    elif "torque_components_nm" in log:
+        parts = log["torque_components_nm"].reshape(len(t), len(COMPONENTS), 3)
+        for i, name in enumerate(COMPONENTS):
+            axes[1].plot(t, parts[:, i, 1], label=f"{name}, joint 2")
+        axes[1].set_ylabel("torque (N m)")
+    axes[1].set_xlabel("time (s)")
+    axes[1].legend()
+    fig.suptitle(f"{summary.get('experiment')} under {summary.get('controller')}")
+    path = out_dir / "minimum_impedance.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    paths.append(path)
+    return paths
+
+
+TASK = Task(
+    name="minimum_impedance",
+    build=build_minimum_impedance,
+    summarize=summarize_minimum_impedance,
+    plot=plot_minimum_impedance,
+    arms=("wam",),
+    shipped_scenario="wam_probing.yaml",
+    prepare=identification_options,
+)
