@@ -52,6 +52,12 @@ BASE_PARAMETER_NAMES = (
     "V3",
 )
 NUM_INERTIAL = 7  # the first seven are inertial, the last three viscous
+
+# The seed's identified table as base parameters: a datasheet model of the arm (not of the arm
+# as built here, whose forearm had to differ: arms/wam.py), for a controller that has not been
+# through identification.
+SEED_BASE_PARAMETERS = np.array([0.0917 + 0.3331 + 0.1939, 0.2414 - 0.3331, 0.4255, 0.7853, 0.3798, 0.1022 - 0.1939, 0.1058, 1.1643, 1.9823, 1.0211])
+SEED_COULOMB_NM = np.array([1.0233, 1.4985, 0.5837])
 GRAVITY_PARAMETERS = (3, 4)  # m2 r2 and m3 r3: all that gravity depends on
 
 

@@ -30,7 +30,16 @@ from tactile_drake.systems.minimum_impedance_controller import (
 )
 from tactile_drake.tasks import Task
 from tactile_drake.truth import TRUTH
-from tactile_drake.wam_dynamics import GRAVITY_PARAMETERS, NUM_INERTIAL, WamGeometry, WamModel, tip_position_m, true_base_parameters
+from tactile_drake.wam_dynamics import (
+    GRAVITY_PARAMETERS,
+    NUM_INERTIAL,
+    SEED_BASE_PARAMETERS,
+    SEED_COULOMB_NM,
+    WamGeometry,
+    WamModel,
+    tip_position_m,
+    true_base_parameters,
+)
 from tactile_drake.wam_experiments import identify
 from tactile_drake.wam_station import add_wam_plant, connect_actuation, set_wam_start
 from tactile_drake.wam_trajectories import Probing, Quadrant, Sinusoid
@@ -71,11 +80,14 @@ def identification_options(scenario: Scenario) -> dict:
 
 def controller_model(scenario: Scenario, options: dict):
     """(WamModel, FrictionModel) the controller runs on: identified, identified from noisy
-    recordings, or the arm's truth (`model: true`)."""
+    recordings, or the arm's truth (`model: true`); the seed's table where `options` hold no
+    identification."""
     spec = scenario.minimum_impedance
     if spec.model == "true":
         beta = _truth_of_plant()
         return WamModel(beta), FrictionModel(VISCOUS_FRICTION_NM_S_PER_RAD, COULOMB_FRICTION_NM)
+    if "identified_base_parameters" not in options:
+        return WamModel(SEED_BASE_PARAMETERS), FrictionModel(SEED_BASE_PARAMETERS[NUM_INERTIAL:], SEED_COULOMB_NM)
     noisy = spec.model == "identified_noisy"
     beta = np.asarray(options["identified_base_parameters_noisy" if noisy else "identified_base_parameters"])
     coulomb = np.asarray(options["identified_coulomb_noisy_nm" if noisy else "identified_coulomb_nm"])
@@ -95,11 +107,11 @@ def build_minimum_impedance(scenario: Scenario, meshcat=None, **options) -> Stat
     experiment's tip target from rest at its start.
 
     Args:
-        options: the identified model (`identification_options`); needed unless `model: true`.
+        options: the identified model (`identification_options`, which `runner.run` calls
+            first). Without it the controller runs on the seed's published table, a datasheet
+            model (as the exported diagrams do: the wiring is the same).
     """
     spec = scenario.minimum_impedance
-    if spec.model != "true" and "identified_base_parameters" not in options:
-        options = identification_options(scenario)
     builder = DiagramBuilder()
     parts = add_wam_plant(builder, scenario.time_step_s, scenario.objects, scenario.contact_resolution_scale, stiction=spec.stiction, sensor_period_s=scenario.sensor.period_s)
     target = experiment_target(scenario)
@@ -186,9 +198,11 @@ def tracking_errors_m(scenario: Scenario, log: dict) -> np.ndarray:
     return np.linalg.norm(tip_trajectory(log) - X_o, axis=1)
 
 
-def probing_cycle_figures(scenario: Scenario, log: dict, cycle: int = 1) -> dict:
+def probing_cycle_figures(scenario: Scenario, log: dict, cycle: int = 0) -> dict:
     """The impact peak (filtered force's maximum), the impulse and the force after the impact
-    over probing cycle `cycle` (the first starts at rest above the block)."""
+    over probing cycle `cycle`. The first (0) starts from rest above the block, the same at every
+    K; a later one starts wherever the last left the arm, which at low K stiction holds
+    centimetres off the path (at K = 125 N/m the cap stays 1.6 cm low, at 5 N/m 6 cm high)."""
     target = experiment_target(scenario)
     t = log["time_s"]
     window = (t >= target.cycle_start_s(cycle)) & (t < target.cycle_start_s(cycle + 1))
