@@ -54,11 +54,11 @@ def torque_components_nm(model: WamModel, friction: FrictionModel, gains: Impeda
     (N m); their sum is the torque to apply."""
     J = tip_jacobian(q, model.geometry)
     X, Xd = tip_position_m(q, model.geometry), J @ qd
-    H = model.mass_matrix(q)
+    H, Cqd, G = model.terms(q, qd)
     accel = -tip_bias_acceleration(q, qd, model.geometry)
     if gains.acceleration_feedforward:
         accel = accel + np.asarray(Xdd_o)
-    dynamics = model.coriolis_nm(q, qd) + H @ np.linalg.solve(J, accel)
+    dynamics = Cqd + H @ np.linalg.solve(J, accel)
     pd = J.T @ (gains.stiffness_n_per_m * (np.asarray(X_o) - X) + gains.damping_n_s_per_m * (np.asarray(Xd_o) - Xd))
     if gains.friction_source == FRICTION_ON_DESIRED:
         rates = np.linalg.solve(J, Xd_o)
@@ -67,7 +67,7 @@ def torque_components_nm(model: WamModel, friction: FrictionModel, gains: Impeda
     else:
         rates = None
     fric = np.zeros(3) if rates is None else friction_torque_nm(rates, friction.viscous_nm_s_per_rad, friction.coulomb_nm, friction.band_rad_per_s)
-    return {"gravity": model.gravity_nm(q), "friction": fric, "dynamics": dynamics, "pd": pd}
+    return {"gravity": G, "friction": fric, "dynamics": dynamics, "pd": pd}
 
 
 def minimum_impedance_torque_nm(model, friction, gains, q, qd, X_o, Xd_o, Xdd_o) -> np.ndarray:

@@ -180,27 +180,52 @@ def regressor(q, qd, qdd, geometry: WamGeometry = WamGeometry()):
 @dataclasses.dataclass(frozen=True)
 class WamModel:
     """A rigid-body model of the arm from its base parameters (identified or true): the terms of
-    seed eq. (3.4) without friction. The viscous entries of `beta` are not used here."""
+    seed eq. (3.4) without friction, in closed form (the H, P of the module docstring and their
+    Christoffel symbols; tests/test_minimum_impedance.py holds them against Drake and against the
+    regressor). The viscous entries of `beta` are not used here."""
 
     beta: np.ndarray
     geometry: WamGeometry = WamGeometry()
 
-    def _torque(self, q, qd, qdd) -> np.ndarray:
-        columns = _lagrange_columns(q, qd, qdd, self.geometry)
-        return columns[:, :NUM_INERTIAL] @ self.beta[:NUM_INERTIAL] + columns[:, NUM_INERTIAL]
+    def terms(self, q, qd):
+        """(H(q), C(q, qd) qd, G(q)), N m and kg m^2."""
+        b1, b2, b3, b4, b5, b6, b7 = self.beta[:NUM_INERTIAL]
+        l2, g, m3 = self.geometry.upper_arm_length_m, self.geometry.gravity_m_per_s2, self.geometry.forearm_mass_kg
+        s2, c2, s3, c3 = np.sin(q[1]), np.cos(q[1]), np.sin(q[2]), np.cos(q[2])
+        s23, c23 = np.sin(q[1] + q[2]), np.cos(q[1] + q[2])
+        k = m3 * l2**2
+        H = np.zeros((3, 3))
+        H[0, 0] = b1 + (b2 + k) * c2**2 + b6 * c23**2 + 2.0 * b5 * l2 * c2 * c23
+        H[1, 1] = b3 + b7 + k + 2.0 * b5 * l2 * c3
+        H[1, 2] = H[2, 1] = b7 + b5 * l2 * c3
+        H[2, 2] = b7
+        # The partial derivatives that are not zero (H depends on q2 and q3 only).
+        h11_2 = -2.0 * (b2 + k) * c2 * s2 - 2.0 * b6 * c23 * s23 - 2.0 * b5 * l2 * np.sin(2.0 * q[1] + q[2])
+        h11_3 = -2.0 * b6 * c23 * s23 - 2.0 * b5 * l2 * c2 * s23
+        h22_3 = -2.0 * b5 * l2 * s3
+        h23_3 = -b5 * l2 * s3
+        w1, w2, w3 = qd
+        Cqd = np.array(
+            [
+                w1 * (h11_2 * w2 + h11_3 * w3),
+                h22_3 * w2 * w3 + h23_3 * w3**2 - 0.5 * h11_2 * w1**2,
+                -0.5 * h11_3 * w1**2 - 0.5 * h22_3 * w2**2,
+            ]
+        )
+        G = np.array([0.0, g * ((b4 + m3 * l2) * c2 + b5 * c23), g * b5 * c23])
+        return H, Cqd, G
 
     def gravity_nm(self, q) -> np.ndarray:
         """G(q): the torque that holds the arm still."""
-        return self._torque(q, np.zeros(3), np.zeros(3))
+        return self.terms(q, np.zeros(3))[2]
 
     def coriolis_nm(self, q, qd) -> np.ndarray:
         """C(q, qd) qd."""
-        return self._torque(q, qd, np.zeros(3)) - self.gravity_nm(q)
+        return self.terms(q, qd)[1]
 
     def mass_matrix(self, q) -> np.ndarray:
         """H(q)."""
-        H, _, _ = _bases(np.asarray(q, float), self.geometry)
-        return np.tensordot(self.beta[:NUM_INERTIAL], H[:NUM_INERTIAL], axes=1) + H[NUM_INERTIAL]
+        return self.terms(q, np.zeros(3))[0]
 
 
 def true_base_parameters(plant, context, instance) -> np.ndarray:

@@ -59,6 +59,8 @@ def test_regressor_and_kinematics_match_drake(wam_plant):
         lam, known = regressor(q, v, a)
         np.testing.assert_allclose(lam @ beta + known, drake_torque(plant, context, q, v, a), atol=1e-10)
         np.testing.assert_allclose(model.mass_matrix(q), plant.CalcMassMatrix(context)[np.ix_(ACTIVE, ACTIVE)], atol=1e-12)
+        H, Cqd, G = model.terms(q, v)
+        np.testing.assert_allclose(H @ a + Cqd + G + beta[7:] * v, drake_torque(plant, context, q, v, a), atol=1e-10)
         world = plant.world_frame()
         J = plant.CalcJacobianTranslationalVelocity(context, JacobianWrtVariable.kV, frame, [0.35, 0, 0], world, world)
         np.testing.assert_allclose(tip_jacobian(q), J[:, ACTIVE], atol=1e-12)
@@ -273,9 +275,9 @@ def test_probing_impact_is_independent_of_k_and_far_below_stiff_control(identifi
     assert soft["impact_peak_force_n"] == pytest.approx(stiff["impact_peak_force_n"], rel=0.25)
     assert 8.0 < soft["impact_peak_force_n"] < 40.0  # of the seed's order (about 20 N)
     assert stiff["impulse_per_cycle_n_s"] > soft["impulse_per_cycle_n_s"] > 0.0
-    shipped = _probe(tmp_path, "shipped")
+    # Against the stiff controller, even at the sweep's stiffest K (the shipped scenario's is 25).
     pd = _probe(tmp_path, "pd", controller="joint_pd")
-    assert pd["impulse_per_cycle_n_s"] >= 5.0 * shipped["impulse_per_cycle_n_s"]
+    assert pd["impulse_per_cycle_n_s"] >= 5.0 * stiff["impulse_per_cycle_n_s"]
 
 
 @pytestmark_e2e
@@ -284,8 +286,8 @@ def test_stiff_controllers_track_free_space_and_push_hard(identified, tmp_path, 
     sinusoid = load_scenario(SCENARIOS / "wam_sinusoid.yaml")
     sinusoid.minimum_impedance.controller = controller
     assert run(sinusoid, tmp_path / "s", progress=False, plots=False).summary["rms_tracking_error_m"] < 0.005
-    shipped, stiff = _probe(tmp_path, "shipped"), _probe(tmp_path, "stiff", controller=controller)
-    assert stiff["impulse_per_cycle_n_s"] >= 5.0 * shipped["impulse_per_cycle_n_s"]
+    ours, stiff = _probe(tmp_path, "k125", stiffness_n_per_m=125.0), _probe(tmp_path, "stiff", controller=controller)
+    assert stiff["impulse_per_cycle_n_s"] >= 5.0 * ours["impulse_per_cycle_n_s"]
 
 
 @pytest.mark.full
