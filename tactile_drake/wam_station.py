@@ -13,7 +13,7 @@ from tactile_drake.arms.rigid import RigidArm, rigid_arm
 from tactile_drake.arms.wam import ACTIVE_JOINTS, COULOMB_FRICTION_NM, ROLL_JOINT
 from tactile_drake.objects import add_object
 from tactile_drake.station import scale_resolution_hints
-from tactile_drake.systems.joint_encoders import JointEncoders
+from tactile_drake.systems.incremental_encoders import IncrementalEncoders
 from tactile_drake.systems.joint_stiction import JointStiction
 from tactile_drake.truth import ContactTruth
 
@@ -39,7 +39,7 @@ class WamParts:
     scene_graph: object
     arm: RigidArm
     objects: list  # of PlacedObject
-    encoders: JointEncoders
+    encoders: IncrementalEncoders
     stiction: JointStiction | None
     truth: ContactTruth  # for the logs and scores only
 
@@ -67,7 +67,7 @@ def add_wam_plant(builder, time_step_s: float, object_specs=(), resolution_scale
         friction = builder.AddNamedSystem("joint_stiction", JointStiction(arm.num_positions, arm.v[ACTIVE_JOINTS], COULOMB_FRICTION_NM, time_step_s, BRISTLE_STIFFNESS_NM_PER_RAD, BRISTLE_DAMPING_NM_S_PER_RAD, arm.num_velocities))
         builder.Connect(state, friction.GetInputPort("plant_state"))
         builder.Connect(friction.GetOutputPort("generalized_force_nm"), plant.get_applied_generalized_force_input_port())
-    encoders = builder.AddNamedSystem("encoders", JointEncoders(arm.num_positions, arm.num_velocities, arm.q, encoder_resolution_rad, sensor_period_s))
+    encoders = builder.AddNamedSystem("encoders", IncrementalEncoders(arm.num_positions, arm.num_velocities, arm.q, encoder_resolution_rad, sensor_period_s))
     builder.Connect(state, encoders.GetInputPort("plant_state"))
     truth = builder.AddNamedSystem("contact_truth", ContactTruth(plant, instance))
     builder.Connect(plant.get_contact_results_output_port(), truth.GetInputPort("contact_results"))

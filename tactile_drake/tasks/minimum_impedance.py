@@ -250,8 +250,7 @@ def summarize_minimum_impedance(scenario: Scenario, station: Station, log: dict,
         summary["quadrant_corner_errors_m"] = [float(errors[np.searchsorted(t, c + 0.05)]) for c in QUADRANT.corner_times_s]
         summary["quadrant_max_error_m"] = float(errors[window].max())
     else:
-        target = experiment_target(scenario)
-        window = t < target.rest_s
+        window = np.zeros(len(t), dtype=bool)  # the probing is scored by its forces, not tracking
         summary.update(probing_cycle_figures(scenario, log))
     summary["rms_tracking_error_m"] = float(np.sqrt(np.mean(errors[window] ** 2))) if window.any() else None
     if "torque_components_nm" in log:

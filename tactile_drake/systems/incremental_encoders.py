@@ -1,4 +1,5 @@
-"""Encoders of a rigid-joint arm: quantised angles and filtered backward-difference rates."""
+"""Incremental encoders of a rigid-joint arm: quantised angles and filtered backward-difference
+rates."""
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem
@@ -12,7 +13,7 @@ def filtered_rate_step(rate, angle_now, angle_before, period_s: float, cutoff_hz
     return rate + alpha * ((angle_now - angle_before) / period_s - rate)
 
 
-class JointEncoders(LeafSystem):
+class IncrementalEncoders(LeafSystem):
     """Incremental encoders on every joint of a rigid arm, sampled every `period_s`: the angle
     quantised to `resolution_rad`, the rate the backward difference of successive readings
     through a first-order low-pass at `rate_cutoff_hz`. The outputs hold between samples.
