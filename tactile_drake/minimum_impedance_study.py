@@ -13,7 +13,12 @@ from tactile_drake.scenario import load_scenario
 from tactile_drake.tasks.minimum_impedance import COMPONENTS, experiment_target, filtered_force_n, tip_trajectory
 from tactile_drake.wam_experiments import identify
 
-SWEEP_STIFFNESS_N_PER_M = (5.0, 10.0, 25.0, 50.0, 125.0)  # 25 times, the seed's Fig. 5 span
+SWEEP_STIFFNESS_N_PER_M = (5.0, 10.0, 25.0, 50.0, 125.0)  # the sinusoid's, 25 times
+# The probing's, 50 times (the seed's Fig. 5 compares two 25 times apart). Below about 30 N/m the
+# spring's pull at the block (K times the 8 cm the target goes past it, under 2.5 N) is within
+# what the joints' stiction can hold, so the quasi-static force there is set by the stiction's
+# history more than by K; the impulse's line comes from the stiffer half.
+PROBING_STIFFNESS_N_PER_M = (5.0, 10.0, 25.0, 50.0, 125.0, 250.0)
 
 
 def linear_fit(x, y):
@@ -49,14 +54,16 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print) -> tuple:
         probing_inverse_dynamics=_variant(probing, controller="inverse_dynamics"),
         probing_joint_pd=_variant(probing, controller="joint_pd"),
     )
-    runs.update({f"probing_k{k:g}": _variant(probing, stiffness_n_per_m=k) for k in SWEEP_STIFFNESS_N_PER_M})
+    runs.update({f"probing_k{k:g}": _variant(probing, stiffness_n_per_m=k) for k in PROBING_STIFFNESS_N_PER_M})
     results = {}
     for i, (name, scenario) in enumerate(runs.items()):
         say(f"[{i + 1}/{len(runs)}] {name} ...")
         results[name] = run(scenario, out_dir / name, progress=False, plots=False)
     s = {name: r.summary for name, r in results.items()}
-    impulse = {k: s[f"probing_k{k:g}"]["impulse_per_cycle_n_s"] for k in SWEEP_STIFFNESS_N_PER_M}
+    impulse = {k: s[f"probing_k{k:g}"]["impulse_per_cycle_n_s"] for k in PROBING_STIFFNESS_N_PER_M}
     _, intercept, r2 = linear_fit(list(impulse), list(impulse.values()))
+    low = [k for k in PROBING_STIFFNESS_N_PER_M if k <= 125.0]
+    r2_low = linear_fit(low, [impulse[k] for k in low])[2]
     # The stiff controllers against minimum impedance at the shipped scenario's K.
     ours = s["probing_k{:g}".format(probing.minimum_impedance.stiffness_n_per_m)]["impulse_per_cycle_n_s"]
     base = s["sinusoid_k5"]
@@ -75,10 +82,11 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print) -> tuple:
         "quadrant_rms_error_m": s["quadrant"]["rms_tracking_error_m"],
         "quadrant_corner_errors_m": s["quadrant"]["quadrant_corner_errors_m"],
         "torque_rms_nm": {name: base["torque_rms_nm"][name] for name in ("gravity", "friction", "pd")},
-        "impact_peak_force_by_k_n": {f"{k:g}": s[f"probing_k{k:g}"]["impact_peak_force_n"] for k in SWEEP_STIFFNESS_N_PER_M},
-        "force_after_impact_by_k_n": {f"{k:g}": s[f"probing_k{k:g}"]["force_after_impact_n"] for k in SWEEP_STIFFNESS_N_PER_M},
+        "impact_peak_force_by_k_n": {f"{k:g}": s[f"probing_k{k:g}"]["impact_peak_force_n"] for k in PROBING_STIFFNESS_N_PER_M},
+        "force_after_impact_by_k_n": {f"{k:g}": s[f"probing_k{k:g}"]["force_after_impact_n"] for k in PROBING_STIFFNESS_N_PER_M},
         "impulse_by_k_n_s": {f"{k:g}": v for k, v in impulse.items()},
         "impulse_stiffness_r2": r2,
+        "impulse_stiffness_r2_up_to_125_n_per_m": r2_low,
         "impulse_intercept_n_s": intercept,
         "impulse_inverse_dynamics_n_s": s["probing_inverse_dynamics"]["impulse_per_cycle_n_s"],
         "impulse_pd_n_s": s["probing_joint_pd"]["impulse_per_cycle_n_s"],
@@ -144,7 +152,7 @@ def plot_study(results: dict, scenarios: dict, figures: dict, out_dir: Path) -> 
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(7, 4))
-    for name, label in (("probing_k5", "minimum impedance, K = 5 N/m"), ("probing_k125", "minimum impedance, K = 125 N/m"), ("probing_joint_pd", "joint PD + gravity"), ("probing_inverse_dynamics", "InverseDynamicsController")):
+    for name, label in (("probing_k5", "minimum impedance, K = 5 N/m"), ("probing_k125", "minimum impedance, K = 125 N/m (25 times)"), ("probing_joint_pd", "joint PD + gravity"), ("probing_inverse_dynamics", "InverseDynamicsController")):
         plog = results[name].log
         ax.plot(plog["time_s"], filtered_force_n(plog), label=label)
     ax.set_xlabel("time (s)")
