@@ -100,6 +100,13 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print) -> tuple:
     return figures, results, runs
 
 
+def _save(plt, fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def plot_study(results: dict, scenarios: dict, figures: dict, out_dir: Path) -> list:
     """Figures beside the seed's: Fig. 3 (the sinusoid and the quadrant), Fig. 4 (torque
     components), Fig. 5 (forces at the lowest and highest K and under the stiff controllers) and
@@ -131,10 +138,7 @@ def plot_study(results: dict, scenarios: dict, figures: dict, out_dir: Path) -> 
     b.set_ylabel("z (m)")
     b.set_title("(b) quadrant, velocity corners")
     b.legend(fontsize=8)
-    fig.tight_layout()
-    paths.append(out_dir / "minimum_impedance_fig3_tracking.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(plt, fig, out_dir / "minimum_impedance_fig3_tracking.png"))
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharex=True)
     parts = log["torque_components_nm"].reshape(len(t), len(COMPONENTS), 3)
@@ -146,10 +150,7 @@ def plot_study(results: dict, scenarios: dict, figures: dict, out_dir: Path) -> 
         ax.set_xlabel("seed time t (s)")
         ax.set_ylabel("torque (N m)")
         ax.legend(fontsize=8)
-    fig.tight_layout()
-    paths.append(out_dir / "minimum_impedance_fig4_torques.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(plt, fig, out_dir / "minimum_impedance_fig4_torques.png"))
 
     fig, ax = plt.subplots(figsize=(7, 4))
     for name, label in (("probing_k5", "minimum impedance, K = 5 N/m"), ("probing_k125", "minimum impedance, K = 125 N/m (25 times)"), ("probing_joint_pd", "joint PD + gravity"), ("probing_inverse_dynamics", "InverseDynamicsController")):
@@ -159,10 +160,7 @@ def plot_study(results: dict, scenarios: dict, figures: dict, out_dir: Path) -> 
     ax.set_ylabel("contact force, 100 Hz (N)")
     ax.set_title("probing a wooden block (Fig. 5)")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    paths.append(out_dir / "minimum_impedance_fig5_forces.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(plt, fig, out_dir / "minimum_impedance_fig5_forces.png"))
 
     fig, ax = plt.subplots(figsize=(6, 4))
     k = np.array([float(key) for key in figures["impulse_by_k_n_s"]])
@@ -174,9 +172,6 @@ def plot_study(results: dict, scenarios: dict, figures: dict, out_dir: Path) -> 
     ax.set_ylabel("impulse (N s)")
     ax.set_title("impulse against stiffness (Fig. 6)")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    paths.append(out_dir / "minimum_impedance_fig6_impulse.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(plt, fig, out_dir / "minimum_impedance_fig6_impulse.png"))
     return paths
 
