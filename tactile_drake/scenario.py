@@ -140,16 +140,73 @@ class AvoidanceSpec:
 
 
 @dataclasses.dataclass
+class ExtendedImpedanceSpec:
+    # The law: idic (eqs. 28-29, W = H) | general (eq. 23, full Lambda_E) | operational_space
+    # (tip impedance only, no null-space control).
+    controller: str = "idic"
+    # The joint-space metric W of the null-space split: inertia (W = H) | identity (W = I).
+    weighting: str = "inertia"
+    # The wall's contact: point (the seed's linear spring f = K_e delta, no dissipation, no
+    # friction) | hydroelastic (a compliant wall, its stiffness near 56 N calibrated to K_e).
+    contact_model: str = "point"
+    # K_e, the wall's contact stiffness, N/m.
+    contact_stiffness_n_per_m: float = 200000.0
+    # Where the tip point (the tip sphere's centre) meets the wall's surface, x in metres.
+    wall_x_m: float = 0.65
+    # Sample period of the controller, the encoders and the wrist sensor, seconds (250 Hz).
+    control_period_s: float = 0.004
+    # Force scaling factor alpha (eq. 20), dimensionless.
+    alpha: float = 0.8
+    # B_d = this times I_2, N s/m.
+    damping_n_s_per_m: float = 60.0
+    # K_d = this times I_2, N/m.
+    stiffness_n_per_m: float = 900.0
+    # kappa in x_Nd' = kappa Lambda_N^-1 V^T grad m, kg m^2 per s per (m^2/rad) (rad/s of
+    # self-motion per unit of Lambda_N^-1 V^T grad m).
+    kappa: float = 100.0
+    # beta_N, the null velocity gain (B_N = beta_N Lambda_N), 1/s.
+    beta_n_per_s: float = 20.0
+    # Centre of the circle, [x, y] metres.
+    circle_center_m: typing.List[float] = dataclasses.field(default_factory=lambda: [0.45, 0.0])
+    # Its radius, metres.
+    circle_radius_m: float = 0.25
+    # Where on the circle the turn starts and ends, degrees from +x (180: x(0) = (0.2, 0) m).
+    start_angle_deg: float = 180.0
+    # counterclockwise (seen from +z; from (0.2, 0) first towards -y) | clockwise.
+    direction: str = "counterclockwise"
+    # Duration of the turn (fifth-order time scaling), seconds.
+    turn_duration_s: float = 6.0
+    # Then a straight move (same scaling) to the dwell point over this long, seconds.
+    move_duration_s: float = 1.5
+    # The dwell point x_d, [x, y] metres, held to the end of the run.
+    dwell_point_m: typing.List[float] = dataclasses.field(default_factory=lambda: [0.70, 0.0])
+    # The steady force is the mean over this last part of the run, seconds.
+    dwell_average_s: float = 1.0
+    # The guess the initial configuration's manipulability climb starts from (one per joint), degrees.
+    initial_guess_deg: typing.List[float] = dataclasses.field(default_factory=lambda: [0.0, 120.0, 90.0])
+    # The null-motion jump at impact is measured over this long after the first contact, seconds.
+    impact_window_s: float = 0.1
+    # Wrist sensor noise, standard deviation per axis: force in N, torque in N m.
+    force_noise_n: float = 0.05
+    torque_noise_nm: float = 0.0025
+    # Encoder resolution (2^20 counts a turn) in rad and the drives' rate resolution in rad/s.
+    angle_resolution_rad: float = 6.0e-6
+    velocity_resolution_rad_per_s: float = 1.0e-4
+    # Sample period of the logs, seconds (a multiple of time_step_s resolves the impact).
+    log_period_s: float = 0.0004
+
+
+@dataclasses.dataclass
 class Scenario:
-    # The arm (tactile_drake/arms/): tsetserukou.
+    # The arm (tactile_drake/arms/): tsetserukou | planar3.
     arm: str = "tsetserukou"
-    # The task (tactile_drake/tasks/): press | stiffness_probe | tactile_avoidance.
+    # The task (tactile_drake/tasks/): press | stiffness_probe | tactile_avoidance | extended_impedance.
     task: str = "press"
     # Simulated time, seconds.
     duration_s: float = 6.0
     # Seed of the sensors' noise.
     seed: int = 0
-    # Time step of the discrete plant (SAP), seconds.
+    # Time step of the discrete plant, seconds.
     time_step_s: float = 0.001
     # Multiplies the hydroelastic mesh resolution hint of the arm's links (2 mm) and of every
     # object (5 mm): above 1 is coarser and faster, below 1 finer.
@@ -164,6 +221,8 @@ class Scenario:
     probe: ProbeSpec = dataclasses.field(default_factory=ProbeSpec)
     # The tactile_avoidance task.
     avoidance: AvoidanceSpec = dataclasses.field(default_factory=AvoidanceSpec)
+    # The extended_impedance task (seed 002).
+    extended_impedance: ExtendedImpedanceSpec = dataclasses.field(default_factory=ExtendedImpedanceSpec)
 
 
 def _type_name(t) -> str:
@@ -322,8 +381,45 @@ def _validate_avoidance(scenario: Scenario, num_joints: int) -> None:
     _check_positive(avoidance, "avoidance", ("arm_stiffness_scale",))
 
 
+def _validate_extended_impedance(scenario: Scenario, num_joints: int) -> None:
+    spec = scenario.extended_impedance
+    name = "extended_impedance"
+    choices = {
+        "controller": ("idic", "general", "operational_space"),
+        "weighting": ("inertia", "identity"),
+        "contact_model": ("point", "hydroelastic"),
+        "direction": ("counterclockwise", "clockwise"),
+    }
+    for key, allowed in choices.items():
+        if getattr(spec, key) not in allowed:
+            raise ScenarioError(f"{name}.{key}: unknown value {getattr(spec, key)!r}; expected {' | '.join(allowed)}")
+    if spec.controller == "idic" and spec.weighting != "inertia":
+        raise ScenarioError(f"{name}.weighting: the idic holds for W = H only (inertia); use controller: general for W = I")
+    _check_lengths(spec, name, ("initial_guess_deg",), num_joints)
+    for key in ("circle_center_m", "dwell_point_m"):
+        if len(getattr(spec, key)) != 2:
+            raise ScenarioError(f"{name}.{key}: expected [x, y] in metres, got {getattr(spec, key)}")
+    _check_positive(spec, name, (
+        "contact_stiffness_n_per_m", "control_period_s", "alpha", "damping_n_s_per_m", "stiffness_n_per_m",
+        "circle_radius_m", "turn_duration_s", "move_duration_s", "dwell_average_s", "impact_window_s", "log_period_s",
+    ))
+    for key in ("kappa", "beta_n_per_s", "force_noise_n", "torque_noise_nm", "angle_resolution_rad", "velocity_resolution_rad_per_s"):
+        if not getattr(spec, key) >= 0:
+            raise ScenarioError(f"{name}.{key}: must not be negative, got {getattr(spec, key)!r}")
+    if not spec.alpha <= 1.0:
+        raise ScenarioError(f"{name}.alpha: the seed's stable contact needs alpha <= 1, got {spec.alpha!r}")
+    if scenario.arm != "planar3":
+        raise ScenarioError(f"arm: the extended_impedance task runs on planar3, not {scenario.arm}")
+    if scenario.objects:
+        raise ScenarioError("objects: the extended_impedance task's one object is its wall (extended_impedance.wall_x_m)")
+    if not scenario.time_step_s <= spec.control_period_s / 10:
+        raise ScenarioError(f"time_step_s: the plant must step at least 10 times per control period ({spec.control_period_s} s)")
+    if not spec.turn_duration_s + spec.move_duration_s + spec.dwell_average_s <= scenario.duration_s:
+        raise ScenarioError("duration_s: shorter than the turn, the move and the dwell's average")
+
+
 # Each task's section of the scenario, checked when the scenario runs that task.
-_SECTION_CHECKS = {"press": _validate_press, "stiffness_probe": _validate_probe, "tactile_avoidance": _validate_avoidance}
+_SECTION_CHECKS = {"press": _validate_press, "stiffness_probe": _validate_probe, "tactile_avoidance": _validate_avoidance, "extended_impedance": _validate_extended_impedance}
 
 
 def resolve_material(material):

@@ -4,9 +4,10 @@ Adding an arm means adding its model under `models/`, one module here, and its l
 """
 
 from tactile_drake.arms.description import ArmDescription
+from tactile_drake.arms.planar3 import PLANAR3
 from tactile_drake.arms.tsetserukou import TSETSERUKOU
 
-ARMS = {description.name: description for description in (TSETSERUKOU,)}
+ARMS = {description.name: description for description in (TSETSERUKOU, PLANAR3)}
 ARM_NAMES = tuple(ARMS)
 
 

@@ -13,7 +13,7 @@ import dataclasses
 import importlib
 import typing
 
-TASK_NAMES = ("press", "stiffness_probe", "tactile_avoidance")
+TASK_NAMES = ("press", "stiffness_probe", "tactile_avoidance", "extended_impedance")
 
 
 def _no_options(scenario) -> dict:

@@ -1,0 +1,282 @@
+"""The `extended_impedance` task (seed 002, Oh, Chung and Youm, section 5): the planar 3-link arm's
+tip follows one turn of a circle that crosses a stiff wall, then moves to a point 5 cm behind the
+wall's surface and dwells there, while the self-motion climbs the manipulability. Its diagram,
+its summary and its plots (the seed's Fig. 3 a-f).
+
+The seed's circle: centre (0.45, 0) m, radius 0.25 m, one turn from x(0) = (0.2, 0) m under a
+fifth-order time scaling over 6 s. Counterclockwise seen from +z, the tip first goes towards
+-y; the path crosses the wall's surface x = 0.65 m for t = 2.67-3.33 s and reaches (0.70, 0) m,
+its deepest point, at t = 3 s. The path never rests against the wall, so a straight move back
+to (0.70, 0) and a dwell there follow, for a steady reading of the force.
+"""
+
+import functools
+from pathlib import Path
+
+import numpy as np
+from pydrake.common import RandomDistribution
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.multibody.plant import AddMultibodyPlant
+from pydrake.systems.primitives import RandomSource
+
+from tactile_drake.arms.parse import add_arm
+from tactile_drake.arms.planar3 import PLANAR3_LINK_LENGTHS_M, SENSOR_JOINT, TIP_BODY, TIP_SPHERE_RADIUS_M
+from tactile_drake.arms.rigid import rigid_arm
+from tactile_drake.plotting import pyplot
+from tactile_drake.redundancy import DIAGNOSTICS, null_space_climb, static_contact_force_n
+from tactile_drake.rigid_arm_model import PlanarArmModel
+from tactile_drake.scenario import ExtendedImpedanceSpec, Scenario
+from tactile_drake.scoring import SUMMARY_KEYS, at_first
+from tactile_drake.station import Station, log_ports
+from tactile_drake.systems.extended_impedance_controller import ExtendedImpedanceController, ImpedanceGains
+from tactile_drake.systems.force_torque_sensor import WristForceTorqueSensor
+from tactile_drake.systems.joint_encoders import JointEncoders
+from tactile_drake.systems.tip_trajectory_source import TipTrajectorySource
+from tactile_drake.tasks import Task
+from tactile_drake.trajectories import CircleThenDwell
+from tactile_drake.truth import TRUTH, ContactTruth
+from tactile_drake.wall_contact import HYDROELASTIC, add_wall, calibrated_wall_modulus_pa, plant_config, set_tip_contact
+
+# The wrist sensor's normal force above this counts as contact, N (20 times its noise).
+CONTACT_THRESHOLD_N = 1.0
+
+
+def seed_path(spec: ExtendedImpedanceSpec) -> CircleThenDwell:
+    """The scenario's desired tip path."""
+    return CircleThenDwell(
+        center_m=np.array(spec.circle_center_m, dtype=float),
+        radius_m=spec.circle_radius_m,
+        start_angle_rad=np.radians(spec.start_angle_deg),
+        direction=1.0 if spec.direction == "counterclockwise" else -1.0,
+        turn_duration_s=spec.turn_duration_s,
+        move_duration_s=spec.move_duration_s,
+        dwell_point_m=np.array(spec.dwell_point_m, dtype=float),
+    )
+
+
+def gains_of(spec: ExtendedImpedanceSpec) -> ImpedanceGains:
+    return ImpedanceGains(spec.alpha, spec.damping_n_s_per_m, spec.stiffness_n_per_m, spec.kappa, spec.beta_n_per_s)
+
+
+@functools.lru_cache(maxsize=8)
+def initial_configuration(arm_name: str, guess_deg: tuple, start_m: tuple) -> np.ndarray:
+    """The seed's initial configuration: the manipulability climbed in the null space
+    (`redundancy.null_space_climb`) from the guess, the tip held at the path's start."""
+    q, _ = null_space_climb(np.radians(guess_deg), PlanarArmModel(arm_name).tip_and_jacobian, np.array(start_m))
+    return q
+
+
+def build_extended_impedance(scenario: Scenario, meshcat=None) -> Station:
+    """The `extended_impedance` task: the arm, its wall, encoders, wrist sensor, the desired path
+    and the scenario's controller (IDIC, general law or operational-space), at 250 Hz.
+
+    Args:
+        scenario: a validated scenario with task `extended_impedance`.
+        meshcat: a pydrake Meshcat to draw to, or None.
+    """
+    spec = scenario.extended_impedance
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlant(plant_config(scenario.time_step_s, spec.contact_model), builder)
+    instance = add_arm(plant, scenario.arm)
+    tip = plant.GetBodyByName(TIP_BODY, instance)
+    k_e = spec.contact_stiffness_n_per_m
+    modulus = calibrated_wall_modulus_pa(k_e, TIP_SPHERE_RADIUS_M)[0] if spec.contact_model == HYDROELASTIC else None
+    set_tip_contact(plant, scene_graph, tip, spec.contact_model, k_e, TIP_SPHERE_RADIUS_M)
+    # The tip point is the sphere's centre: it meets the wall at wall_x_m when the sphere's
+    # surface touches the wall's.
+    add_wall(plant, spec.wall_x_m + TIP_SPHERE_RADIUS_M, spec.contact_model, k_e, modulus)
+    plant.Finalize()
+    arm = rigid_arm(plant, instance)
+    path = seed_path(spec)
+    plant.SetDefaultPositions(instance, initial_configuration(scenario.arm, tuple(spec.initial_guess_deg), tuple(path.start_m())))
+
+    period = spec.control_period_s
+    encoders = builder.AddNamedSystem("encoders", JointEncoders(arm, spec.angle_resolution_rad, spec.velocity_resolution_rad_per_s))
+    sensor_joint = plant.GetJointByName(SENSOR_JOINT, instance).index()
+    sensor = builder.AddNamedSystem("wrist_sensor", WristForceTorqueSensor(plant, sensor_joint, spec.force_noise_n, spec.torque_noise_nm))
+    noise = builder.AddNamedSystem("wrist_sensor_noise", RandomSource(RandomDistribution.kGaussian, 6, period))
+    desired = builder.AddNamedSystem("tip_path", TipTrajectorySource(path))
+    controller = builder.AddNamedSystem(
+        "extended_impedance_controller",
+        ExtendedImpedanceController(PlanarArmModel(scenario.arm), spec.controller, spec.weighting, gains_of(spec), period),
+    )
+    truth = builder.AddNamedSystem("contact_truth", ContactTruth(plant, instance))
+
+    builder.Connect(plant.get_state_output_port(), encoders.GetInputPort("plant_state"))
+    builder.Connect(plant.get_reaction_forces_output_port(), sensor.GetInputPort("reaction_forces"))
+    builder.Connect(noise.get_output_port(0), sensor.GetInputPort("noise"))
+    for port in ("joint_angles_rad", "joint_velocities_rad_per_s"):
+        builder.Connect(encoders.GetOutputPort(port), controller.GetInputPort(port))
+    builder.Connect(sensor.GetOutputPort("force_S_n"), controller.GetInputPort("force_S_n"))
+    builder.Connect(desired.GetOutputPort("tip_desired"), controller.GetInputPort("tip_desired"))
+    builder.Connect(controller.GetOutputPort("joint_torque_nm"), plant.get_actuation_input_port())
+    builder.Connect(plant.get_contact_results_output_port(), truth.GetInputPort("contact_results"))
+
+    loggers = {}
+    log_ports(builder, loggers, {
+        "plant_state": plant.get_state_output_port(),
+        "tip_desired": desired.GetOutputPort("tip_desired"),
+        "joint_torque_nm": controller.GetOutputPort("joint_torque_nm"),
+        "diagnostics": controller.GetOutputPort("diagnostics"),
+        "force_S_n": sensor.GetOutputPort("force_S_n"),
+        "contact_truth": truth.GetOutputPort("truth"),
+    }, spec.log_period_s)
+    visualizer = None
+    if meshcat is not None:
+        from tactile_drake.visualization import add_meshcat
+
+        visualizer = add_meshcat(builder, plant, scene_graph, meshcat)
+        meshcat.SetCameraPose([0.45, -0.6, 1.3], [0.45, 0.0, 0.0])
+    diagram = builder.Build()
+    diagram.set_name(f"{scenario.task}_{scenario.arm}")
+    return Station(diagram, plant, arm, [], loggers, visualizer)
+
+
+def true_tip_m(station: Station, log: dict) -> np.ndarray:
+    """The true tip point at every logged sample (ground truth, for scores), from the plant's
+    joint angles and the model file's lengths."""
+    angles = np.cumsum(log["plant_state"][:, station.arm.q], axis=1)
+    return np.stack([np.cos(angles) @ PLANAR3_LINK_LENGTHS_M, np.sin(angles) @ PLANAR3_LINK_LENGTHS_M], axis=1)
+
+
+def jump_after(t, signal, t_event, window_s):
+    """max |signal(t) - signal(t_event-)| over [t_event, t_event + window]: the largest change
+    from the last value before the event. None without an event."""
+    if t_event is None:
+        return None
+    before = np.flatnonzero(t < t_event)
+    after = (t >= t_event) & (t <= t_event + window_s)
+    reference = signal[before[-1]] if len(before) else signal[0]
+    return float(np.max(np.abs(signal[after] - reference)))
+
+
+def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
+    """The summary: the DESIGN.md keys and the seed's figures (see the example's --json)."""
+    spec = scenario.extended_impedance
+    t = log["time_s"]
+    diag = log["diagnostics"]
+    truth = log["contact_truth"]
+    true_force = truth[:, TRUTH["force_n"]]
+    sensor_force = diag[:, DIAGNOSTICS["force_W_n"]][:, 0]  # the normal (x) force, world frame
+    tip = true_tip_m(station, log)
+    error = np.linalg.norm(log["tip_desired"][:, :2] - tip, axis=1)
+    in_contact = true_force > 0
+    t_contact = at_first(t, in_contact)
+    free = (t < t_contact) if t_contact is not None else np.ones(len(t), bool)
+    dwell = t >= t[-1] - spec.dwell_average_s
+    formula = static_contact_force_n(spec.stiffness_n_per_m, spec.contact_stiffness_n_per_m, spec.alpha, spec.dwell_point_m[0], spec.wall_x_m)
+    flagged = sensor_force > CONTACT_THRESHOLD_N
+    e_N = diag[:, DIAGNOSTICS["null_velocity_error_rad_per_s"]]
+    desired_N = diag[:, DIAGNOSTICS["null_velocity_desired_rad_per_s"]]
+    w = spec.impact_window_s
+    window = (t >= t_contact - w) & (t <= t_contact + w) if t_contact is not None else np.zeros(len(t), bool)
+    summary = dict.fromkeys(SUMMARY_KEYS)
+    summary.update(
+        task=scenario.task,
+        arm=scenario.arm,
+        duration_s=scenario.duration_s,
+        real_time_factor=rtf,
+        status=status,
+        contact_detected=bool(flagged.any()),
+        first_contact_time_s=at_first(t, flagged),
+        first_contact_time_true_s=t_contact,
+        contact_link=TIP_BODY if in_contact.any() else None,
+        max_contact_force_n=float(true_force.max()),
+        contact_impulse_n_s=float(np.sum(true_force) * spec.log_period_s),
+        mean_contact_force_n=float(true_force[in_contact].mean()) if in_contact.any() else None,
+        contact_force_setpoint_n=formula,  # the steady force the impedance and K_e predict
+        rms_tracking_error_m=float(np.sqrt(np.mean(error[free] ** 2))),
+        final_position_error_m=float(error[-1]),
+        # The seed's figures.
+        controller=spec.controller,
+        weighting=spec.weighting,
+        contact_model=spec.contact_model,
+        time_step_s=scenario.time_step_s,
+        wall_x_m=spec.wall_x_m,
+        free_rms_error_m=float(np.sqrt(np.mean(error[free] ** 2))),
+        free_max_error_m=float(error[free].max()),
+        steady_force_n=float(sensor_force[dwell].mean()),
+        steady_force_true_n=float(true_force[dwell].mean()),
+        steady_force_formula_n=formula,
+        steady_penetration_m=float(tip[dwell, 0].mean() - spec.wall_x_m),
+        peak_force_n=float(true_force.max()),
+        null_velocity_error_jump=jump_after(t, e_N, t_contact, w),
+        null_velocity_error_drift_before=jump_after(t, e_N, t_contact - w, w) if t_contact is not None else None,
+        null_velocity_error_jump_inertia_coordinates=jump_after(t, desired_N - diag[:, DIAGNOSTICS["null_velocity_inertia_rad_per_s"]], t_contact, w),
+        null_velocity_error_jump_identity_coordinates=jump_after(t, desired_N - diag[:, DIAGNOSTICS["null_velocity_identity_rad_per_s"]], t_contact, w),
+        null_velocity_error_max_rad_per_s=float(np.abs(e_N).max()),
+        manipulability_min_m2=float(diag[:, DIAGNOSTICS["manipulability_m2"]].min()),
+        manipulability_range_impact_m2=[float(diag[window, DIAGNOSTICS["manipulability_m2"]].min()), float(diag[window, DIAGNOSTICS["manipulability_m2"]].max())] if window.any() else None,
+        lambda_e_offdiagonal_rel=float(diag[:, DIAGNOSTICS["inertial_coupling"]].max()),
+        peak_torque_nm=float(np.abs(log["joint_torque_nm"]).max()),
+    )
+    return summary
+
+
+def plot_extended_impedance(log: dict, summary: dict, out_dir, station: Station) -> list:
+    """The seed's Fig. 3 (a-f): tip position and velocity (desired and true), the null motion
+    (desired and measured x_N'), the manipulability, the joint torques and the normal contact
+    force from the wrist sensor and from the truth."""
+    t = log["time_s"]
+    diag = log["diagnostics"]
+    tip = true_tip_m(station, log)
+    plt = pyplot()
+    fig, axes = plt.subplots(3, 2, figsize=(11, 9), sharex=True)
+    ax = axes[0, 0]
+    for i, (name, style) in enumerate((("x", "C0"), ("y", "C1"))):
+        ax.plot(t, log["tip_desired"][:, i], style + "--", lw=1, label=f"{name}_d")
+        ax.plot(t, tip[:, i], style, lw=1.2, label=f"{name} (true)")
+    ax.axhline(summary["wall_x_m"], color="k", lw=0.6, ls=":", label="wall")
+    ax.set_ylabel("position [m]")
+    ax.set_title("(a) tip position")
+    ax.legend(fontsize=7, ncol=3)
+    ax = axes[0, 1]
+    velocity = diag[:, DIAGNOSTICS["tip_velocity_m_per_s"]]
+    for i, (name, style) in enumerate((("x'", "C0"), ("y'", "C1"))):
+        ax.plot(t, log["tip_desired"][:, 2 + i], style + "--", lw=1, label=f"{name}_d")
+        ax.plot(t, velocity[:, i], style, lw=1.2, label=f"{name} (encoders)")
+    ax.set_ylabel("velocity [m/s]")
+    ax.set_title("(b) tip velocity")
+    ax.legend(fontsize=7, ncol=2)
+    ax = axes[1, 0]
+    measured = "null_velocity_identity_rad_per_s" if summary.get("weighting") == "identity" else "null_velocity_inertia_rad_per_s"
+    ax.plot(t, diag[:, DIAGNOSTICS["null_velocity_desired_rad_per_s"]], "k--", lw=1, label="x_N'_d")
+    ax.plot(t, diag[:, DIAGNOSTICS[measured]], "C2", lw=1.2, label="x_N' (unit V)")
+    ax.set_ylabel("null velocity [rad/s]")
+    ax.set_title("(c) null motion")
+    ax.legend(fontsize=7)
+    ax = axes[1, 1]
+    ax.plot(t, diag[:, DIAGNOSTICS["manipulability_m2"]], "C4")
+    ax.set_ylabel("m = sqrt(det J J^T) [m^2]")
+    ax.set_title("(d) manipulability")
+    ax = axes[2, 0]
+    for j in range(station.arm.num_joints):
+        ax.plot(t, log["joint_torque_nm"][:, j], lw=1, label=f"tau_{j + 1}")
+    ax.set_ylabel("torque [N m]")
+    ax.set_title("(e) joint torques")
+    ax.set_xlabel("time [s]")
+    ax.legend(fontsize=7)
+    ax = axes[2, 1]
+    ax.plot(t, diag[:, DIAGNOSTICS["force_W_n"]][:, 0], "C0", lw=1, label="wrist sensor (x)")
+    ax.plot(t, log["contact_truth"][:, TRUTH["force_n"]], "C3--", lw=1, label="truth")
+    ax.axhline(summary["steady_force_formula_n"], color="k", lw=0.6, ls=":", label="K_d K_e (x_d - x_w) / (K_d + alpha K_e)")
+    ax.set_ylabel("normal force [N]")
+    ax.set_title("(f) contact force")
+    ax.set_xlabel("time [s]")
+    ax.legend(fontsize=7)
+    fig.suptitle(f"extended impedance: {summary.get('controller')}, W = {'H' if summary.get('weighting') == 'inertia' else 'I'}, {summary.get('contact_model')} contact")
+    fig.tight_layout()
+    path = Path(out_dir) / "extended_impedance.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return [path]
+
+
+TASK = Task(
+    name="extended_impedance",
+    build=build_extended_impedance,
+    summarize=summarize_extended_impedance,
+    plot=plot_extended_impedance,
+    arms=("planar3",),
+    shipped_scenario="extended_impedance_wall.yaml",
+)
