@@ -194,7 +194,7 @@ def desired_null_acceleration(V, V_dot, H, H_dot, grad_m, grad_m_dot, kappa: flo
     return kappa * (L_inv @ (V_dot.T @ grad_m + V.T @ grad_m_dot) - L_inv @ L_dot @ L_inv @ (V.T @ grad_m))
 
 
-def null_space_climb(q_guess, tip_jacobian, target_m, step: float = 0.05, tol: float = 1e-10, max_steps: int = 200000):
+def null_space_climb(q_guess, tip_jacobian, target_m, step: float = 1.0, tol: float = 1e-10, max_steps: int = 200000):
     """The seed's initial configuration: integrates q' = (I - J^+ J) grad m (J^+ the plain
     pseudo-inverse) from `q_guess` until that self-motion stops (|q'| < `tol`, the tip within 1e-12 m of `target_m`). A term
     J^+ (target - tip) is added to each step: it is zero on the exact flow and only holds the tip

@@ -384,6 +384,8 @@ def _validate_avoidance(scenario: Scenario, num_joints: int) -> None:
 def _validate_extended_impedance(scenario: Scenario, num_joints: int) -> None:
     spec = scenario.extended_impedance
     name = "extended_impedance"
+    if scenario.arm != "planar3":
+        raise ScenarioError(f"arm: the extended_impedance task runs on planar3, not {scenario.arm}")
     choices = {
         "controller": ("idic", "general", "operational_space"),
         "weighting": ("inertia", "identity"),
@@ -408,8 +410,6 @@ def _validate_extended_impedance(scenario: Scenario, num_joints: int) -> None:
             raise ScenarioError(f"{name}.{key}: must not be negative, got {getattr(spec, key)!r}")
     if not spec.alpha <= 1.0:
         raise ScenarioError(f"{name}.alpha: the seed's stable contact needs alpha <= 1, got {spec.alpha!r}")
-    if scenario.arm != "planar3":
-        raise ScenarioError(f"arm: the extended_impedance task runs on planar3, not {scenario.arm}")
     if scenario.objects:
         raise ScenarioError("objects: the extended_impedance task's one object is its wall (extended_impedance.wall_x_m)")
     if not scenario.time_step_s <= spec.control_period_s / 10:
