@@ -1,0 +1,153 @@
+"""Seed 002's simulation: the planar 3-link arm's tip follows a circle across a stiff wall under the
+inertially decoupled impedance controller (IDIC, W = H), against the coupled alternatives.
+
+Runs the shipped scenario (IDIC) and the same with: the general law with W = I (full Lambda_E,
+inertially coupled); a plain operational-space impedance controller without null-space control;
+the plant step halved; and (with --hydroelastic) the hydroelastic wall. Writes
+out/extended_impedance/<case>/{summary.json, log.npz, extended_impedance.png}, comparison.json
+and the comparison figure; with --images, also the README's figures under examples/images/.
+
+    python examples/extended_impedance.py [--json] [--meshcat] [--hydroelastic] [--images]
+
+--json prints only the issue's figures as one JSON object.
+"""
+
+import argparse
+import dataclasses
+import json
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from tactile_drake.redundancy import DIAGNOSTICS
+from tactile_drake.runner import run
+from tactile_drake.scenario import load_scenario
+from tactile_drake.scoring import json_ready
+from tactile_drake.truth import TRUTH
+
+HERE = Path(__file__).resolve().parent
+SCENARIO = HERE / "scenarios" / "extended_impedance_wall.yaml"
+JSON_KEYS = (
+    "free_rms_error_m",
+    "steady_force_n",
+    "steady_force_true_n",
+    "peak_force_n",
+    "null_velocity_error_jump",
+    "null_velocity_error_jump_w_identity",
+    "free_rms_error_w_identity_m",
+    "step_halving_force_change_rel",
+    "lambda_e_offdiagonal_rel",
+)
+
+
+def with_spec(scenario, **changes):
+    return dataclasses.replace(scenario, extended_impedance=dataclasses.replace(scenario.extended_impedance, **changes))
+
+
+def cases(scenario, hydroelastic: bool) -> dict:
+    """name -> scenario of every run."""
+    found = {
+        "idic": scenario,
+        "w_identity": with_spec(scenario, controller="general", weighting="identity"),
+        "operational_space": with_spec(scenario, controller="operational_space"),
+        "idic_half_step": dataclasses.replace(scenario, time_step_s=scenario.time_step_s / 2),
+        "idic_1khz": with_spec(scenario, control_period_s=0.001),
+    }
+    if hydroelastic:
+        found["idic_hydroelastic"] = with_spec(scenario, contact_model="hydroelastic")
+    return found
+
+
+def comparison_figure(results: dict, path: Path) -> Path:
+    """Around the impact: the null velocity error (each law's own unit-V coordinates), the
+    normal force (truth) and the manipulability, for the IDIC, W = I and the plain
+    operational-space controller."""
+    from tactile_drake.plotting import pyplot
+
+    plt = pyplot()
+    fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    t_c = results["idic"].summary["first_contact_time_true_s"]
+    labels = {"idic": "IDIC (W = H)", "w_identity": "general law, W = I", "operational_space": "operational space, no null control"}
+    for name, label in labels.items():
+        log = results[name].log
+        t = log["time_s"]
+        window = (t > t_c - 0.15) & (t < t_c + 0.35)
+        diag = log["diagnostics"]
+        axes[0].plot(t[window], diag[window, DIAGNOSTICS["null_velocity_error_rad_per_s"]], label=label)
+        axes[1].plot(t[window], log["contact_truth"][window, TRUTH["force_n"]], label=label)
+        axes[2].plot(t[window], diag[window, DIAGNOSTICS["manipulability_m2"]], label=label)
+    for ax in axes:
+        ax.axvline(t_c, color="k", lw=0.6, ls=":")
+    axes[0].set_ylabel("e_N' = x_Nd' - x_N' [rad/s]")
+    axes[0].set_ylim(-2.0, 2.0)
+    axes[0].legend(fontsize=8)
+    axes[0].set_title("impact at the wall (dotted: first contact)")
+    axes[1].set_ylabel("normal force (truth) [N]")
+    axes[2].set_ylabel("manipulability [m^2]")
+    axes[2].set_xlabel("time [s]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--json", action="store_true", help="print the issue's figures as one JSON object")
+    parser.add_argument("--meshcat", action="store_true", help="show the IDIC run live in Meshcat (the URL is printed)")
+    parser.add_argument("--hydroelastic", action="store_true", help="also run the hydroelastic wall")
+    parser.add_argument("--images", action="store_true", help="copy the figures to examples/images/")
+    parser.add_argument("--out", default="out/extended_impedance")
+    args = parser.parse_args(argv)
+    say = (lambda message: print(message, file=sys.stderr)) if args.json else print
+    out = Path(args.out)
+    scenario = load_scenario(SCENARIO)
+    meshcat = None
+    if args.meshcat:
+        from pydrake.geometry import Meshcat, MeshcatParams
+
+        meshcat = Meshcat(MeshcatParams(host="localhost"))
+        say(f"Meshcat is live at {meshcat.web_url()}")
+    results = {}
+    for name, case in cases(scenario, args.hydroelastic).items():
+        say(f"running {name} ...")
+        results[name] = run(case, out / name, meshcat=meshcat if name == "idic" else None, progress=False, plots=name in ("idic", "w_identity", "operational_space"))
+    h, i = results["idic"].summary, results["w_identity"].summary
+    figures = {
+        "free_rms_error_m": h["free_rms_error_m"],
+        "steady_force_n": h["steady_force_n"],
+        "steady_force_true_n": h["steady_force_true_n"],
+        "peak_force_n": h["peak_force_n"],
+        "null_velocity_error_jump": h["null_velocity_error_jump"],
+        "null_velocity_error_jump_w_identity": i["null_velocity_error_jump"],
+        "free_rms_error_w_identity_m": i["free_rms_error_m"],
+        "step_halving_force_change_rel": abs(results["idic_half_step"].summary["steady_force_n"] - h["steady_force_n"]) / h["steady_force_n"],
+        "lambda_e_offdiagonal_rel": h["lambda_e_offdiagonal_rel"],
+    }
+    keys = ("free_rms_error_m", "free_max_error_m", "steady_force_n", "steady_force_true_n", "steady_force_formula_n", "steady_penetration_m", "peak_force_n", "null_velocity_error_jump", "null_velocity_error_drift_before", "null_velocity_error_jump_inertia_coordinates", "null_velocity_error_jump_identity_coordinates", "manipulability_range_impact_m2", "lambda_e_offdiagonal_rel", "peak_torque_nm", "real_time_factor")
+    comparison = {name: {k: r.summary.get(k) for k in keys} for name, r in results.items()}
+    comparison["figures"] = figures
+    comparison["jump_ratio_w_identity_over_w_h"] = i["null_velocity_error_jump"] / h["null_velocity_error_jump"]
+    comparison["jump_ratio_250hz_over_1khz"] = h["null_velocity_error_jump"] / results["idic_1khz"].summary["null_velocity_error_jump"]
+    if "idic_hydroelastic" in results:
+        comparison["hydroelastic_steady_force_change_rel"] = (results["idic_hydroelastic"].summary["steady_force_n"] - h["steady_force_n"]) / h["steady_force_n"]
+    (out / "comparison.json").write_text(json.dumps(json_ready(comparison), indent=2, default=lambda v: json_ready({"v": v})["v"]) + "\n")
+    figure = comparison_figure(results, out / "extended_impedance_compare.png")
+    if args.images:
+        images = HERE / "images"
+        shutil.copy(out / "idic" / "extended_impedance.png", images / "extended_impedance_idic.png")
+        shutil.copy(out / "w_identity" / "extended_impedance.png", images / "extended_impedance_w_identity.png")
+        shutil.copy(figure, images / "extended_impedance_compare.png")
+    if args.json:
+        print(json.dumps(json_ready({k: figures[k] for k in JSON_KEYS})))
+        return 0
+    print(json.dumps(json_ready(figures), indent=2))
+    print(f"W = I jump / W = H jump: {comparison['jump_ratio_w_identity_over_w_h']:.1f}; W = H jump at 250 Hz / at 1 kHz: {comparison['jump_ratio_250hz_over_1khz']:.2f}")
+    print(f"wrote {out}/comparison.json, {figure}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
