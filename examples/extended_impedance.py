@@ -69,7 +69,7 @@ def comparison_figure(results: dict, path: Path) -> Path:
     plt = pyplot()
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
     t_c = results["idic"].summary["first_contact_time_true_s"]
-    labels = {"idic": "IDIC (W = H)", "w_identity": "general law, W = I", "operational_space": "operational space, no null control"}
+    labels = {"idic": "IDIC (W = H)", "w_identity": "general law, W = I", "operational_space": "operational space, no null control (e_N off scale)"}
     for name, label in labels.items():
         log = results[name].log
         t = log["time_s"]
@@ -114,6 +114,12 @@ def main(argv=None) -> int:
     for name, case in cases(scenario, args.hydroelastic).items():
         say(f"running {name} ...")
         results[name] = run(case, out / name, meshcat=meshcat if name == "idic" else None, progress=False, plots=name in ("idic", "w_identity", "operational_space"))
+    return report(results, out, args.images, args.json)
+
+
+def report(results: dict, out: Path, images: bool, as_json: bool) -> int:
+    """The issue's figures, comparison.json, the comparison figure and (with `images`) the
+    README's figures, from the runs' results (each with .summary and .log)."""
     h, i = results["idic"].summary, results["w_identity"].summary
     figures = {
         "free_rms_error_m": h["free_rms_error_m"],
@@ -126,21 +132,21 @@ def main(argv=None) -> int:
         "step_halving_force_change_rel": abs(results["idic_half_step"].summary["steady_force_n"] - h["steady_force_n"]) / h["steady_force_n"],
         "lambda_e_offdiagonal_rel": h["lambda_e_offdiagonal_rel"],
     }
-    keys = ("free_rms_error_m", "free_max_error_m", "steady_force_n", "steady_force_true_n", "steady_force_formula_n", "steady_penetration_m", "peak_force_n", "null_velocity_error_jump", "null_velocity_error_drift_before", "null_velocity_error_jump_inertia_coordinates", "null_velocity_error_jump_identity_coordinates", "manipulability_range_impact_m2", "lambda_e_offdiagonal_rel", "peak_torque_nm", "real_time_factor")
-    comparison = {name: {k: r.summary.get(k) for k in keys} for name, r in results.items()}
-    comparison["figures"] = figures
-    comparison["jump_ratio_w_identity_over_w_h"] = i["null_velocity_error_jump"] / h["null_velocity_error_jump"]
-    comparison["jump_ratio_250hz_over_1khz"] = h["null_velocity_error_jump"] / results["idic_1khz"].summary["null_velocity_error_jump"]
+    keys = ("free_rms_error_m", "free_max_error_m", "steady_force_n", "steady_force_true_n", "steady_force_formula_n", "steady_penetration_m", "peak_force_n", "null_velocity_error_jump", "null_velocity_error_jump_coupling_prediction", "null_velocity_error_drift_before", "null_velocity_error_jump_inertia_coordinates", "null_velocity_error_jump_identity_coordinates", "manipulability_range_impact_m2", "lambda_e_offdiagonal_rel", "peak_torque_nm", "real_time_factor")
+    comparison = {name: json_ready({k: r.summary.get(k) for k in keys}) for name, r in results.items()}
+    comparison["figures"] = json_ready(figures)
+    comparison["jump_ratio_w_identity_over_w_h"] = round(i["null_velocity_error_jump"] / h["null_velocity_error_jump"], 3)
+    comparison["jump_ratio_250hz_over_1khz"] = round(h["null_velocity_error_jump"] / results["idic_1khz"].summary["null_velocity_error_jump"], 3)
     if "idic_hydroelastic" in results:
-        comparison["hydroelastic_steady_force_change_rel"] = (results["idic_hydroelastic"].summary["steady_force_n"] - h["steady_force_n"]) / h["steady_force_n"]
-    (out / "comparison.json").write_text(json.dumps(json_ready(comparison), indent=2, default=lambda v: json_ready({"v": v})["v"]) + "\n")
+        comparison["hydroelastic_steady_force_change_rel"] = round((results["idic_hydroelastic"].summary["steady_force_n"] - h["steady_force_n"]) / h["steady_force_n"], 6)
+    (out / "comparison.json").write_text(json.dumps(comparison, indent=2) + "\n")
     figure = comparison_figure(results, out / "extended_impedance_compare.png")
-    if args.images:
+    if images:
         images = HERE / "images"
         shutil.copy(out / "idic" / "extended_impedance.png", images / "extended_impedance_idic.png")
         shutil.copy(out / "w_identity" / "extended_impedance.png", images / "extended_impedance_w_identity.png")
         shutil.copy(figure, images / "extended_impedance_compare.png")
-    if args.json:
+    if as_json:
         print(json.dumps(json_ready({k: figures[k] for k in JSON_KEYS})))
         return 0
     print(json.dumps(json_ready(figures), indent=2))

@@ -41,8 +41,10 @@ from scipy.optimize import brentq
 
 # The wall: a box behind its surface, thick along x, tall across the arm's plane, m.
 WALL_SIZE_M = np.array([0.10, 0.60, 0.20])
-# The rigid tip sphere's surface mesh resolution for hydroelastic contact, m.
-TIP_RESOLUTION_HINT_M = 0.0005
+# The rigid tip sphere's surface mesh resolution for hydroelastic contact, m: 1 mm keeps a contact
+# query near 2 ms (0.5 mm: 7 ms; a run makes some 65 000 in contact); the calibration measures F on
+# this same mesh.
+TIP_RESOLUTION_HINT_M = 0.001
 # The force at which the hydroelastic wall's stiffness is calibrated to K_e (the seed's steady
 # force, eq. of `redundancy.static_contact_force_n`), N.
 CALIBRATION_FORCE_N = 56.0

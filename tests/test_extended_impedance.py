@@ -226,10 +226,13 @@ def test_plot_and_true_tip(idic_run, tmp_path):
     (path,) = plot_extended_impedance(idic_run.log, idic_run.summary, tmp_path, idic_run.station)
     assert path.stat().st_size > 20000
     tip = true_tip_m(idic_run.station, idic_run.log)
-    # The controller's model tip (from quantised encoders) against the truth's, to the
-    # encoders' resolution times the reach.
-    model_tip = idic_run.log["diagnostics"][:, DIAGNOSTICS["tip_m"]]
-    assert np.abs(model_tip[10:] - tip[10:]).max() < 1e-4
+    # At the control samples (the diagnostics are held between them), the controller's model
+    # tip from the quantised encoders is the truth's to the encoders' resolution times the reach.
+    t = idic_run.log["time_s"]
+    samples = np.abs(t / 0.004 - np.round(t / 0.004)) < 1e-6
+    model_tip = idic_run.log["diagnostics"][samples][:, DIAGNOSTICS["tip_m"]]
+    assert samples.sum() > 2000
+    assert np.abs(model_tip - tip[samples]).max() < 2e-5
 
 
 # --- Longer cases -------------------------------------------------------------------------

@@ -23,7 +23,17 @@ from tactile_drake.arms.parse import add_arm
 from tactile_drake.arms.planar3 import PLANAR3_LINK_LENGTHS_M, SENSOR_JOINT, TIP_BODY, TIP_SPHERE_RADIUS_M
 from tactile_drake.arms.rigid import rigid_arm
 from tactile_drake.plotting import pyplot
-from tactile_drake.redundancy import DIAGNOSTICS, null_space_climb, static_contact_force_n
+from tactile_drake.redundancy import (
+    DIAGNOSTICS,
+    INERTIA,
+    OPERATIONAL_SPACE,
+    extended_inertia,
+    extended_jacobian,
+    null_jacobian,
+    null_space_basis,
+    null_space_climb,
+    static_contact_force_n,
+)
 from tactile_drake.rigid_arm_model import PlanarArmModel
 from tactile_drake.scenario import ExtendedImpedanceSpec, Scenario
 from tactile_drake.scoring import SUMMARY_KEYS, at_first
@@ -150,6 +160,28 @@ def jump_after(t, signal, t_event, window_s):
     return float(np.max(np.abs(signal[after] - reference)))
 
 
+def coupling_jump_prediction(station: Station, log: dict, spec: ExtendedImpedanceSpec, t_event, window_s):
+    """What Lambda_E's coupling predicts for the null velocity error's jump at an impact. The
+    general law's closed loop (eq. 20, M_Ed = Lambda_E) has the null row
+    Lambda_Nx e'' + Lambda_N (e_N'' + beta_N e_N') = 0, so over an impact short against 1/beta_N
+    e_N' changes by -Lambda_N^-1 Lambda_Nx times the change of e' = x_d' - x', i.e. by
+    c (x' - x'(t_event-)), c = Lambda_N^-1 Lambda_Nx at the configuration before the impact
+    (0 for W = H). Returns max |c (x'(t) - x'(t_event-))| over the window; None for the
+    operational-space law (it has no null row) or without an impact."""
+    if t_event is None or spec.controller == OPERATIONAL_SPACE:
+        return None
+    t = log["time_s"]
+    before = np.flatnonzero(t < t_event)[-1]
+    terms = PlanarArmModel(station.arm.name).terms(log["plant_state"][before, station.arm.q], np.zeros(station.arm.num_joints))
+    V = null_space_basis(terms.J)
+    W = terms.H if spec.weighting == INERTIA else np.eye(station.arm.num_joints)
+    Lambda_E = extended_inertia(extended_jacobian(terms.J, null_jacobian(V, W)), terms.H)
+    c = Lambda_E[2, :2] / Lambda_E[2, 2]
+    velocity = log["diagnostics"][:, DIAGNOSTICS["tip_velocity_m_per_s"]]
+    after = (t >= t_event) & (t <= t_event + window_s)
+    return float(np.max(np.abs((velocity[after] - velocity[before]) @ c)))
+
+
 def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
     """The summary: the DESIGN.md keys and the seed's figures (see the example's --json)."""
     spec = scenario.extended_impedance
@@ -201,6 +233,7 @@ def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict
         steady_penetration_m=float(tip[dwell, 0].mean() - spec.wall_x_m),
         peak_force_n=float(true_force.max()),
         null_velocity_error_jump=jump_after(t, e_N, t_contact, w),
+        null_velocity_error_jump_coupling_prediction=coupling_jump_prediction(station, log, spec, t_contact, w),
         null_velocity_error_drift_before=jump_after(t, e_N, t_contact - w, w) if t_contact is not None else None,
         null_velocity_error_jump_inertia_coordinates=jump_after(t, desired_N - diag[:, DIAGNOSTICS["null_velocity_inertia_rad_per_s"]], t_contact, w),
         null_velocity_error_jump_identity_coordinates=jump_after(t, desired_N - diag[:, DIAGNOSTICS["null_velocity_identity_rad_per_s"]], t_contact, w),
