@@ -227,12 +227,18 @@ def test_plot_and_true_tip(idic_run, tmp_path):
     assert path.stat().st_size > 20000
     tip = true_tip_m(idic_run.station, idic_run.log)
     # At the control samples (the diagnostics are held between them), the controller's model
-    # tip from the quantised encoders is the truth's to the encoders' resolution times the reach.
+    # tip from the quantised encoders is the truth's (6 um of quantisation over the reach).
+    # A logger's sample at a control instant k T sees the controller's state before or after
+    # that instant's update (the two events' times differ in the last bit): the sample of k T
+    # or of (k - 1) T; and the controller reads the plant one 40 us step early or late for the
+    # same reason (24 um at the path's 0.6 m/s).
     t = idic_run.log["time_s"]
-    samples = np.abs(t / 0.004 - np.round(t / 0.004)) < 1e-6
+    samples = np.flatnonzero(np.abs(t / 0.004 - np.round(t / 0.004)) < 1e-6)
+    assert len(samples) > 2000
     model_tip = idic_run.log["diagnostics"][samples][:, DIAGNOSTICS["tip_m"]]
-    assert samples.sum() > 2000
-    assert np.abs(model_tip - tip[samples]).max() < 2e-5
+    now = np.linalg.norm(model_tip[1:] - tip[samples[1:]], axis=1)
+    before = np.linalg.norm(model_tip[1:] - tip[samples[:-1]], axis=1)
+    assert np.minimum(now, before).max() < 5e-5
 
 
 # --- Longer cases -------------------------------------------------------------------------
