@@ -19,8 +19,6 @@ import shutil
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from tactile_drake.redundancy import DIAGNOSTICS
 from tactile_drake.runner import run
 from tactile_drake.scenario import load_scenario

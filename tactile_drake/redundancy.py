@@ -25,7 +25,6 @@ arm: V is the unit vector along the generalised cross product of J's rows (see
 
 import numpy as np
 
-
 # --- Kinematic decomposition (seed 002, section 3.1) -------------------------------------------
 
 

@@ -64,7 +64,7 @@ def _frictionless(props: ProximityProperties, point_stiffness_n_per_m) -> Proxim
     return props
 
 
-def set_tip_contact(plant, scene_graph, tip_body, contact_model: str, stiffness_n_per_m: float, radius_m: float) -> None:
+def set_tip_contact(plant, scene_graph, tip_body, contact_model: str, stiffness_n_per_m: float) -> None:
     """Gives the tip body's collision geometry its contact properties (before Finalize)."""
     (geometry,) = plant.GetCollisionGeometriesForBody(tip_body)
     props = _frictionless(ProximityProperties(), 2.0 * stiffness_n_per_m)

@@ -10,15 +10,19 @@ import dataclasses
 
 import numpy as np
 import pytest
+from pydrake.common.value import AbstractValue
+from pydrake.geometry import AddContactMaterial, ProximityProperties, Sphere
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialForce
-from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, ExternallyAppliedSpatialForce
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    CoulombFriction,
+    ExternallyAppliedSpatialForce,
+)
 from pydrake.multibody.tree import PrismaticJoint, SpatialInertia
-from pydrake.geometry import AddContactMaterial, ProximityProperties, Sphere
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
-from pydrake.common.value import AbstractValue
 
 from tactile_drake.arms.parse import add_arm
 from tactile_drake.arms.planar3 import SENSOR_JOINT, TIP_BODY, TIP_SPHERE_RADIUS_M
@@ -28,7 +32,10 @@ from tactile_drake.rigid_arm_model import P_TIP_S, PlanarArmModel
 from tactile_drake.runner import run
 from tactile_drake.scenario import ScenarioError, load_scenario, load_scenario_text
 from tactile_drake.scoring import SUMMARY_KEYS
-from tactile_drake.systems.extended_impedance_controller import ExtendedImpedanceController, ImpedanceGains
+from tactile_drake.systems.extended_impedance_controller import (
+    ExtendedImpedanceController,
+    ImpedanceGains,
+)
 from tactile_drake.systems.force_torque_sensor import WristForceTorqueSensor
 from tactile_drake.tasks.extended_impedance import true_tip_m
 from tactile_drake.truth import TRUTH
@@ -260,3 +267,17 @@ def test_w_equal_h_jump_is_the_sample_and_hold(idic_run, tmp_path):
     fast = run(with_spec(load_scenario(SCENARIO), control_period_s=0.001), tmp_path, progress=False, plots=False)
     ratio = idic_run.summary["null_velocity_error_jump"] / fast.summary["null_velocity_error_jump"]
     assert 3.0 < ratio < 5.0
+
+
+@pytest.mark.full
+def test_hydroelastic_wall_moves_the_steady_force_little(idic_run, tmp_path):
+    """The hydroelastic wall (F ~ delta^2, dF/d delta = K_e at 56 N): twice the penetration at
+    the dwell, the steady force within 3 % of the formula and within 1 % of point contact's."""
+    hydro = run(with_spec(load_scenario(SCENARIO), contact_model="hydroelastic"), tmp_path, progress=False, plots=False)
+    s, point = hydro.summary, idic_run.summary
+    assert s["status"] == "ok" and s["free_rms_error_m"] <= 0.2e-3
+    assert abs(s["steady_force_n"] - s["steady_force_formula_n"]) <= 0.03 * s["steady_force_formula_n"]
+    assert s["steady_force_n"] == pytest.approx(point["steady_force_n"], rel=0.01)
+    assert s["steady_penetration_m"] == pytest.approx(2 * point["steady_penetration_m"], rel=0.1)
+    assert s["steady_force_n"] == pytest.approx(s["steady_force_true_n"], rel=0.005)
+

@@ -140,7 +140,7 @@ def test_manipulability_gradient_and_its_rate():
     g = manipulability_gradient(J, dJ)
     assert g[0] == pytest.approx(0.0, abs=1e-14)
     eps = 1e-5
-    m_of = lambda q: manipulability(jacobian_from_lengths(q))  # noqa: E731
+    m_of = lambda q: manipulability(jacobian_from_lengths(q))
     numeric = np.array([(m_of(q + e) - m_of(q - e)) / (2 * eps) for e in np.eye(3) * eps])
     np.testing.assert_allclose(g, numeric, atol=1e-6)
 
@@ -155,11 +155,11 @@ def test_manipulability_gradient_and_its_rate():
 def test_null_basis_and_null_jacobian_rates():
     q, v = np.array([0.3, 1.2, 0.9]), np.array([0.4, -0.7, 1.1])
     h = 1e-6
-    J = lambda q: jacobian_from_lengths(q)  # noqa: E731
+    J = lambda q: jacobian_from_lengths(q)
     J_dot = (J(q + h * v) - J(q - h * v)) / (2 * h)
     V_rate = null_space_basis_rate(J(q), J_dot)
     np.testing.assert_allclose(V_rate, (null_space_basis(J(q + h * v)) - null_space_basis(J(q - h * v))) / (2 * h), atol=1e-5)
-    W_of = lambda q: H_TEST + 0.3 * np.diag(np.sin(q))  # noqa: E731 (a configuration-dependent metric)
+    W_of = lambda q: H_TEST + 0.3 * np.diag(np.sin(q))
     W_dot = (W_of(q + h * v) - W_of(q - h * v)) / (2 * h)
     numeric = (null_jacobian(null_space_basis(J(q + h * v)), W_of(q + h * v)) - null_jacobian(null_space_basis(J(q - h * v)), W_of(q - h * v))) / (2 * h)
     np.testing.assert_allclose(null_jacobian_rate(null_space_basis(J(q)), V_rate, W_of(q), W_dot), numeric, atol=1e-5)

@@ -32,6 +32,7 @@ def _cli(*args, cwd=None):
         ("task: tactile_avoidance\navoidance: {target_angles_deg: [0, 0, 0]}", "avoidance.target_angles_deg"),
         ("task: tactile_avoidance\navoidance: {target_angles_deg: [0, 0, 0, 90], inertia_kg_m2: [0.1, 0, 0.1, 0.1]}", "avoidance.inertia_kg_m2"),
         ("task: tactile_avoidance\navoidance: {target_tip_m: [0.3, 0.1, -0.2]}", "avoidance.target_tip_m"),
+        ("arm: planar3\ntask: extended_impedance\nduration_s: 9\ntime_step_s: 0.00004\nextended_impedance: {controller: pid}", "extended_impedance.controller"),
     ],
 )
 def test_bad_input_names_the_key(tmp_path, text, key):

@@ -7,7 +7,14 @@ import dataclasses
 
 import numpy as np
 
-from tactile_drake.redundancy import DIAGNOSTICS_SIZE, IDIC, INERTIA, LAWS, WEIGHTINGS, impedance_command
+from tactile_drake.redundancy import (
+    DIAGNOSTICS_SIZE,
+    IDIC,
+    INERTIA,
+    LAWS,
+    WEIGHTINGS,
+    impedance_command,
+)
 from tactile_drake.rigid_arm_model import PlanarArmModel
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 
@@ -28,7 +35,9 @@ class ExtendedImpedanceController(DiscreteBlocksSystem):
 
     At each sample it reads the encoders and the wrist sensor, evaluates its own model of the arm
     (`PlanarArmModel`, parsed from the arm's model file) and computes the law's torque
-    (`redundancy.impedance_command`), which it holds until the next sample.
+    (`redundancy.impedance_command`), which it holds until the next sample. A discrete plant
+    updating at the same instant still steps once with the previous torque: a computation delay
+    of one plant step (40 us, 1 % of the seed's period).
 
     Args:
         model: the controller's model of the arm.

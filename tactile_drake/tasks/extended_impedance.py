@@ -15,12 +15,17 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.common import RandomDistribution
-from pydrake.systems.framework import DiagramBuilder
 from pydrake.multibody.plant import AddMultibodyPlant
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import RandomSource
 
 from tactile_drake.arms.parse import add_arm
-from tactile_drake.arms.planar3 import PLANAR3_LINK_LENGTHS_M, SENSOR_JOINT, TIP_BODY, TIP_SPHERE_RADIUS_M
+from tactile_drake.arms.planar3 import (
+    PLANAR3_LINK_LENGTHS_M,
+    SENSOR_JOINT,
+    TIP_BODY,
+    TIP_SPHERE_RADIUS_M,
+)
 from tactile_drake.arms.rigid import rigid_arm
 from tactile_drake.plotting import pyplot
 from tactile_drake.redundancy import (
@@ -38,14 +43,23 @@ from tactile_drake.rigid_arm_model import PlanarArmModel
 from tactile_drake.scenario import ExtendedImpedanceSpec, Scenario
 from tactile_drake.scoring import SUMMARY_KEYS, at_first
 from tactile_drake.station import Station, log_ports
-from tactile_drake.systems.extended_impedance_controller import ExtendedImpedanceController, ImpedanceGains
+from tactile_drake.systems.extended_impedance_controller import (
+    ExtendedImpedanceController,
+    ImpedanceGains,
+)
 from tactile_drake.systems.force_torque_sensor import WristForceTorqueSensor
 from tactile_drake.systems.joint_encoders import JointEncoders
 from tactile_drake.systems.tip_trajectory_source import TipTrajectorySource
 from tactile_drake.tasks import Task
 from tactile_drake.trajectories import CircleThenDwell
 from tactile_drake.truth import TRUTH, ContactTruth
-from tactile_drake.wall_contact import HYDROELASTIC, add_wall, calibrated_wall_modulus_pa, plant_config, set_tip_contact
+from tactile_drake.wall_contact import (
+    HYDROELASTIC,
+    add_wall,
+    calibrated_wall_modulus_pa,
+    plant_config,
+    set_tip_contact,
+)
 
 # The wrist sensor's normal force above this counts as contact, N (20 times its noise).
 CONTACT_THRESHOLD_N = 1.0
@@ -91,7 +105,7 @@ def build_extended_impedance(scenario: Scenario, meshcat=None) -> Station:
     tip = plant.GetBodyByName(TIP_BODY, instance)
     k_e = spec.contact_stiffness_n_per_m
     modulus = calibrated_wall_modulus_pa(k_e, TIP_SPHERE_RADIUS_M)[0] if spec.contact_model == HYDROELASTIC else None
-    set_tip_contact(plant, scene_graph, tip, spec.contact_model, k_e, TIP_SPHERE_RADIUS_M)
+    set_tip_contact(plant, scene_graph, tip, spec.contact_model, k_e)
     # The tip point is the sphere's centre: it meets the wall at wall_x_m when the sphere's
     # surface touches the wall's.
     add_wall(plant, spec.wall_x_m + TIP_SPHERE_RADIUS_M, spec.contact_model, k_e, modulus)
