@@ -13,7 +13,7 @@ import dataclasses
 import importlib
 import typing
 
-TASK_NAMES = ("press", "stiffness_probe", "tactile_avoidance", "minimum_impedance")
+TASK_NAMES = ("press", "stiffness_probe", "tactile_avoidance", "minimum_impedance", "extended_impedance")
 
 
 def _no_options(scenario) -> dict:
