@@ -5,11 +5,7 @@ import dataclasses
 
 import numpy as np
 
-
-def quintic(s):
-    """Minimum-jerk time scaling of s in [0, 1]: (value, d/ds, d2/ds2)."""
-    s = float(np.clip(s, 0.0, 1.0))
-    return 10 * s**3 - 15 * s**4 + 6 * s**5, 30 * s**2 - 60 * s**3 + 30 * s**4, 60 * s - 180 * s**2 + 120 * s**3
+from tactile_drake.trajectories import quintic_time_scaling
 
 
 @dataclasses.dataclass(frozen=True)
@@ -113,8 +109,8 @@ class Probing:
         base = start + k * self.step_m * radial
         for length, duration, direction in ((self.depth_m, self.down_s, down), (self.depth_m, self.up_s, -down), (self.step_m, self.step_s, radial)):
             if t < duration:
-                s, ds, dds = quintic(t / duration)
-                return base + length * s * direction, length * ds / duration * direction, length * dds / duration**2 * direction
+                s, s_dot, s_ddot = quintic_time_scaling(t, duration)
+                return base + length * s * direction, length * s_dot * direction, length * s_ddot * direction
             base = base + length * direction
             t -= duration
         return base, np.zeros(3), np.zeros(3)

@@ -19,7 +19,7 @@ from tactile_drake.runner import run
 from tactile_drake.scenario import ScenarioError, load_scenario, load_scenario_text
 from tactile_drake.systems.joint_stiction import JointStiction
 from tactile_drake.wam_dynamics import WamGeometry, WamModel, regressor, tip_bias_acceleration, tip_jacobian, tip_position_m, true_base_parameters
-from tactile_drake.wam_trajectories import Probing, Quadrant, quintic
+from tactile_drake.wam_trajectories import Probing, Quadrant
 
 from conftest import ROOT, full_tier_except
 
@@ -206,7 +206,6 @@ def test_least_squares_recovers_parameters_from_clean_synthetic_data():
 def test_trajectories_hand_worked():
     X, Xd, _ = Probing()(0.5 + 0.5)  # halfway down the first descent
     assert X[2] == pytest.approx(-0.25) and Xd[2] == pytest.approx(-1.875 * 0.10 / 1.0)
-    assert quintic(0.5)[0] == pytest.approx(0.5)
     quadrant = Quadrant()
     np.testing.assert_allclose(quadrant(quadrant.corner_times_s[1])[0], np.array(quadrant.corner_m) + [quadrant.a_m, 0, 0], atol=1e-12)
 
