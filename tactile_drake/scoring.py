@@ -67,6 +67,13 @@ def true_force_n(log: dict) -> np.ndarray:
     return log["contact_truth"][:, TRUTH["force_n"]]
 
 
+def base_summary(scenario, status: str, rtf: float) -> dict:
+    """Every key of SUMMARY_KEYS, None but the run's own: task, arm, duration, speed, status."""
+    summary = dict.fromkeys(SUMMARY_KEYS)
+    summary.update(task=scenario.task, arm=scenario.arm, duration_s=scenario.duration_s, real_time_factor=rtf, status=status)
+    return summary
+
+
 def common_contact_summary(scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
     """The keys every task fills the same way: detection, the touching link, force figures."""
     t = log["time_s"]
@@ -75,12 +82,8 @@ def common_contact_summary(scenario, station: Station, log: dict, status: str, r
     in_contact = force > 0
     flagged = log["contact_flags"].any(axis=1)
     flagged_momentum = log["momentum_contact_flags"].any(axis=1)
-    summary = dict.fromkeys(SUMMARY_KEYS)
+    summary = base_summary(scenario, status, rtf)
     summary.update(
-        task=scenario.task,
-        arm=scenario.arm,
-        duration_s=scenario.duration_s,
-        real_time_factor=rtf,
         contact_detected=bool(flagged.any()),
         first_contact_time_s=at_first(t, flagged),
         first_contact_time_true_s=at_first(t, in_contact),

@@ -10,7 +10,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from tactile_drake.arms.parse import add_arm
 from tactile_drake.arms.rigid import RigidArm, rigid_arm
-from tactile_drake.arms.wam import ACTIVE_JOINTS, COULOMB_FRICTION_NM, ROLL_JOINT
+from tactile_drake.arms.wam import ACTIVE_JOINTS, COULOMB_FRICTION_NM
 from tactile_drake.objects import add_object
 from tactile_drake.station import scale_resolution_hints
 from tactile_drake.systems.incremental_encoders import IncrementalEncoders

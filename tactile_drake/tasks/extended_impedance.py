@@ -41,7 +41,7 @@ from tactile_drake.redundancy import (
 )
 from tactile_drake.rigid_arm_model import PlanarArmModel
 from tactile_drake.scenario import ExtendedImpedanceSpec, Scenario
-from tactile_drake.scoring import SUMMARY_KEYS, at_first
+from tactile_drake.scoring import at_first, base_summary
 from tactile_drake.station import Station, log_ports
 from tactile_drake.systems.extended_impedance_controller import (
     ExtendedImpedanceController,
@@ -216,13 +216,8 @@ def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict
     desired_N = diag[:, DIAGNOSTICS["null_velocity_desired_rad_per_s"]]
     w = spec.impact_window_s
     window = (t >= t_contact - w) & (t <= t_contact + w) if t_contact is not None else np.zeros(len(t), bool)
-    summary = dict.fromkeys(SUMMARY_KEYS)
+    summary = base_summary(scenario, status, rtf)
     summary.update(
-        task=scenario.task,
-        arm=scenario.arm,
-        duration_s=scenario.duration_s,
-        real_time_factor=rtf,
-        status=status,
         contact_detected=bool(flagged.any()),
         first_contact_time_s=at_first(t, flagged),
         first_contact_time_true_s=t_contact,

@@ -19,7 +19,7 @@ from tactile_drake.identification import relative_errors
 from tactile_drake.minimum_impedance import FrictionModel, ImpedanceGains, inverse_kinematics_rad
 from tactile_drake.plotting import pyplot
 from tactile_drake.scenario import Scenario
-from tactile_drake.scoring import SUMMARY_KEYS, at_first
+from tactile_drake.scoring import at_first, base_summary
 from tactile_drake.station import Station, log_ports
 from tactile_drake.systems.minimum_impedance_controller import (
     COMPONENTS,
@@ -225,15 +225,10 @@ def summarize_minimum_impedance(scenario: Scenario, station: Station, log: dict,
     """The summary of a `minimum_impedance` run: the tracking error (free space) or the probing's
     forces, the torque components, and the identified model against the arm's truth."""
     spec = scenario.minimum_impedance
-    summary = dict.fromkeys(SUMMARY_KEYS)
+    summary = base_summary(scenario, status, rtf)
     t = log["time_s"]
     force = log["contact_truth"][:, TRUTH["force_n"]]
     summary.update(
-        task=scenario.task,
-        arm=scenario.arm,
-        duration_s=scenario.duration_s,
-        real_time_factor=rtf,
-        status=status,
         experiment=spec.experiment,
         controller=spec.controller,
         stiffness_n_per_m=spec.stiffness_n_per_m,
