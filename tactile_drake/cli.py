@@ -2,6 +2,7 @@
 
 import argparse
 import json
+import signal
 import sys
 from pathlib import Path
 
@@ -12,7 +13,13 @@ def _cmd_run(args) -> int:
     from tactile_drake.runner import run
     from tactile_drake.scenario import load_scenario
 
+    from tactile_drake.simulation import STOP_REQUEST
+
     scenario = load_scenario(args.scenario)
+    # SIGINT (Ctrl-C) and SIGTERM end a run at the simulation's next step: the summary (status
+    # interrupted) and the log up to that moment are written.
+    signal.signal(signal.SIGINT, STOP_REQUEST)
+    signal.signal(signal.SIGTERM, STOP_REQUEST)
     meshcat = None
     if args.meshcat or args.html:
         from pydrake.geometry import Meshcat, MeshcatParams
@@ -20,13 +27,17 @@ def _cmd_run(args) -> int:
         meshcat = Meshcat(MeshcatParams(host="localhost"))
         if args.meshcat:
             print(f"Meshcat is live at {meshcat.web_url()}")
-    result = run(
-        scenario,
-        args.out,
-        meshcat=meshcat,
-        html_path=args.html,
-        progress=not args.no_progress,
-    )
+    try:
+        result = run(
+            scenario,
+            args.out,
+            meshcat=meshcat,
+            html_path=args.html,
+            progress=not args.no_progress,
+        )
+    except KeyboardInterrupt as e:  # stopped in a task's preparation, before the run's own simulation
+        print(f"tactile-drake: interrupted before the run began ({e or 'signal'}); nothing written", file=sys.stderr)
+        return 130
     print(f"wrote {Path(args.out) / 'summary.json'} (status {result.summary['status']})")
     if args.html:
         print(f"wrote {args.html}")

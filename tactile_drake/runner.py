@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tactile_drake.files import plot_atomically, write_atomically
 from tactile_drake.scenario import Scenario, ScenarioError
 from tactile_drake.scoring import json_ready
 from tactile_drake.simulation import collect_log, simulate
@@ -45,12 +46,13 @@ def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True
     # duration_s is the bound; a run ends earlier, a settle time after its task is over.
     summary.update(options, end_time_s=end_s)
     summary = json_ready(summary)
-    (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
-    np.savez_compressed(out_dir / "log.npz", **log)
+    write_atomically(out_dir / "summary.json", lambda f: f.write((json.dumps(summary, indent=2, allow_nan=False) + "\n").encode()))
+    write_atomically(out_dir / "log.npz", lambda f: np.savez_compressed(f, **log))
     if plots:
-        task.plot(log, summary, out_dir, station)
+        plot_atomically(task, log, summary, out_dir, station)
     if html_path is not None and meshcat is not None:
         from tactile_drake.visualization import save_static_html
 
         save_static_html(meshcat, html_path)
     return RunResult(summary, log, station)
+

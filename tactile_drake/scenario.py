@@ -487,7 +487,7 @@ def load_scenario_text(text: str, source: str = "scenario") -> Scenario:
     except yaml.YAMLError as e:
         raise ScenarioError(f"{source}: not valid YAML: {str(e).splitlines()[0]}") from None
     if raw is None:
-        raw = {}
+        raise ScenarioError(f"{source}: empty (nothing but comments or blank lines); expected a YAML scenario with at least arm and task")
     check_schema(raw, Scenario, "")
     for obj in raw.get("objects") or []:
         if isinstance(obj.get("material"), dict):
@@ -502,10 +502,19 @@ def load_scenario_text(text: str, source: str = "scenario") -> Scenario:
 
 
 def load_scenario(path) -> Scenario:
-    """Loads and validates a scenario file."""
+    """Loads and validates a scenario file: ScenarioError (one line, naming the file) for one that
+    cannot be read, is not UTF-8 text, is empty, or does not fit the schema."""
     path = Path(path)
     try:
-        text = path.read_text()
+        data = path.read_bytes()
     except OSError as e:
         raise ScenarioError(f"{path}: cannot read: {e.strerror}") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ScenarioError(f"{path}: not a text file (byte {e.start} is not UTF-8); expected a YAML scenario") from None
+    if "\0" in text:
+        raise ScenarioError(f"{path}: not a text file (it holds NUL bytes); expected a YAML scenario")
+    if not text.strip():
+        raise ScenarioError(f"{path}: empty file; expected a YAML scenario with at least arm and task")
     return load_scenario_text(text, str(path))

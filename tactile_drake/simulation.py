@@ -17,14 +17,33 @@ from tactile_drake.station import Station
 SETTLE_S = 1.0
 
 
+class StopRequest:
+    """Set from a signal handler (SIGINT, SIGTERM: `tactile-drake run` installs them); the
+    simulation's monitor then ends the run at its next step with status `interrupted`, so that the
+    summary and the log up to that moment are written. A flag, not an exception raised wherever
+    the signal lands."""
+
+    def __init__(self):
+        self.signal = None
+
+    def __call__(self, signum, frame=None):
+        self.signal = signum
+
+    def is_set(self) -> bool:
+        return self.signal is not None
+
+
+STOP_REQUEST = StopRequest()
+
+
 def simulate(station: Station, duration_s: float, seed: int, progress: bool = True, settle_s: float = SETTLE_S):
     """Simulates from the station's default state, the noise seeded by `seed`, for `duration_s`
     at most: a monitor ends the run `settle_s` after the station's task is over (its `finished`
     test first holds), or as soon as the plant's state is not finite.
 
     Returns (status, wall time in s, simulator context); status is ok, diverged (the plant's state
-    went non-finite or the plant failed) or interrupted (Ctrl-C). The context's time is where the
-    run ended.
+    went non-finite or the plant failed) or interrupted (Ctrl-C, or `STOP_REQUEST` set by a
+    signal). The context's time is where the run ended.
     """
     simulator = Simulator(station.diagram)
     context = simulator.get_mutable_context()
@@ -77,6 +96,9 @@ class _Monitor:
         if self._bar is not None and t >= self._next_bar_s:
             self._bar.update(t)
             self._next_bar_s = t + self._bar_step_s
+        if STOP_REQUEST.is_set():
+            self.status = "interrupted"
+            return EventStatus.ReachedTermination(self._diagram, "stopped by a signal")
         if not np.isfinite(self._plant.GetPositionsAndVelocities(self._plant_context)).all():
             self.status = "diverged"
             return EventStatus.ReachedTermination(self._diagram, "the plant's state is not finite")

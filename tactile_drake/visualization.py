@@ -5,6 +5,8 @@ from pathlib import Path
 from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role
 from pydrake.multibody.meshcat import ContactVisualizer, ContactVisualizerParams
 
+from tactile_drake.files import write_atomically
+
 
 def add_meshcat(builder, plant, scene_graph, meshcat: Meshcat):
     """Draws the illustration geometry and the contact forces (red arrows, 10 N per metre)."""
@@ -24,5 +26,5 @@ def save_static_html(meshcat: Meshcat, path) -> Path:
     """Writes the recorded animation as one HTML file that opens with no network."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(meshcat.StaticHtml())
-    return path
+    html = meshcat.StaticHtml().encode()
+    return write_atomically(path, lambda f: f.write(html))

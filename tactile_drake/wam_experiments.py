@@ -82,6 +82,8 @@ def run_ramp(joint: int, direction: float, time_step_s: float, duration_s: float
     port = ramp.GetOutputPort("ramp")
     station = _station(builder, parts, loggers, lambda root: port.Eval(ramp.GetMyContextFromRoot(root))[2] > 0.5)
     status, _, context = simulate(station, duration_s, seed=0, progress=False, settle_s=0.0)
+    if status == "interrupted":
+        raise KeyboardInterrupt("the identification's ramp was interrupted")
     return breakaway_torque_nm(collect_log(station, context)["ramp"])
 
 
@@ -102,6 +104,8 @@ def run_excitation(time_step_s: float, duration_s: float = EXCITATION_DURATION_S
     loggers = {name: LogVectorOutput(port, builder, time_step_s) for name, port in ports.items()}
     station = _station(builder, parts, loggers)
     status, _, context = simulate(station, duration_s, seed=0, progress=False)
+    if status == "interrupted":
+        raise KeyboardInterrupt("the identification's excitation was interrupted")
     if status != "ok":
         raise RuntimeError(f"the identification's excitation ended {status}")
     return collect_log(station, context)

@@ -1,0 +1,103 @@
+"""Reliability (issue 17, first part): files that are not scenarios end in one line and exit 2;
+SIGINT and SIGTERM end a run with its summary (status interrupted) and its log; results are
+written atomically; the same seed gives the same summary in two processes, another seed not."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from tactile_drake.files import write_atomically
+from tactile_drake.scenario import ScenarioError, load_scenario
+
+from conftest import ROOT
+
+PRESS = ROOT / "examples" / "scenarios" / "press_sponge.yaml"
+TIMING_KEYS = {"real_time_factor"}
+
+
+def _cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "tactile_drake.cli", *args], capture_output=True, text=True, cwd=cwd)
+
+
+@pytest.mark.parametrize(
+    "content, message",
+    [
+        (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\xff\xfe", "not a text file"),
+        (b"arm: tsetserukou\x00\n", "not a text file"),
+        (b"", "empty file"),
+        (b"   \n# only a comment\n", "empty"),
+        (b"arm: [unclosed\n", "not valid YAML"),
+        (b"- just\n- a list\n", "expected a mapping"),
+    ],
+)
+def test_files_that_are_not_scenarios_end_in_one_line(tmp_path, content, message):
+    path = tmp_path / "scenario.yaml"
+    path.write_bytes(content)
+    with pytest.raises(ScenarioError, match=message):
+        load_scenario(path)
+    result = _cli("run", str(path), "--out", str(tmp_path / "out"))
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0] and "Traceback" not in result.stderr
+
+
+def test_a_missing_file_ends_in_one_line(tmp_path):
+    result = _cli("run", str(tmp_path / "nowhere.yaml"), "--out", str(tmp_path / "out"))
+    assert result.returncode == 2 and "cannot read" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_atomic_write_leaves_the_old_file_when_writing_fails(tmp_path):
+    path = tmp_path / "summary.json"
+    path.write_text("old")
+
+    def fail(f):
+        f.write(b"half")
+        raise RuntimeError("disk on fire")
+
+    with pytest.raises(RuntimeError):
+        write_atomically(path, fail)
+    assert path.read_text() == "old"
+    assert [p.name for p in tmp_path.iterdir()] == ["summary.json"]  # no temporary left behind
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_ends_the_run_with_its_summary_and_log(tmp_path, signum):
+    scenario = tmp_path / "long_press.yaml"
+    scenario.write_text(PRESS.read_text().replace("duration_s: 6.0", "duration_s: 120.0"))
+    out = tmp_path / "out"
+    process = subprocess.Popen([sys.executable, "-m", "tactile_drake.cli", "run", str(scenario), "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # Wait until the progress bar shows the simulation running, then signal.
+    deadline = time.monotonic() + 120.0
+    seen = ""
+    while time.monotonic() < deadline and "s sim" not in seen:
+        seen += process.stderr.read(1) or ""
+    assert "s sim" in seen, "the run never started"
+    time.sleep(2.0)
+    process.send_signal(signum)
+    stdout, stderr = process.communicate(timeout=120)
+    assert process.returncode == 1, stderr[-2000:]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "interrupted"
+    assert 0.0 < summary["end_time_s"] < 120.0
+    log = np.load(out / "log.npz")
+    assert len(log["time_s"]) > 1 and log["time_s"][-1] <= summary["end_time_s"] + 1e-9
+
+
+def test_the_same_seed_gives_the_same_summary_in_two_processes(tmp_path):
+    summaries = []
+    for name, seed in (("a", 3), ("b", 3), ("c", 4)):
+        scenario = tmp_path / f"{name}.yaml"
+        scenario.write_text(PRESS.read_text().replace("duration_s: 6.0", "duration_s: 1.5").replace("seed: 0", f"seed: {seed}"))
+        result = _cli("run", str(scenario), "--out", str(tmp_path / name), "--no-progress")
+        assert result.returncode == 0, result.stderr[-2000:]
+        summaries.append(json.loads((tmp_path / name / "summary.json").read_text()))
+        summaries[-1]["log"] = np.load(tmp_path / name / "log.npz")["measured_torque_nm"]
+    same = [{k: v for k, v in s.items() if k not in TIMING_KEYS and k != "log"} for s in summaries]
+    assert same[0] == same[1]
+    np.testing.assert_array_equal(summaries[0]["log"], summaries[1]["log"])
+    assert not np.array_equal(summaries[0]["log"], summaries[2]["log"])  # another seed, other noise
