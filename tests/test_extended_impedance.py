@@ -64,8 +64,10 @@ def idic_run(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def identity_run(tmp_path_factory):
+    """W = I up to 0.5 s past the first impact (what its test reads), to keep the tier short;
+    examples/extended_impedance.py runs it whole."""
     scenario = with_spec(load_scenario(SCENARIO), controller="general", weighting="identity")
-    return run(scenario, tmp_path_factory.mktemp("identity"), progress=False, plots=False)
+    return run(dataclasses.replace(scenario, duration_s=3.2), tmp_path_factory.mktemp("identity"), progress=False, plots=False)
 
 
 # --- The wall's contact --------------------------------------------------------------------
@@ -221,10 +223,11 @@ def test_w_identity_null_motion_jumps_at_impact(idic_run, identity_run):
     assert i["lambda_e_offdiagonal_rel"] > 0.1
     assert i["free_rms_error_m"] <= 0.2e-3
     # Both climb the manipulability the same way before the wall.
-    t = idic_run.log["time_s"]
+    t = identity_run.log["time_s"]
     before = (t > 0.1) & (t < 2.5)
     m = DIAGNOSTICS["manipulability_m2"]
-    np.testing.assert_allclose(idic_run.log["diagnostics"][before, m], identity_run.log["diagnostics"][before, m], rtol=0.02)
+    np.testing.assert_allclose(idic_run.log["diagnostics"][: len(t)][before, m], identity_run.log["diagnostics"][before, m], rtol=0.02)
+    assert np.array_equal(idic_run.log["time_s"][: len(t)], t)
 
 
 def test_plot_and_true_tip(idic_run, tmp_path):
