@@ -1,6 +1,7 @@
 """Simulating a built station: the Simulator with a progress bar and a monitor that ends the run
 when its task is over or the plant diverged, and the loggers' data as arrays."""
 
+import sys
 import time
 
 import numpy as np
@@ -35,11 +36,27 @@ class StopRequest:
 
 STOP_REQUEST = StopRequest()
 
+# No joint of these arms turns this fast (the motor sides' reflected rates included, the fastest
+# commanded motion is under 5 rad/s): beyond it the simulation has diverged, finite or not.
+MAX_JOINT_SPEED_RAD_PER_S = 200.0
+
+
+def divergence(state, num_positions: int, max_speed_rad_per_s: float = MAX_JOINT_SPEED_RAD_PER_S):
+    """Why the plant's state [q; v] cannot be physical, in a few words, or None."""
+    state = np.asarray(state)
+    if not np.isfinite(state).all():
+        return "the plant's state is not finite"
+    speed = np.abs(state[num_positions:]).max(initial=0.0)
+    if speed > max_speed_rad_per_s:
+        return f"a joint turns at {speed:.3g} rad/s, beyond the {max_speed_rad_per_s:g} rad/s no arm here reaches"
+    return None
+
 
 def simulate(station: Station, duration_s: float, seed: int, progress: bool = True, settle_s: float = SETTLE_S):
     """Simulates from the station's default state, the noise seeded by `seed`, for `duration_s`
     at most: a monitor ends the run `settle_s` after the station's task is over (its `finished`
-    test first holds), or as soon as the plant's state is not finite.
+    test first holds), or as soon as the plant's state is not finite or not physical
+    (`divergence`).
 
     Returns (status, wall time in s, simulator context); status is ok, diverged (the plant's state
     went non-finite or the plant failed) or interrupted (Ctrl-C, or `STOP_REQUEST` set by a
@@ -99,9 +116,11 @@ class _Monitor:
         if STOP_REQUEST.is_set():
             self.status = "interrupted"
             return EventStatus.ReachedTermination(self._diagram, "stopped by a signal")
-        if not np.isfinite(self._plant.GetPositionsAndVelocities(self._plant_context)).all():
+        reason = divergence(self._plant.GetPositionsAndVelocities(self._plant_context), self._plant.num_positions())
+        if reason is not None:
             self.status = "diverged"
-            return EventStatus.ReachedTermination(self._diagram, "the plant's state is not finite")
+            print(f"\nsimulation stopped at {t:.3f} s: {reason}", file=sys.stderr)
+            return EventStatus.ReachedTermination(self._diagram, reason)
         if self._finished is not None:
             if self.finished_at_s is None and self._finished(root_context):
                 self.finished_at_s = t

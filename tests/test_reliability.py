@@ -101,3 +101,12 @@ def test_the_same_seed_gives_the_same_summary_in_two_processes(tmp_path):
     assert same[0] == same[1]
     np.testing.assert_array_equal(summaries[0]["log"], summaries[1]["log"])
     assert not np.array_equal(summaries[0]["log"], summaries[2]["log"])  # another seed, other noise
+
+
+def test_divergence_names_what_is_not_physical():
+    from tactile_drake.simulation import divergence
+
+    assert divergence([0.1, 0.2, 1.0, -2.0], 2) is None
+    assert "not finite" in divergence([0.1, np.nan, 0.0, 0.0], 2)
+    assert "rad/s" in divergence([0.1, 0.2, 0.0, 350.0], 2)
+
