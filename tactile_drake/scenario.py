@@ -363,6 +363,8 @@ def validate(scenario: Scenario) -> Scenario:
             raise ScenarioError(f"{where}.material{suffix}: {e}") from None
     if not 0 < scenario.sensor.period_s <= 0.01:
         raise ScenarioError("sensor.period_s: must be in (0, 0.01] s")
+    if not 0 <= scenario.sensor.quantization_bits <= 32:
+        raise ScenarioError(f"sensor.quantization_bits: expected 0 (off) to 32 bits, got {scenario.sensor.quantization_bits}")
     _SECTION_CHECKS[scenario.task](scenario, arm_description(scenario.arm).num_joints)
     return scenario
 
@@ -403,6 +405,12 @@ def _validate_avoidance(scenario: Scenario, num_joints: int) -> None:
         _check_lengths(avoidance, "avoidance", ("target_angles_deg",), num_joints)
     if avoidance.target_tip_m and (len(avoidance.target_tip_m) != 3 or avoidance.target_tip_m[1] != 0):
         raise ScenarioError(f"avoidance.target_tip_m: expected [x, 0, z] in the arm's plane, got {avoidance.target_tip_m}")
+    elastic = arm_description(scenario.arm).elastic
+    if avoidance.target_tip_m and elastic is not None:
+        reach = elastic.upper_arm_length_m + elastic.forearm_length_m
+        distance = math.hypot(avoidance.target_tip_m[0], avoidance.target_tip_m[2])
+        if distance >= reach:
+            raise ScenarioError(f"avoidance.target_tip_m: {distance:.3f} m from the shoulder, out of the arm's reach ({reach:.3f} m)")
     if avoidance.elbow_sign not in (1.0, -1.0):
         raise ScenarioError(f"avoidance.elbow_sign: expected 1 or -1, got {avoidance.elbow_sign!r}")
     _check_positive(avoidance, "avoidance", ("approach_speed_deg_per_s", "speed_deg_per_s", "probe_speed_deg_per_s", "target_tolerance_m"))

@@ -46,6 +46,17 @@ def test_files_that_are_not_scenarios_end_in_one_line(tmp_path, content, message
     assert len(lines) == 1 and message in lines[0] and "Traceback" not in result.stderr
 
 
+@pytest.mark.parametrize("text, key", [
+    ("sensor: {quantization_bits: -3}", "sensor.quantization_bits"),
+    ("task: tactile_avoidance\navoidance: {target_tip_m: [0.5, 0, -0.4]}", "avoidance.target_tip_m"),
+])
+def test_values_the_types_allow_but_the_arm_cannot(text, key):
+    from tactile_drake.scenario import load_scenario_text
+
+    with pytest.raises(ScenarioError, match=key):
+        load_scenario_text(text)
+
+
 def test_a_missing_file_ends_in_one_line(tmp_path):
     result = _cli("run", str(tmp_path / "nowhere.yaml"), "--out", str(tmp_path / "out"))
     assert result.returncode == 2 and "cannot read" in result.stderr and "Traceback" not in result.stderr
