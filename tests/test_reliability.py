@@ -57,6 +57,17 @@ def test_values_the_types_allow_but_the_arm_cannot(text, key):
         load_scenario_text(text)
 
 
+def test_an_object_in_the_arm_at_the_start_is_an_error(tmp_path):
+    """The press's sponge raised 8.5 cm, into the forearm: one line naming the object, exit 2."""
+    scenario = tmp_path / "overlap.yaml"
+    scenario.write_text(PRESS.read_text().replace("position_m: [0.12, 0.0, -0.385]", "position_m: [0.12, 0.0, -0.30]"))
+    result = _cli("run", str(scenario), "--out", str(tmp_path / "out"))
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "objects[0].position_m" in lines[0] and "overlaps the arm's forearm" in lines[0]
+    assert not (tmp_path / "out" / "summary.json").exists()
+
+
 def test_a_missing_file_ends_in_one_line(tmp_path):
     result = _cli("run", str(tmp_path / "nowhere.yaml"), "--out", str(tmp_path / "out"))
     assert result.returncode == 2 and "cannot read" in result.stderr and "Traceback" not in result.stderr
