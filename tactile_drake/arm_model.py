@@ -17,11 +17,10 @@ Newton-Euler gravity forces, which `planar_gravity_torque_nm` is tested against.
 """
 
 import numpy as np
-from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable, SpatialInertia
 
 from tactile_drake.arms.elastic import elastic_arm, set_arm_angles
-from tactile_drake.arms.parse import add_arm
+from tactile_drake.arms.parse import arm_model_plant
 
 
 def planar_gravity_torque_nm(theta1, theta4, m1, m2, l1, l_m2, l_m4, g=9.81):
@@ -44,9 +43,7 @@ class ArmModel:
     """
 
     def __init__(self, arm_name: str = "tsetserukou", mass_scale: float = 1.0, com_offset_m: float = 0.0):
-        plant = MultibodyPlant(0.0)
-        instance = add_arm(plant, arm_name)
-        plant.Finalize()
+        plant, instance = arm_model_plant(arm_name)
         self._plant = plant
         self._arm = elastic_arm(plant, instance)
         self._context = plant.CreateDefaultContext()

@@ -12,7 +12,6 @@ from tactile_drake.scenario import ScenarioError
 def _cmd_run(args) -> int:
     from tactile_drake.runner import run
     from tactile_drake.scenario import load_scenario
-
     from tactile_drake.simulation import STOP_REQUEST
 
     scenario = load_scenario(args.scenario)

@@ -7,10 +7,9 @@ import dataclasses
 
 import numpy as np
 from pydrake.autodiffutils import ExtractGradient, InitializeAutoDiff
-from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable
 
-from tactile_drake.arms.parse import add_arm
+from tactile_drake.arms.parse import arm_model_plant
 from tactile_drake.arms.planar3 import SENSOR_TO_TIP_M, TIP_BODY
 from tactile_drake.arms.rigid import rigid_arm
 
@@ -40,9 +39,7 @@ class PlanarArmModel:
     """
 
     def __init__(self, arm_name: str = "planar3"):
-        plant = MultibodyPlant(0.0)
-        instance = add_arm(plant, arm_name)
-        plant.Finalize()
+        plant, instance = arm_model_plant(arm_name)
         self._plant = plant
         self._arm = rigid_arm(plant, instance)
         self._context = plant.CreateDefaultContext()

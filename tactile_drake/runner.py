@@ -57,4 +57,3 @@ def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True
 
         save_static_html(meshcat, html_path)
     return RunResult(summary, log, station)
-

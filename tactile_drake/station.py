@@ -175,14 +175,23 @@ def finish(builder, scenario, parts: ArmParts, observers, logs: dict, meshcat, f
     period = scenario.sensor.period_s
     loggers = log_common(builder, period, parts, *observers)
     log_ports(builder, loggers, logs, period)
+    return built_station(builder, scenario, parts.plant, parts.scene_graph, parts.arm, parts.objects, loggers, meshcat, final_ports=final_ports, finished=finished)
+
+
+def built_station(builder, scenario, plant, scene_graph, arm, objects, loggers: dict, meshcat, camera=None, final_ports: dict | None = None, finished=None) -> Station:
+    """The end of any task's builder, whatever its arm: Meshcat (where given; `camera` is a
+    (position, target) pair in metres, or None for the default view), the build, its name
+    (`<task>_<arm>`) and the Station."""
     visualizer = None
     if meshcat is not None:
         from tactile_drake.visualization import add_meshcat
 
-        visualizer = add_meshcat(builder, parts.plant, parts.scene_graph, meshcat)
+        visualizer = add_meshcat(builder, plant, scene_graph, meshcat)
+        if camera is not None:
+            meshcat.SetCameraPose(*camera)
     diagram = builder.Build()
     diagram.set_name(f"{scenario.task}_{scenario.arm}")
-    return Station(diagram, parts.plant, parts.arm, parts.objects, loggers, visualizer, dict(final_ports or {}), finished)
+    return Station(diagram, plant, arm, objects, loggers, visualizer, dict(final_ports or {}), finished)
 
 
 def entry_in(port, index: int, values):

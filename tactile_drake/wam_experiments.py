@@ -19,11 +19,11 @@ from tactile_drake.identification import (
     least_squares,
     stacked_regression,
 )
-from tactile_drake.simulation import collect_log, simulate
-from tactile_drake.station import Station
+from tactile_drake.simulation import SETTLE_S, collect_log, simulate
+from tactile_drake.station import Station, entry_in
 from tactile_drake.systems.coulomb_ramp import CoulombRamp, breakaway_torque_nm
 from tactile_drake.systems.minimum_impedance_controller import JointPdGravity, JointReference
-from tactile_drake.wam_dynamics import NUM_INERTIAL, WamModel
+from tactile_drake.wam_dynamics import BASE_PARAMETER_NAMES, WamModel
 from tactile_drake.wam_station import add_wam_plant, connect_actuation, set_wam_start
 
 # The stiff joint PD that holds joints during the ramps and drives the excitation, per controlled
@@ -52,19 +52,17 @@ class Identification:
     ramp_coulomb_nm: np.ndarray  # from the ramps
     breakaway_nm: np.ndarray  # (joint, up/down)
 
-    def model(self, noisy: bool = False) -> WamModel:
-        return WamModel(self.base_parameters_noisy if noisy else self.base_parameters)
 
-    def viscous_nm_s_per_rad(self, noisy: bool = False) -> np.ndarray:
-        return (self.base_parameters_noisy if noisy else self.base_parameters)[NUM_INERTIAL:]
-
-    def coulomb(self, noisy: bool = False) -> np.ndarray:
-        return self.coulomb_noisy_nm if noisy else self.coulomb_nm
-
-
-def _station(builder, parts, loggers, finished=None) -> Station:
-    diagram = builder.Build()
-    return Station(diagram, parts.plant, parts.arm, parts.objects, loggers, None, {}, finished)
+def _run(builder, parts, loggers: dict, duration_s: float, what: str, finished=None, settle_s: float = SETTLE_S) -> dict:
+    """Builds and simulates one identification experiment: its log; KeyboardInterrupt if a signal
+    stopped it, RuntimeError if it diverged."""
+    station = Station(builder.Build(), parts.plant, parts.arm, parts.objects, loggers, None, {}, finished)
+    status, _, context = simulate(station, duration_s, seed=0, progress=False, settle_s=settle_s)
+    if status == "interrupted":
+        raise KeyboardInterrupt(f"the identification's {what} was interrupted")
+    if status != "ok":
+        raise RuntimeError(f"the identification's {what} ended {status}")
+    return collect_log(station, context)
 
 
 def run_ramp(joint: int, direction: float, time_step_s: float, duration_s: float = 40.0) -> float:
@@ -78,13 +76,10 @@ def run_ramp(joint: int, direction: float, time_step_s: float, duration_s: float
     for port in ("joint_angles_rad", "joint_velocities_rad_per_s"):
         builder.Connect(parts.encoders.GetOutputPort(port), ramp.GetInputPort(port))
     connect_actuation(builder, parts, ramp.GetOutputPort("actuation_nm"))
-    loggers = {"ramp": LogVectorOutput(ramp.GetOutputPort("ramp"), builder, time_step_s)}
     port = ramp.GetOutputPort("ramp")
-    station = _station(builder, parts, loggers, lambda root: port.Eval(ramp.GetMyContextFromRoot(root))[2] > 0.5)
-    status, _, context = simulate(station, duration_s, seed=0, progress=False, settle_s=0.0)
-    if status == "interrupted":
-        raise KeyboardInterrupt("the identification's ramp was interrupted")
-    return breakaway_torque_nm(collect_log(station, context)["ramp"])
+    loggers = {"ramp": LogVectorOutput(port, builder, time_step_s)}
+    log = _run(builder, parts, loggers, duration_s, "ramp", finished=entry_in(port, 2, (1.0,)), settle_s=0.0)
+    return breakaway_torque_nm(log["ramp"])
 
 
 def run_excitation(time_step_s: float, duration_s: float = EXCITATION_DURATION_S) -> dict:
@@ -94,7 +89,7 @@ def run_excitation(time_step_s: float, duration_s: float = EXCITATION_DURATION_S
     parts = add_wam_plant(builder, time_step_s)
     set_wam_start(parts, excitation_rad(0.0)[0])
     reference = builder.AddNamedSystem("excitation", JointReference(excitation_rad))
-    known_only = WamModel(np.zeros(10))  # the weighed forearm's part: all that is known beforehand
+    known_only = WamModel(np.zeros(len(BASE_PARAMETER_NAMES)))  # the weighed forearm's part: all that is known beforehand
     pd = builder.AddNamedSystem("joint_pd", JointPdGravity(known_only, HOLD_STIFFNESS_NM_PER_RAD, HOLD_DAMPING_NM_S_PER_RAD))
     for port in ("joint_angles_rad", "joint_velocities_rad_per_s"):
         builder.Connect(parts.encoders.GetOutputPort(port), pd.GetInputPort(port))
@@ -102,13 +97,7 @@ def run_excitation(time_step_s: float, duration_s: float = EXCITATION_DURATION_S
     connect_actuation(builder, parts, pd.GetOutputPort("actuation_nm"))
     ports = {"plant_state": parts.plant.get_state_output_port(), "torque_nm": pd.GetOutputPort("actuation_nm"), "encoder_angles_rad": parts.encoders.GetOutputPort("joint_angles_rad")}
     loggers = {name: LogVectorOutput(port, builder, time_step_s) for name, port in ports.items()}
-    station = _station(builder, parts, loggers)
-    status, _, context = simulate(station, duration_s, seed=0, progress=False)
-    if status == "interrupted":
-        raise KeyboardInterrupt("the identification's excitation was interrupted")
-    if status != "ok":
-        raise RuntimeError(f"the identification's excitation ended {status}")
-    return collect_log(station, context)
+    return _run(builder, parts, loggers, duration_s, "excitation")
 
 
 def fit_excitation(log: dict, coulomb_nm=None, noise: MeasurementNoise | None = None, seed: int = 0, samples: int = SAMPLES) -> np.ndarray:
@@ -148,11 +137,12 @@ def identify(time_step_s: float = 0.001, noise: MeasurementNoise = MeasurementNo
     breakaway = np.array([[run_ramp(j, d, time_step_s) for d in (1.0, -1.0)] for j in range(3)])
     log = run_excitation(time_step_s)
     clean, noisy = fit_excitation(log), fit_excitation(log, None, noise, seed)
+    n = len(BASE_PARAMETER_NAMES)
     return Identification(
-        base_parameters=clean[:10],
-        base_parameters_noisy=noisy[:10],
-        coulomb_nm=clean[10:],
-        coulomb_noisy_nm=noisy[10:],
+        base_parameters=clean[:n],
+        base_parameters_noisy=noisy[:n],
+        coulomb_nm=clean[n:],
+        coulomb_noisy_nm=noisy[n:],
         ramp_coulomb_nm=coulomb_from_ramps(breakaway[:, 0], breakaway[:, 1]),
         breakaway_nm=breakaway,
     )

@@ -17,3 +17,12 @@ def add_arm(plant: MultibodyPlant, name: str = "tsetserukou") -> object:
     (instance,) = make_parser(plant).AddModels(url=description.model_url)
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(description.base_frame, instance), RigidTransform())
     return instance
+
+
+def arm_model_plant(name: str):
+    """A continuous MultibodyPlant holding only the arm `name`, finalized: a controller's or a
+    score's own model of the arm. Returns (plant, model instance)."""
+    plant = MultibodyPlant(0.0)
+    instance = add_arm(plant, name)
+    plant.Finalize()
+    return plant, instance

@@ -4,6 +4,7 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from tactile_drake.friction import bristle_step, stick_slip_torque_nm
+from tactile_drake.systems.array_cache import declare_array_cache
 
 
 class JointStiction(LeafSystem):
@@ -41,22 +42,25 @@ class JointStiction(LeafSystem):
         self._d = np.broadcast_to(np.asarray(bristle_damping_nm_s_per_rad, float), (n,)).copy()
         self._state_port = self.DeclareVectorInputPort("plant_state", self._nq + self._nv)
         self._bristle = self.DeclareDiscreteState(n)  # bristle deflection z, rad
+        # One bristle step per plant step, shared by the output (which the plant reads) and the
+        # update: [the new deflection z, the friction torque on the stiction joints].
+        self._step = declare_array_cache(self, "step", 2 * n, self._calc_step, [self._state_port.ticket(), self.xd_ticket()])
         self.DeclarePeriodicDiscreteUpdateEvent(time_step_s, 0.0, self._update)
         self.DeclareVectorOutputPort("generalized_force_nm", self._nv, self._calc)
         self.DeclareStateOutputPort("bristle_rad", self._bristle)
 
-    def _step(self, context):
+    def _calc_step(self, context, value):
         v = self._state_port.Eval(context)[self._nq + self._v_index]
         z = context.get_discrete_state(self._bristle).value()
         z_next, slipping = bristle_step(z, v, self._h, self._S, self._k)
-        return z_next, slipping, v
+        value.set_value(np.concatenate([z_next, stick_slip_torque_nm(z_next, slipping, v, self._k, self._d)]))
 
     def _update(self, context, discrete_state):
-        z_next, _, _ = self._step(context)
-        discrete_state.get_mutable_vector(self._bristle).SetFromVector(z_next)
+        n = len(self._v_index)
+        discrete_state.get_mutable_vector(self._bristle).SetFromVector(self._step.Eval(context)[:n])
 
     def _calc(self, context, output):
-        z_next, slipping, v = self._step(context)
+        n = len(self._v_index)
         force = np.zeros(self._nv)
-        force[self._v_index] = stick_slip_torque_nm(z_next, slipping, v, self._k, self._d)
+        force[self._v_index] = self._step.Eval(context)[n:]
         output.SetFromVector(force)

@@ -2,22 +2,14 @@
 gravity compensation. The shoulder roll is held by the plant's own stiff PD (wam_station)."""
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.framework import LeafSystem
 
 from tactile_drake.arms.wam import ACTIVE_JOINTS
 from tactile_drake.minimum_impedance import ImpedanceGains, joint_reference, torque_components_nm
-from tactile_drake.wam_dynamics import tip_position_m
+from tactile_drake.systems.array_cache import declare_array_cache
 
 # The order of the components in the `torque_components_nm` output, three joints each.
 COMPONENTS = ("gravity", "friction", "dynamics", "pd")
-
-
-def declare_array_cache(system: LeafSystem, name: str, size: int, calc, prerequisites):
-    """A cache entry holding a numpy array of `size`, computed by calc(context, abstract value)
-    once per change of `prerequisites` (tickets), for outputs that share one computation."""
-    producer = ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(size)), calc=calc)
-    return system.DeclareCacheEntry(name, producer, prerequisites_of_calc=set(prerequisites))
 
 
 class MinimumImpedanceController(LeafSystem):
@@ -32,8 +24,6 @@ class MinimumImpedanceController(LeafSystem):
         actuation_nm: the four joint torques (N m).
         torque_components_nm: gravity, friction, dynamics and PD terms of the three controlled
             joints (`COMPONENTS`, 12 values, N m): the seed's Fig. 4.
-        tip_target_m: X_o (m).
-        tip_estimate_m: the tip by the model's kinematics at the encoders' angles (m).
     """
 
     def __init__(self, model, friction, gains: ImpedanceGains, target):
@@ -41,11 +31,10 @@ class MinimumImpedanceController(LeafSystem):
         self._model, self._friction, self._gains, self._target = model, friction, gains, target
         self._angles = self.DeclareVectorInputPort("joint_angles_rad", 4)
         self._rates = self.DeclareVectorInputPort("joint_velocities_rad_per_s", 4)
-        self._components = declare_array_cache(self, "components", 12, self._calc_components, [self.all_input_ports_ticket(), self.time_ticket()])
+        size = 3 * len(COMPONENTS)
+        self._components = declare_array_cache(self, "components", size, self._calc_components, [self.all_input_ports_ticket(), self.time_ticket()])
         self.DeclareVectorOutputPort("actuation_nm", 4, self._calc_actuation)
-        self.DeclareVectorOutputPort("torque_components_nm", 3 * len(COMPONENTS), self._calc_component_output)
-        self.DeclareVectorOutputPort("tip_target_m", 3, lambda context, out: out.SetFromVector(self._target(context.get_time())[0]))
-        self.DeclareVectorOutputPort("tip_estimate_m", 3, self._calc_tip)
+        self.DeclareVectorOutputPort("torque_components_nm", size, self._calc_component_output)
 
     def _calc_components(self, context, value):
         q, qd = self._angles.Eval(context), self._rates.Eval(context)
@@ -60,9 +49,6 @@ class MinimumImpedanceController(LeafSystem):
         torque = np.zeros(4)
         torque[ACTIVE_JOINTS] = self._components.Eval(context).reshape(len(COMPONENTS), 3).sum(axis=0)
         output.SetFromVector(torque)
-
-    def _calc_tip(self, context, output):
-        output.SetFromVector(tip_position_m(self._angles.Eval(context)[ACTIVE_JOINTS], self._model.geometry))
 
 
 class JointReference(LeafSystem):

@@ -41,8 +41,8 @@ from tactile_drake.redundancy import (
 )
 from tactile_drake.rigid_arm_model import PlanarArmModel
 from tactile_drake.scenario import ExtendedImpedanceSpec, Scenario
-from tactile_drake.scoring import at_first, base_summary
-from tactile_drake.station import Station, log_ports
+from tactile_drake.scoring import at_first, base_summary, true_force_n
+from tactile_drake.station import Station, built_station, log_ports
 from tactile_drake.systems.extended_impedance_controller import (
     ExtendedImpedanceController,
     ImpedanceGains,
@@ -52,7 +52,7 @@ from tactile_drake.systems.joint_encoders import JointEncoders
 from tactile_drake.systems.tip_trajectory_source import TipTrajectorySource
 from tactile_drake.tasks import Task
 from tactile_drake.trajectories import CircleThenDwell
-from tactile_drake.truth import TRUTH, ContactTruth
+from tactile_drake.truth import ContactTruth
 from tactile_drake.wall_contact import (
     HYDROELASTIC,
     add_wall,
@@ -145,15 +145,7 @@ def build_extended_impedance(scenario: Scenario, meshcat=None) -> Station:
         "force_S_n": sensor.GetOutputPort("force_S_n"),
         "contact_truth": truth.GetOutputPort("truth"),
     }, spec.log_period_s)
-    visualizer = None
-    if meshcat is not None:
-        from tactile_drake.visualization import add_meshcat
-
-        visualizer = add_meshcat(builder, plant, scene_graph, meshcat)
-        meshcat.SetCameraPose([0.45, -0.6, 1.3], [0.45, 0.0, 0.0])
-    diagram = builder.Build()
-    diagram.set_name(f"{scenario.task}_{scenario.arm}")
-    return Station(diagram, plant, arm, [], loggers, visualizer)
+    return built_station(builder, scenario, plant, scene_graph, arm, [], loggers, meshcat, camera=([0.45, -0.6, 1.3], [0.45, 0.0, 0.0]))
 
 
 def true_tip_m(station: Station, log: dict) -> np.ndarray:
@@ -201,8 +193,7 @@ def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict
     spec = scenario.extended_impedance
     t = log["time_s"]
     diag = log["diagnostics"]
-    truth = log["contact_truth"]
-    true_force = truth[:, TRUTH["force_n"]]
+    true_force = true_force_n(log)
     sensor_force = diag[:, DIAGNOSTICS["force_W_n"]][:, 0]  # the normal (x) force, world frame
     tip = true_tip_m(station, log)
     error = np.linalg.norm(log["tip_desired"][:, :2] - tip, axis=1)
@@ -300,7 +291,7 @@ def plot_extended_impedance(log: dict, summary: dict, out_dir, station: Station)
     ax.legend(fontsize=7)
     ax = axes[2, 1]
     ax.plot(t, diag[:, DIAGNOSTICS["force_W_n"]][:, 0], "C0", lw=1, label="wrist sensor (x)")
-    ax.plot(t, log["contact_truth"][:, TRUTH["force_n"]], "C3--", lw=1, label="truth")
+    ax.plot(t, true_force_n(log), "C3--", lw=1, label="truth")
     ax.axhline(summary["steady_force_formula_n"], color="k", lw=0.6, ls=":", label="K_d K_e (x_d - x_w) / (K_d + alpha K_e)")
     ax.set_ylabel("normal force [N]")
     ax.set_title("(f) contact force")

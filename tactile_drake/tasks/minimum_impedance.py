@@ -7,20 +7,19 @@ summary and its plots."""
 from pathlib import Path
 
 import numpy as np
-from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Multiplexer
 from scipy.signal import butter, lfilter
 
-from tactile_drake.arms.parse import add_arm
+from tactile_drake.arms.parse import arm_model_plant
 from tactile_drake.arms.wam import ACTIVE_JOINTS, COULOMB_FRICTION_NM, VISCOUS_FRICTION_NM_S_PER_RAD
 from tactile_drake.identification import relative_errors
 from tactile_drake.minimum_impedance import FrictionModel, ImpedanceGains, inverse_kinematics_rad
 from tactile_drake.plotting import pyplot
 from tactile_drake.scenario import Scenario
-from tactile_drake.scoring import at_first, base_summary
-from tactile_drake.station import Station, log_ports
+from tactile_drake.scoring import at_first, base_summary, true_force_n
+from tactile_drake.station import Station, built_station, log_ports
 from tactile_drake.systems.minimum_impedance_controller import (
     COMPONENTS,
     JointPdGravity,
@@ -29,8 +28,8 @@ from tactile_drake.systems.minimum_impedance_controller import (
     task_space_reference,
 )
 from tactile_drake.tasks import Task
-from tactile_drake.truth import TRUTH
 from tactile_drake.wam_dynamics import (
+    BASE_PARAMETER_NAMES,
     GRAVITY_PARAMETERS,
     NUM_INERTIAL,
     SEED_BASE_PARAMETERS,
@@ -47,7 +46,7 @@ from tactile_drake.wam_trajectories import Probing, Quadrant, Sinusoid
 # The seed's Fig. 3a: RMS over one period (8 s) after t = 8 s, the run starting from rest at
 # t = -2 s, so over run time 10-18 s.
 SINUSOID = Sinusoid()
-SINUSOID_WINDOW_S = (10.0, 18.0)
+SINUSOID_WINDOW_S = (8.0 - SINUSOID.start_s, 8.0 - SINUSOID.start_s + SINUSOID.period_s)
 QUADRANT = Quadrant()
 FORCE_FILTER_HZ = 100.0  # the seed's force plots are filtered at 100 Hz
 LOG_PERIOD_S = 0.001
@@ -95,9 +94,7 @@ def controller_model(scenario: Scenario, options: dict):
 
 
 def _truth_of_plant() -> np.ndarray:
-    plant = MultibodyPlant(0.0)
-    instance = add_arm(plant, "wam")
-    plant.Finalize()
+    plant, instance = arm_model_plant("wam")
     return true_base_parameters(plant, plant.CreateDefaultContext(), instance)
 
 
@@ -154,24 +151,14 @@ def build_minimum_impedance(scenario: Scenario, meshcat=None, **options) -> Stat
     )
     loggers = {}
     log_ports(builder, loggers, logs, LOG_PERIOD_S)
-    visualizer = None
-    if meshcat is not None:
-        from tactile_drake.visualization import add_meshcat
-
-        visualizer = add_meshcat(builder, parts.plant, parts.scene_graph, meshcat)
-        meshcat.SetCameraPose([0.6, -1.6, 0.3], [0.5, 0.0, -0.2])
-    diagram = builder.Build()
-    diagram.set_name(f"{scenario.task}_{scenario.arm}")
-    return Station(diagram, parts.plant, parts.arm, parts.objects, loggers, visualizer, {}, None)
+    return built_station(builder, scenario, parts.plant, parts.scene_graph, parts.arm, parts.objects, loggers, meshcat, camera=([0.6, -1.6, 0.3], [0.5, 0.0, -0.2]))
 
 
 def _stock_inverse_dynamics(natural_frequency_rad_per_s: float):
     """Drake's InverseDynamicsController on an exact model of the arm (its own plant): joint
     PD at the natural frequency, critically damped, no integral term. It has no Coulomb friction
     compensation."""
-    model = MultibodyPlant(0.0)
-    add_arm(model, "wam")
-    model.Finalize()
+    model, _ = arm_model_plant("wam")
     w = natural_frequency_rad_per_s
     kp, kd = np.full(4, w**2), np.full(4, 2.0 * w)
     return InverseDynamicsController(model, kp, np.zeros(4), kd, True)
@@ -188,7 +175,7 @@ def filtered_force_n(log: dict, cutoff_hz: float = FORCE_FILTER_HZ) -> np.ndarra
     seed's force plots."""
     t = log["time_s"]
     b, a = butter(2, cutoff_hz, fs=1.0 / (t[1] - t[0]))
-    return lfilter(b, a, log["contact_truth"][:, TRUTH["force_n"]])
+    return lfilter(b, a, true_force_n(log))
 
 
 def tracking_errors_m(scenario: Scenario, log: dict) -> np.ndarray:
@@ -198,23 +185,23 @@ def tracking_errors_m(scenario: Scenario, log: dict) -> np.ndarray:
     return np.linalg.norm(tip_trajectory(log) - X_o, axis=1)
 
 
-def probing_cycle_figures(scenario: Scenario, log: dict, cycle: int = 0) -> dict:
+def probing_cycle_figures(scenario: Scenario, log: dict, filtered_n, cycle: int = 0) -> dict:
     """The impact peak (filtered force's maximum), the impulse and the force after the impact
     over probing cycle `cycle`. The first (0) starts from rest above the block, the same at every
     K; a later one starts wherever the last left the arm, which at low K stiction holds
-    centimetres off the path (at K = 125 N/m the cap stays 1.6 cm low, at 5 N/m 6 cm high)."""
+    centimetres off the path (at K = 125 N/m the cap stays 1.6 cm low, at 5 N/m 6 cm high).
+    `filtered_n` is `filtered_force_n(log)`."""
     target = experiment_target(scenario)
     t = log["time_s"]
     window = (t >= target.cycle_start_s(cycle)) & (t < target.cycle_start_s(cycle + 1))
-    force = filtered_force_n(log)
-    raw = log["contact_truth"][:, TRUTH["force_n"]]
+    raw = true_force_n(log)
     if not window.any() or raw[window].max() <= 0:
         return {"impact_peak_force_n": 0.0, "impulse_per_cycle_n_s": 0.0, "force_after_impact_n": 0.0}
     inside = np.flatnonzero(window)
     touch = inside[np.argmax(raw[inside] > 0)]
     after = window & (t >= t[touch] + 0.1) & (raw > 0)
     return {
-        "impact_peak_force_n": float(force[window].max()),
+        "impact_peak_force_n": float(filtered_n[window].max()),
         "impulse_per_cycle_n_s": float(np.trapezoid(raw[window], t[window])),
         "force_after_impact_n": float(raw[after].mean()) if after.any() else 0.0,
         "impact_time_s": float(t[touch]),
@@ -227,14 +214,14 @@ def summarize_minimum_impedance(scenario: Scenario, station: Station, log: dict,
     spec = scenario.minimum_impedance
     summary = base_summary(scenario, status, rtf)
     t = log["time_s"]
-    force = log["contact_truth"][:, TRUTH["force_n"]]
+    force, filtered = true_force_n(log), filtered_force_n(log)
     summary.update(
         experiment=spec.experiment,
         controller=spec.controller,
         stiffness_n_per_m=spec.stiffness_n_per_m,
         contact_detected=None,  # this controller senses no contact; it only limits its force
         first_contact_time_s=at_first(t, force > 0),
-        max_contact_force_n=float(filtered_force_n(log).max()),
+        max_contact_force_n=float(filtered.max()),
         contact_impulse_n_s=float(np.trapezoid(force, t)),
     )
     errors = tracking_errors_m(scenario, log)
@@ -246,7 +233,7 @@ def summarize_minimum_impedance(scenario: Scenario, station: Station, log: dict,
         summary["quadrant_max_error_m"] = float(errors[window].max())
     else:
         window = np.zeros(len(t), dtype=bool)  # the probing is scored by its forces, not tracking
-        summary.update(probing_cycle_figures(scenario, log))
+        summary.update(probing_cycle_figures(scenario, log, filtered))
     summary["rms_tracking_error_m"] = float(np.sqrt(np.mean(errors[window] ** 2))) if window.any() else None
     if "torque_components_nm" in log:
         parts = log["torque_components_nm"].reshape(len(t), len(COMPONENTS), 3)
@@ -263,13 +250,16 @@ def identification_summary(station: Station, found) -> dict:
     context = station.plant.CreateDefaultContext()
     truth = true_base_parameters(station.plant, context, station.arm.model_instance)
     noisy = relative_errors(found.base_parameters_noisy, truth)
-    gravity = [list(noisy.values())[i] for i in GRAVITY_PARAMETERS]
+
+    def coulomb_error(estimate):
+        return float(np.max(np.abs(estimate - COULOMB_FRICTION_NM) / COULOMB_FRICTION_NM))
+
     return {
         "identification_base_max_rel_error": max(relative_errors(found.base_parameters, truth).values()),
         "identification_base_max_rel_error_noisy": max(noisy.values()),
-        "identification_gravity_max_rel_error_noisy": max(gravity),
-        "coulomb_max_rel_error": float(np.max(np.abs(found.ramp_coulomb_nm - COULOMB_FRICTION_NM) / COULOMB_FRICTION_NM)),
-        "coulomb_fit_max_rel_error": float(np.max(np.abs(found.coulomb_nm - COULOMB_FRICTION_NM) / COULOMB_FRICTION_NM)),
+        "identification_gravity_max_rel_error_noisy": max(noisy[BASE_PARAMETER_NAMES[i]] for i in GRAVITY_PARAMETERS),
+        "coulomb_max_rel_error": coulomb_error(found.ramp_coulomb_nm),
+        "coulomb_fit_max_rel_error": coulomb_error(found.coulomb_nm),
     }
 
 
