@@ -267,7 +267,9 @@ def check_schema(value, schema, path: str) -> None:
             raise ScenarioError(f"{path or 'scenario'}: expected a mapping, got {value!r}")
         hints = typing.get_type_hints(schema)
         for key, item in value.items():
-            where = f"{path}.{key}" if path else str(key)
+            # A key with a line break or other unprintable text is quoted: the error stays one line.
+            shown = str(key) if isinstance(key, str) and key.isprintable() and key else repr(key)
+            where = f"{path}.{shown}" if path else shown
             if key not in hints:
                 raise ScenarioError(
                     f"{where}: unknown key; expected one of {', '.join(hints)}"
