@@ -59,7 +59,9 @@ class ArmModel:
                 )
         self._forearm = plant.GetBodyByName("forearm", instance)
         self._v = np.zeros(plant.num_velocities())
-        self._q_set = None  # the link angles the context holds (see _set)
+        self._zero_v = np.zeros(self._arm.num_joints)
+        self._q_set = None  # the bytes of the link angles the context holds (see _set)
+        self._v_set = self._zero_v.tobytes()  # and of the link rates
         self._at_q = {}  # results that depend on those angles alone, until they change
 
     @property
@@ -69,16 +71,20 @@ class ArmModel:
     def _set(self, link_angles_rad, link_velocities_rad_per_s=None):
         """Puts the model at these angles and rates (0 if None). Unchanged values leave the
         context alone, so that Drake's caches (poses, Jacobians, the mass matrix) still hold:
-        several systems evaluate one model at the same angles in a tick."""
+        several systems evaluate one model at the same angles in a tick. (The comparison is of
+        the values' bytes: np.array_equal costs more than the rest of a cached call.)"""
         q = np.asarray(link_angles_rad, dtype=float)
-        v = np.zeros(len(q)) if link_velocities_rad_per_s is None else np.asarray(link_velocities_rad_per_s, dtype=float)
-        if self._q_set is None or not np.array_equal(q, self._q_set):
+        key = q.tobytes()
+        if key != self._q_set:
             set_arm_angles(self._plant, self._context, self._arm, q)
-            self._q_set = q.copy()
+            self._q_set = key
             self._at_q.clear()
-        if not np.array_equal(v, self._v[self._arm.link_v]):
+        v = self._zero_v if link_velocities_rad_per_s is None else np.asarray(link_velocities_rad_per_s, dtype=float)
+        key = v.tobytes()
+        if key != self._v_set:
             self._v[self._arm.link_v] = v
             self._plant.SetVelocities(self._context, self._v)
+            self._v_set = key
 
     def torque_nm(self, link_angles_rad) -> np.ndarray:
         """The torque each joint's sensor carries to hold the links still at these angles."""
@@ -101,23 +107,39 @@ class ArmModel:
         self._set(link_angles_rad, link_velocities_rad_per_s)
         return self._plant.CalcBiasTerm(self._context)[self._arm.link_v]
 
+    def _forearm_at_q(self):
+        """At the angles set: the elbow's position, the forearm's axis direction (elbow to tip, a
+        unit vector) and the translational Jacobians of the axis points 0 and 1 m from the
+        elbow, computed once per set of angles. A point's Jacobian is linear in its place in the
+        body, so every other point's follows from these two (`forearm_point_jacobian`)."""
+        if "forearm" not in self._at_q:
+            X = self._forearm.EvalPoseInWorld(self._context)
+            # The forearm's frame has its z axis pointing back from the tip (the tip at -L z).
+            axis = -X.rotation().matrix()[:, 2]
+            jacobians = [
+                self._plant.CalcJacobianTranslationalVelocity(
+                    self._context,
+                    JacobianWrtVariable.kV,
+                    self._forearm.body_frame(),
+                    [0.0, 0.0, -d],
+                    self._plant.world_frame(),
+                    self._plant.world_frame(),
+                )[:, self._arm.link_v]
+                for d in (0.0, 1.0)
+            ]
+            self._at_q["forearm"] = (X.translation().copy(), axis, jacobians[0], jacobians[1] - jacobians[0])
+        return self._at_q["forearm"]
+
     def forearm_line_m(self, link_angles_rad):
         """The forearm's axis in the world: (elbow, tip) positions, as seed 000 eqs. (8), (7)."""
         self._set(link_angles_rad)
-        X = self._forearm.EvalPoseInWorld(self._context)
-        return X.translation().copy(), X.multiply([0.0, 0.0, -self._arm.params.forearm_length_m])
+        elbow, axis, _, _ = self._forearm_at_q()
+        return elbow.copy(), elbow + self._arm.params.forearm_length_m * axis
 
     def forearm_point_jacobian(self, link_angles_rad, distance_from_elbow_m):
         """The point on the forearm's axis at this distance from the elbow, in the world, and its
         translational Jacobian with respect to the link angles (3 x n)."""
         self._set(link_angles_rad)
-        p_F = np.array([0.0, 0.0, -distance_from_elbow_m])
-        J = self._plant.CalcJacobianTranslationalVelocity(
-            self._context,
-            JacobianWrtVariable.kV,
-            self._forearm.body_frame(),
-            p_F,
-            self._plant.world_frame(),
-            self._plant.world_frame(),
-        )
-        return self._forearm.EvalPoseInWorld(self._context).multiply(p_F), J[:, self._arm.link_v]
+        elbow, axis, J0, dJ = self._forearm_at_q()
+        d = float(distance_from_elbow_m)
+        return elbow + d * axis, J0 + d * dJ

@@ -3,18 +3,20 @@ intersection of successive link lines (seed 000 section III-C, eqs. 7-8): plain 
 
 import numpy as np
 
+from tactile_drake.vector3 import cross
+
 
 def perpendicular_basis(axis):
     """Two unit vectors perpendicular to `axis` and to each other."""
     a = np.asarray(axis, dtype=float)
     a = a / np.linalg.norm(a)
     helper = np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    b1 = np.cross(a, helper)
+    b1 = cross(a, helper)
     b1 /= np.linalg.norm(b1)
-    return np.column_stack([b1, np.cross(a, b1)])
+    return np.column_stack([b1, cross(a, b1)])
 
 
-def _fit_along_link(A0, A1, b, d):
+def fit_along_link(A0, A1, b, d):
     """For each d: the least-squares force (two components in the basis perpendicular to the
     axis) for tau = A(d) f with A(d) = A0 + d A1, and the residual |A f - b|."""
     A = A0[None] + d[:, None, None] * A1[None]  # len(d) x n x 2
@@ -28,17 +30,78 @@ def _fit_along_link(A0, A1, b, d):
     return residual, f0, f1
 
 
-def locate_on_link(external_torque_nm, jacobian_at_0, jacobian_at_1, axis_W, length_m, weights=None, samples=2001, stride=40):
+def _mul(a, b):
+    """The product of two polynomials given as ascending coefficient lists (plain floats: for
+    these few coefficients numpy's per-call cost is larger than the arithmetic)."""
+    out = [0.0] * (len(a) + len(b) - 1)
+    for i, x in enumerate(a):
+        for j, y in enumerate(b):
+            out[i + j] += x * y
+    return out
+
+
+def _add(a, b, scale=1.0):
+    """a + scale * b, ascending coefficient lists."""
+    out = list(a) + [0.0] * max(0, len(b) - len(a))
+    for i, y in enumerate(b):
+        out[i] += scale * y
+    return out
+
+
+def _derivative(a):
+    return [i * x for i, x in enumerate(a)][1:]
+
+
+def _value(a, x):
+    total = 0.0
+    for c in reversed(a):
+        total = total * x + c
+    return total
+
+
+def fit_polynomials(A0, A1, b):
+    """For A(d) = A0 + d A1 (n x 2) and the least-squares f of A f = b at each d:
+    H(d) = A^T A = P + d Q + d^2 R and g(d) = A^T b = u + d v, and with them D = det H and
+    N = g^T adj(H) g, each of degree 4, so that |A f - b|^2 = b.b - N(d) / D(d) and
+    f = adj(H) g / D. Returns (H as [[h00, h01], h11] coefficient lists, g0, g1, N, D)."""
+    P, R = A0.T @ A0, A1.T @ A1
+    Q = A0.T @ A1 + A1.T @ A0
+    u, v = A0.T @ b, A1.T @ b
+    h00, h01, h11 = ([float(P[i, j]), float(Q[i, j]), float(R[i, j])] for i, j in ((0, 0), (0, 1), (1, 1)))
+    g0, g1 = [float(u[0]), float(v[0])], [float(u[1]), float(v[1])]
+    D = _add(_mul(h00, h11), _mul(h01, h01), -1.0)
+    N = _add(_add(_mul(_mul(g0, g0), h11), _mul(_mul(g0, g1), h01), -2.0), _mul(_mul(g1, g1), h00))
+    return (h00, h01, h11), g0, g1, N, D
+
+
+def stationary_distances_m(N, D) -> np.ndarray:
+    """The real d where N / D is stationary: the roots of N' D - N D'. Its d^7 terms cancel
+    (4 N_4 D_4 - 4 N_4 D_4), so it is of degree 6; its roots are the eigenvalues of its
+    companion matrix."""
+    S = _add(_mul(_derivative(N), D), _mul(N, _derivative(D)), -1.0)[:7]
+    while len(S) > 1 and S[-1] == 0.0:
+        S.pop()
+    if len(S) < 2:
+        return np.zeros(0)
+    k = len(S) - 1
+    companion = np.zeros((k, k))
+    companion[1:, :-1] = np.eye(k - 1)
+    companion[:, -1] = -np.asarray(S[:-1]) / S[-1]
+    roots = np.linalg.eigvals(companion)
+    return roots.real[np.abs(roots.imag) <= 1e-9 * np.maximum(1.0, np.abs(roots.real))]
+
+
+def locate_on_link(external_torque_nm, jacobian_at_0, jacobian_at_1, axis_W, length_m, weights=None):
     """The point on a link's axis, and the force perpendicular to the axis, that best explain the
     external joint torques: tau_ext = J(d)^T F, with J(d) = J0 + d (J1 - J0) the translational
     Jacobian of the axis point d metres along the link (linear in d), F perpendicular to the axis.
     For a contact force along the surface normal, a point on the axis and the surface point it
     covers have the same moment, so d is the contact's distance along the link.
 
-    d is the best of `samples` points evenly spaced over the link, found by a bounded local
-    search: every `stride`-th point first, then every point within `stride` of the best of those
-    (2 stride + samples / stride fits instead of `samples`; the same point wherever the residual
-    has one minimum within any `stride` points, as it has for a single contact).
+    d is found in closed form: with the force fitted by least squares at each d, the residual is
+    b.b - N(d) / D(d) (`fit_polynomials`), least at an end of the link or where N / D is
+    stationary (`stationary_distances_m`, the real roots of a degree-6 polynomial). The best of
+    the ends and the roots between them is the global best over [0, length]: no grid.
 
     Args:
         external_torque_nm: tau_ext, one per joint.
@@ -46,8 +109,6 @@ def locate_on_link(external_torque_nm, jacobian_at_0, jacobian_at_1, axis_W, len
         axis_W: the link's unit axis direction (from its joint toward its end).
         length_m: the link's length; d is searched in [0, length].
         weights: per-joint weights of the fit (e.g. 1 / sensor full scale).
-        samples: the points over the link; stride: the coarse search's spacing, in points (1
-            searches every point).
     Returns:
         (d in m, F in N as a 3-vector, relative residual |W (J^T F - tau)| / |W tau|).
     """
@@ -57,15 +118,21 @@ def locate_on_link(external_torque_nm, jacobian_at_0, jacobian_at_1, axis_W, len
     A0 = (jacobian_at_0.T @ B) * w[:, None]  # n x 2
     A1 = ((jacobian_at_1 - jacobian_at_0).T @ B) * w[:, None]
     b = tau * w
-    d = np.linspace(0.0, length_m, samples)
-    coarse = np.unique(np.append(np.arange(0, samples, max(stride, 1)), samples - 1))
-    residual, _, _ = _fit_along_link(A0, A1, b, d[coarse])
-    centre = int(coarse[int(np.argmin(residual))])
-    near = np.arange(max(centre - stride, 0), min(centre + stride, samples - 1) + 1)
-    residual, f0, f1 = _fit_along_link(A0, A1, b, d[near])
-    best = int(np.argmin(residual))
-    force = B @ np.array([f0[best], f1[best]])
-    return float(d[near[best]]), force, float(residual[best] / max(np.linalg.norm(b), 1e-12))
+    (h00, h01, h11), g0, g1, N, D = fit_polynomials(A0, A1, b)
+    bb = float(b @ b)
+    best_d, best_r2 = 0.0, np.inf
+    for d in [0.0, float(length_m), *(float(r) for r in stationary_distances_m(N, D) if 0.0 < r < length_m)]:
+        det = _value(D, d)
+        r2 = bb - _value(N, d) / det if abs(det) >= 1e-18 else bb
+        if r2 < best_r2:
+            best_d, best_r2 = d, r2
+    d = best_d
+    a00, a01, a11, c0, c1 = _value(h00, d), _value(h01, d), _value(h11, d), _value(g0, d), _value(g1, d)
+    det = a00 * a11 - a01 * a01
+    det = det if abs(det) >= 1e-18 else 1e-18
+    f = np.array([(a11 * c0 - a01 * c1) / det, (a00 * c1 - a01 * c0) / det])
+    residual = float(np.linalg.norm((A0 + d * A1) @ f - b))
+    return d, B @ f, residual / max(np.sqrt(bb), 1e-12)
 
 
 def force_at_point(external_torque_nm, jacobian, weights=None):

@@ -25,6 +25,8 @@ arm: V is the unit vector along the generalised cross product of J's rows (see
 
 import numpy as np
 
+from tactile_drake.vector3 import cross
+
 # --- Kinematic decomposition (seed 002, section 3.1) -------------------------------------------
 
 
@@ -48,7 +50,7 @@ def null_space_basis(J):
     J = np.asarray(J, dtype=float)
     if J.shape != (2, 3):
         raise ValueError(f"null_space_basis: expected a 2 x 3 Jacobian (one degree of redundancy), got {J.shape}")
-    c = np.cross(J[0], J[1])
+    c = cross(J[0], J[1])
     return (c / np.linalg.norm(c))[:, None]
 
 
@@ -56,8 +58,8 @@ def null_space_basis_rate(J, J_dot):
     """V' along the motion, for V of `null_space_basis`: with c = J_1 x J_2,
     c' = J_1' x J_2 + J_1 x J_2' and V' = (I - V V^T) c' / |c|."""
     J, J_dot = np.asarray(J, dtype=float), np.asarray(J_dot, dtype=float)
-    c = np.cross(J[0], J[1])
-    c_dot = np.cross(J_dot[0], J[1]) + np.cross(J[0], J_dot[1])
+    c = cross(J[0], J[1])
+    c_dot = cross(J_dot[0], J[1]) + cross(J[0], J_dot[1])
     norm = np.linalg.norm(c)
     v = c / norm
     return ((c_dot - v * (v @ c_dot)) / norm)[:, None]

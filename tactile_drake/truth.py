@@ -9,6 +9,7 @@ from pydrake.systems.framework import LeafSystem
 
 from tactile_drake.contact_probe import ContactProbe
 from tactile_drake.objects import PlacedObject, outward_normal_O
+from tactile_drake.vector3 import cross
 
 # Layout of the truth vector, by name: the total force the world exerts on the arm, its magnitude,
 # the contact's centre of pressure (see centre_of_pressure), the mean contact normal pointing into
@@ -99,9 +100,9 @@ def centre_of_pressure(forces, moments, points, weights):
     For a large, curved (soft) contact the area centroid of the surface lies off that line."""
     centroid = weights @ points
     total = forces.sum(axis=0)
-    moment = np.sum(np.cross(points - centroid, forces), axis=0) + moments.sum(axis=0)
+    moment = np.sum(cross(points - centroid, forces), axis=0) + moments.sum(axis=0)
     norm2 = total @ total
-    return centroid + np.cross(total, moment) / norm2 if norm2 > 0 else centroid
+    return centroid + cross(total, moment) / norm2 if norm2 > 0 else centroid
 
 
 def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W, push_W=None, tip: bool = False):

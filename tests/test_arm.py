@@ -93,3 +93,20 @@ def test_spring_stiffness_gives_seed_k_r():
     # Both springs in series at mid-forearm, elbow at 90 degrees: of the order of k_r.
     k = forearm_contact_stiffness_n_per_m([0, 0, 0, np.pi / 2], 0.12)
     assert 1000 < k < 10000
+
+
+def test_forearm_point_and_jacobian_by_finite_differences():
+    """The model's point d along the forearm lies on its axis, and its Jacobian (from the two
+    computed at 0 and 1 m) matches central differences of the point's position."""
+    model = ArmModel()
+    link, d, h = np.radians([25.0, 10.0, -15.0, 70.0]), 0.137, 1e-6
+    point, J = model.forearm_point_jacobian(link, d)
+    elbow, tip = model.forearm_line_m(link)
+    np.testing.assert_allclose(point, elbow + d * (tip - elbow) / np.linalg.norm(tip - elbow), atol=1e-12)
+    assert np.linalg.norm(tip - elbow) == pytest.approx(model.arm.params.forearm_length_m)
+    for i in range(4):
+        step = np.zeros(4)
+        step[i] = h
+        ahead, _ = model.forearm_point_jacobian(link + step, d)
+        behind, _ = model.forearm_point_jacobian(link - step, d)
+        np.testing.assert_allclose((ahead - behind) / (2 * h), J[:, i], atol=1e-7)

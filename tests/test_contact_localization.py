@@ -5,6 +5,7 @@ import pytest
 
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.contact_localization import (
+    fit_along_link,
     force_at_point,
     is_tip_contact,
     line_intersection,
@@ -12,6 +13,7 @@ from tactile_drake.contact_localization import (
     perpendicular_basis,
     planar_contact_distance_m,
     side_reading_of_tip_force_m,
+    stationary_distances_m,
 )
 
 
@@ -235,9 +237,10 @@ def test_offset_noise_over_the_turn_between_paired_lines():
     assert partner_line(stored[3:], line(3.0)[1], np.radians(2.0)) is None
 
 
-@pytest.mark.parametrize("d_true", [0.0, 0.013, 0.05, 0.12, 0.19, 0.241])
-def test_bounded_search_finds_the_full_grid_point(model, d_true):
-    """The coarse-then-local search returns the point that searching all 2001 points would."""
+@pytest.mark.parametrize("d_true", [-0.03, 0.0, 0.013, 0.05, 0.12, 0.19, 0.241, 0.27])
+def test_closed_form_finds_the_dense_grid_point(model, d_true):
+    """The closed form's d is the best of 200001 points over the link, to within their spacing,
+    and fits at least as well; a push beyond either end is placed at that end."""
     link = np.radians([30.0, 5.0, -10.0, 60.0])
     _, J0 = model.forearm_point_jacobian(link, 0.0)
     _, J1 = model.forearm_point_jacobian(link, 1.0)
@@ -246,8 +249,23 @@ def test_bounded_search_finds_the_full_grid_point(model, d_true):
     J = J0 + d_true * (J1 - J0)
     push = np.cross(axis, [0.0, 1.0, 0.0])
     tau = J.T @ (2.0 * push / np.linalg.norm(push)) + np.array([0.003, -0.002, 0.001, 0.002])
-    fast = locate_on_link(tau, J0, J1, axis, 0.241)
-    full = locate_on_link(tau, J0, J1, axis, 0.241, stride=1)
-    assert fast[0] == full[0]
-    np.testing.assert_array_equal(fast[1], full[1])
-    assert fast[2] == full[2]
+    weights = 1.0 / np.array([12.5, 10.5, 4.5, 4.5])
+    d, force, residual = locate_on_link(tau, J0, J1, axis, 0.241, weights)
+    B = perpendicular_basis(axis)
+    A0, A1 = (J0.T @ B) * weights[:, None], ((J1 - J0).T @ B) * weights[:, None]
+    grid = np.linspace(0.0, 0.241, 200001)
+    fits, f0, f1 = fit_along_link(A0, A1, tau * weights, grid)
+    best = int(np.argmin(fits))
+    assert d == pytest.approx(grid[best], abs=0.241 / 200000)
+    assert residual <= fits[best] / np.linalg.norm(tau * weights) + 1e-12
+    np.testing.assert_allclose(force, B @ [f0[best], f1[best]], atol=1e-4)
+    assert d == pytest.approx(min(max(d_true, 0.0), 0.241), abs=2e-3)
+
+
+def test_stationary_points_of_a_hand_worked_ratio():
+    """N = 1 + d^2 over D = 1: N' D - N D' = 2 d, one stationary point, at 0."""
+    roots = stationary_distances_m([1.0, 0.0, 1.0], [1.0])
+    np.testing.assert_allclose(roots, [0.0], atol=1e-12)
+    # N = d^2, D = d^2 - 2 d + 2: N' D - N D' = 2 d (d^2 - 2 d + 2) - d^2 (2 d - 2) = -2 d^2 + 4 d,
+    # roots 0 and 2.
+    np.testing.assert_allclose(sorted(stationary_distances_m([0.0, 0.0, 1.0], [2.0, -2.0, 1.0])), [0.0, 2.0], atol=1e-12)

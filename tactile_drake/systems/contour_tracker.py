@@ -19,6 +19,7 @@ from tactile_drake.contour_following import (
 from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS, indentation_from_estimate_m
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.systems.joint_impedance_controller import stiffness_for_class
+from tactile_drake.vector3 import cross
 
 # The stages, in the order a run passes them (blocked: the upper arm met the object).
 FREE, BACK_OFF, PROBE, FOLLOW, REACHED, FAULT, BLOCKED = range(7)
@@ -212,7 +213,7 @@ class ContourTracker(DiscreteBlocksSystem):
     def _side_normal(self, link):
         """g = J_c^T n at the middle of the forearm, n its side's normal in the arm's plane."""
         elbow, tip = self._model.forearm_line_m(link)
-        normal = np.cross([0.0, 1.0, 0.0], tip - elbow)
+        normal = cross([0.0, 1.0, 0.0], tip - elbow)
         _, J = self._model.forearm_point_jacobian(link, 0.5 * np.linalg.norm(tip - elbow))
         return contact_normal_in_joint_space(J, normal / np.linalg.norm(normal))
 

@@ -37,8 +37,10 @@ class DiscreteBlocksSystem(LeafSystem):
         return self.DeclareVectorOutputPort(port_name, 1, calc, {self.xd_ticket()})
 
     def _read_blocks(self, context) -> dict:
-        x = context.get_discrete_state_vector().value()
-        return {name: x[part].copy() for name, part in self._blocks.items()}
+        """name -> the block's values: views of one copy of the state (the blocks do not
+        overlap), so that writing into one changes neither the context nor another block."""
+        x = context.get_discrete_state_vector().value().copy()
+        return {name: x[part] for name, part in self._blocks.items()}
 
     def _write_blocks(self, discrete_state, blocks: dict) -> None:
         x = discrete_state.get_mutable_vector().get_mutable_value()
