@@ -5,7 +5,7 @@ shipped scenario with our systems, then the same plant, objects, contact model a
 with our systems replaced by a stock C++ stand-in (`stock_stand_in`), side by side in one
 process, several times: the real-time factor of each, their ratio, and the cost of each of our
 systems per tick (`per_system_us`). The scaling study times the press over 5-60 s simulated,
-with 1, 5 and 20 untouched objects in the scene, and the sponge log at three hydroelastic
+with 1, 5 and 20 untouched objects in the scene, 20 objects for 60 s (the load case), and the sponge log at three hydroelastic
 resolutions. Nothing here is a timed test: machines are noisy, so only ratios measured side by
 side mean anything.
 """
@@ -202,7 +202,7 @@ QUICK_DURATION_S = 0.6
 def scaling(repeats: int = 1, quick: bool = False) -> dict:
     """Cost against simulated time (the press, which holds its force to the end: wall time per
     simulated second, peak memory of a fresh process, and the logs' own size), against the number
-    of untouched objects, and the sponge log at three hydroelastic resolution hints (speed, and
+    of untouched objects, under load (`load_run`: 20 objects for 60 s), and the sponge log at three hydroelastic resolution hints (speed, and
     what the coarser or finer contact does to the force and the contour)."""
     press = shipped_scenario("press")
     durations = (QUICK_DURATION_S, 2 * QUICK_DURATION_S) if quick else DURATIONS_S
@@ -232,6 +232,7 @@ def scaling(repeats: int = 1, quick: bool = False) -> dict:
         scenario.objects = scenario.objects + [_far_sphere(i) for i in range(count - 1)]
         by_objects[str(count)] = {"wall_s": float(np.median([run_ours(scenario)[0].wall_s for _ in range(repeats)]))}
     by_resolution = {}
+    load = load_run(LOAD_OBJECTS, QUICK_DURATION_S if quick else LOAD_DURATION_S)
     for scale in RESOLUTION_SCALES:
         scenario = shipped_scenario("tactile_avoidance")
         scenario.objects[0].material = "sponge"
@@ -257,8 +258,49 @@ def scaling(repeats: int = 1, quick: bool = False) -> dict:
         # peak memory less the logs' own size, largest less smallest (MB)
         "memory_beyond_logs_growth_mb": float(max(rss) - min(rss)),
         "objects": by_objects,
+        "load": load,
         "resolution_hint_scale": by_resolution,
     }
+
+
+# The load case: this many objects in the scene (one pressed, the rest untouched) for this long.
+LOAD_OBJECTS = 20
+LOAD_DURATION_S = 60.0
+
+
+def load_run(count: int, duration_s: float) -> dict:
+    """The press with `count` objects in the scene for `duration_s`, in a fresh process: its
+    status, wall time, and its peak memory beside that of the same scene over a tenth of the time
+    (flat memory: the growth is the logs' own size, `log_mb_beyond_a_tenth`)."""
+    press = shipped_scenario("press")
+    log_bytes_per_s = _log_width(press) * 8 / press.sensor.period_s
+    code = (
+        "import tempfile, time\nfrom tactile_drake.bench_tasks import shipped_scenario, _far_sphere\n"
+        "from tactile_drake.runner import run\n"
+        "s = shipped_scenario('press'); s.duration_s = {duration}\n"
+        f"s.objects = s.objects + [_far_sphere(i) for i in range({count - 1})]\n"
+        "start = time.perf_counter(); r = run(s, tempfile.mkdtemp(), progress=False, plots=False)\n"
+        "print(r.summary['status'], r.summary['end_time_s'], time.perf_counter() - start)"
+    )
+    short, full = (_fresh_run(code.format(duration=d)) for d in (duration_s / 10.0, duration_s))
+    return {
+        "objects": count,
+        "simulated_s": full["simulated_s"],
+        "status": full["status"],
+        "wall_s": full["wall_s"],
+        "peak_rss_mb": full["peak_rss_mb"],
+        "peak_rss_mb_at_a_tenth": short["peak_rss_mb"],
+        "log_mb_beyond_a_tenth": duration_s * 0.9 * log_bytes_per_s / 1e6,
+    }
+
+
+def _fresh_run(code: str) -> dict:
+    """Runs `code` (which prints status, simulated seconds and wall seconds) in a fresh Python:
+    those and its peak resident memory (MB)."""
+    probe = code + "\nimport resource; print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.strip().splitlines()
+    status, simulated_s, wall_s = out[-2].split()
+    return {"status": status, "simulated_s": float(simulated_s), "wall_s": float(wall_s), "peak_rss_mb": int(out[-1]) / 1024.0}
 
 
 def machine() -> dict:

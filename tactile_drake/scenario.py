@@ -237,7 +237,7 @@ class Scenario:
     # Time step of the discrete plant, seconds.
     time_step_s: float = 0.001
     # Multiplies the hydroelastic mesh resolution hint of the arm's links (2 mm) and of every
-    # object (5 mm): above 1 is coarser and faster, below 1 finer.
+    # object (10 mm): above 1 is coarser and faster, below 1 finer.
     contact_resolution_scale: float = 1.0
     # The objects in the world.
     objects: typing.List[ObjectSpec] = dataclasses.field(default_factory=list)

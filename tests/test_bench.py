@@ -24,5 +24,8 @@ def test_bench_reports_every_key(tmp_path):
     assert "systems/contact_estimator" in report["per_system_us"]
     assert set(report["scaling"]) >= {"simulated_time", "simulated_time_linearity", "objects", "resolution_hint_scale"}
     assert set(report["scaling"]["objects"]) == {"1", "5", "20"}
+    load = report["scaling"]["load"]
+    assert load["objects"] == 20 and load["status"] == "ok"
+    assert set(load) >= {"simulated_s", "wall_s", "peak_rss_mb", "peak_rss_mb_at_a_tenth", "log_mb_beyond_a_tenth"}
     assert set(report["scaling"]["resolution_hint_scale"]) == {"0.5", "1.0", "2.0"}
     assert json.loads((tmp_path / "bench.json").read_text()) == report

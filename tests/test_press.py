@@ -71,7 +71,7 @@ def test_press_demo_against_truth(press_run):
 
 
 def test_contact_resolution_scale_multiplies_every_hint():
-    """The scenario's contact_resolution_scale doubles the arm's 2 mm and the objects' 5 mm."""
+    """The scenario's contact_resolution_scale doubles the arm's 2 mm and the objects' 10 mm."""
     from tactile_drake.objects import OBJECT_MESH_RESOLUTION_M
 
     def hints(scale):
