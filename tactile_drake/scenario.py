@@ -15,9 +15,11 @@ from pydrake.common.yaml import yaml_load_typed
 
 from tactile_drake.arms import ARM_NAMES, arm_description
 from tactile_drake.materials import custom_material, material_by_name
+from tactile_drake.sensor_faults import FAULT_KINDS
 from tactile_drake.tasks import TASK_NAMES
 
 SHAPES = ("box", "cylinder", "sphere", "table")
+
 
 
 class ScenarioError(ValueError):
@@ -58,6 +60,26 @@ class SensorSpec:
     saturate: bool = True
     # Sample period of the torque sensors and encoders, seconds.
     period_s: float = 0.001
+
+
+@dataclasses.dataclass
+class FaultSpec:
+    # stuck (the torque sensor holds its last reading) | zero (it reads 0) | bias_drift (a bias
+    # grows at `drift_rate_nm_per_s`) | noise (its noise becomes `noise_factor` times its rating)
+    # | encoder_stop (the motor encoder holds its last angle) | dropped (a fraction
+    # `drop_fraction` of the samples is lost, the last one held) | saturation (the reading goes
+    # to full scale, with the sign it had).
+    kind: str = "stuck"
+    # The joint whose sensor fails, 0-based (0 the shoulder, 3 the elbow of tsetserukou).
+    joint: int = 0
+    # When the fault begins, seconds from the start of the run (after the sensors' first sample).
+    start_s: float = 0.0
+    # bias_drift: how fast the bias grows (either sign), N m per second.
+    drift_rate_nm_per_s: float = 1.0
+    # noise: the noise's standard deviation as a multiple of the sensor's rating.
+    noise_factor: float = 10.0
+    # dropped: the fraction of samples lost, in (0, 1]; which ones is seeded by the scenario's seed.
+    drop_fraction: float = 0.5
 
 
 @dataclasses.dataclass
@@ -253,6 +275,8 @@ class Scenario:
     minimum_impedance: MinimumImpedanceSpec = dataclasses.field(default_factory=MinimumImpedanceSpec)
     # The extended_impedance task (seed 002).
     extended_impedance: ExtendedImpedanceSpec = dataclasses.field(default_factory=ExtendedImpedanceSpec)
+    # Sensor faults to inject (none by default), each from its start time to the end of the run.
+    faults: typing.List[FaultSpec] = dataclasses.field(default_factory=list)
 
 
 def _type_name(t) -> str:
@@ -368,7 +392,33 @@ def validate(scenario: Scenario) -> Scenario:
     if not 0 <= scenario.sensor.quantization_bits <= 32:
         raise ScenarioError(f"sensor.quantization_bits: expected 0 (off) to 32 bits, got {scenario.sensor.quantization_bits}")
     _SECTION_CHECKS[scenario.task](scenario, arm_description(scenario.arm).num_joints)
+    _validate_faults(scenario)
     return scenario
+
+
+# The tasks whose diagrams carry the fault injection and the fault monitor.
+FAULT_TASKS = ("press", "stiffness_probe", "tactile_avoidance")
+
+
+def _validate_faults(scenario: Scenario) -> None:
+    """Each fault's kind, joint, start and its own field; faults only where a monitor watches."""
+    if scenario.faults and scenario.task not in FAULT_TASKS:
+        raise ScenarioError(f"faults: injected on the tasks {', '.join(FAULT_TASKS)} (the elastic arm's torque sensors and encoders), not {scenario.task}")
+    num_joints = arm_description(scenario.arm).num_joints
+    for i, fault in enumerate(scenario.faults):
+        where = f"faults[{i}]"
+        if fault.kind not in FAULT_KINDS:
+            raise ScenarioError(f"{where}.kind: unknown fault {fault.kind!r}; expected one of {', '.join(FAULT_KINDS)}")
+        if not 0 <= fault.joint < num_joints:
+            raise ScenarioError(f"{where}.joint: the arm {scenario.arm} has joints 0 to {num_joints - 1}, got {fault.joint}")
+        if not fault.start_s >= scenario.sensor.period_s:
+            raise ScenarioError(f"{where}.start_s: must be at least one sensor period ({scenario.sensor.period_s} s: a fault begins after the first sample), got {fault.start_s!r}")
+        if fault.kind == "bias_drift" and fault.drift_rate_nm_per_s == 0:
+            raise ScenarioError(f"{where}.drift_rate_nm_per_s: a bias drift needs a non-zero rate")
+        if fault.kind == "noise" and not fault.noise_factor > 1:
+            raise ScenarioError(f"{where}.noise_factor: must be over 1 (times the sensor's rated noise), got {fault.noise_factor!r}")
+        if fault.kind == "dropped" and not 0 < fault.drop_fraction <= 1:
+            raise ScenarioError(f"{where}.drop_fraction: must be in (0, 1], got {fault.drop_fraction!r}")
 
 
 def _validate_press(scenario: Scenario, num_joints: int) -> None:

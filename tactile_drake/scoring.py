@@ -2,12 +2,14 @@
 task fills the same way, and the ground truth at a logged sample (for scores only: nothing in
 perception or control may call these)."""
 
+import dataclasses
 import math
 
 import numpy as np
 from pydrake.multibody.tree import BodyIndex
 
 from tactile_drake.materials import danger_class
+from tactile_drake.sensor_faults import fault_name
 from tactile_drake.station import Station
 from tactile_drake.truth import TRUTH, probe_true_stiffness_n_per_m
 
@@ -37,6 +39,10 @@ SUMMARY_KEYS = (
     "contact_force_setpoint_n",
     "rms_tracking_error_m",
     "status",
+    # The fault monitor's (issue 17): the kind it saw and when, null where it saw none or the
+    # task has no monitor.
+    "fault_detected",
+    "fault_detected_time_s",
 )
 
 
@@ -60,6 +66,19 @@ def json_ready(summary: dict, digits: int = 6) -> dict:
         return round(x, digits) if math.isfinite(x) else None
 
     return {k: rounded(v) for k, v in summary.items()}
+
+
+def fault_summary(scenario, log: dict) -> dict:
+    """What the fault monitor saw (its logged, latched outputs): `fault_detected` (the kind, or
+    None), `fault_detected_time_s`, `fault_detected_joint`; and the scenario's injected faults,
+    echoed for reference (`faults_injected`)."""
+    seen = bool(log["fault"][-1, 0]) if len(log["fault"]) else False
+    return {
+        "fault_detected": fault_name(log["fault_kind"][-1, 0]) if seen else None,
+        "fault_detected_time_s": float(log["fault_time_s"][-1, 0]) if seen else None,
+        "fault_detected_joint": int(log["fault_joint"][-1, 0]) if seen else None,
+        "faults_injected": [dataclasses.asdict(fault) for fault in scenario.faults],
+    }
 
 
 def true_force_n(log: dict) -> np.ndarray:

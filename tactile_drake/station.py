@@ -20,10 +20,12 @@ from tactile_drake.objects import add_object
 from tactile_drake.scenario import Scenario
 from tactile_drake.sensor_model import TorqueSensorModel
 from tactile_drake.systems.encoders import Encoders
+from tactile_drake.systems.fault_monitor import FaultMonitor, fault_detection_params
 from tactile_drake.systems.gravity_observer import GravityObserver
 from tactile_drake.systems.line_contact_locator import MIN_TURN_RAD, PAIR_TURN_RAD, LineContactLocator
 from tactile_drake.systems.momentum_observer import MomentumObserver
 from tactile_drake.systems.motor_drive import MotorDrive
+from tactile_drake.systems.sensor_faults import SensorFaults
 from tactile_drake.systems.torque_sensor import TorqueSensor, spring_force_matrix
 from tactile_drake.truth import ContactTruth
 
@@ -45,6 +47,16 @@ class Station:
 
 
 @dataclasses.dataclass(frozen=True)
+class SensorReadings:
+    """The ports every perception and control block reads the arm's sensors from: the torque
+    sensors' and the encoders' own, or, where the scenario injects faults, the fault block's."""
+
+    measured_torque_nm: object  # OutputPort, N m
+    motor_angles_rad: object  # OutputPort, rad
+    motor_velocities_rad_per_s: object  # OutputPort, rad/s
+
+
+@dataclasses.dataclass(frozen=True)
 class ArmParts:
     """The elastic arm's plant and the systems round it that every task wires its own to."""
 
@@ -57,6 +69,8 @@ class ArmParts:
     drive: MotorDrive
     truth: ContactTruth  # the plant's contact results, for the logs and scores only
     model: ArmModel  # the one model of the arm that every system of the diagram evaluates
+    readings: SensorReadings  # what the observers and controllers read (faults and all)
+    sensor_model: TorqueSensorModel  # the torque sensors' rating
 
 
 def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmParts:
@@ -105,7 +119,36 @@ def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmPar
     builder.Connect(forces.get_output_port(), plant.get_applied_generalized_force_input_port())
     builder.Connect(drive.GetOutputPort("actuation"), plant.get_actuation_input_port())
     builder.Connect(plant.get_contact_results_output_port(), truth.GetInputPort("contact_results"))
-    return ArmParts(plant, scene_graph, arm, objects, sensor, encoders, drive, truth, ArmModel(arm.name))
+    readings = add_sensor_faults(builder, scenario, sensor, encoders, sensor_model)
+    return ArmParts(plant, scene_graph, arm, objects, sensor, encoders, drive, truth, ArmModel(arm.name), readings, sensor_model)
+
+
+def add_sensor_faults(builder, scenario: Scenario, sensor: TorqueSensor, encoders: Encoders, sensor_model: TorqueSensorModel) -> SensorReadings:
+    """The scenario's sensor faults (a SensorFaults block after the sensors), or, with none,
+    the sensors' own ports: a run without faults has the diagram it always had."""
+    names = ("measured_torque_nm", "motor_angles_rad", "motor_velocities_rad_per_s")
+    sources = dict(zip(names, (sensor.GetOutputPort(names[0]), encoders.GetOutputPort(names[1]), encoders.GetOutputPort(names[2]))))
+    if not scenario.faults:
+        return SensorReadings(**sources)
+    faults = builder.AddNamedSystem("sensor_faults", SensorFaults(scenario.faults, sensor_model, scenario.seed, scenario.sensor.period_s))
+    for name, port in sources.items():
+        builder.Connect(port, faults.GetInputPort(name))
+    return SensorReadings(**{name: faults.GetOutputPort(name) for name in names})
+
+
+def add_fault_monitor(builder, scenario: Scenario, parts: ArmParts, motor_command) -> FaultMonitor:
+    """The FaultMonitor on the readings and the controller's `motor_command` port (N m)."""
+    params = fault_detection_params(parts.model, parts.sensor_model, scenario.sensor.period_s)
+    monitor = builder.AddNamedSystem("fault_monitor", FaultMonitor(parts.model, params))
+    builder.Connect(parts.readings.motor_angles_rad, monitor.GetInputPort("motor_angles_rad"))
+    builder.Connect(parts.readings.measured_torque_nm, monitor.GetInputPort("measured_torque_nm"))
+    builder.Connect(motor_command, monitor.GetInputPort("motor_torque_command_nm"))
+    return monitor
+
+
+def fault_logs(monitor: FaultMonitor) -> dict:
+    """The monitor's outputs to log (the summary's fault_detected, fault_detected_time_s)."""
+    return {name: monitor.GetOutputPort(name) for name in ("fault", "fault_kind", "fault_joint", "fault_time_s")}
 
 
 def scale_resolution_hints(plant, scene_graph, instance, scale: float) -> None:
@@ -124,27 +167,26 @@ def scale_resolution_hints(plant, scene_graph, instance, scale: float) -> None:
 
 def add_observers(builder, scenario: Scenario, parts: ArmParts):
     """The gravity and momentum observers, on the encoders and torque sensors."""
-    period, encoders, sensor = scenario.sensor.period_s, parts.encoders, parts.sensor
+    period, readings = scenario.sensor.period_s, parts.readings
     observers = []
     for name, system in (
         ("gravity_observer", GravityObserver(parts.model, period_s=period)),
         ("momentum_observer", MomentumObserver(parts.model, period_s=period)),
     ):
         observer = builder.AddNamedSystem(name, system)
-        builder.Connect(encoders.GetOutputPort("motor_angles_rad"), observer.GetInputPort("motor_angles_rad"))
-        builder.Connect(sensor.GetOutputPort("measured_torque_nm"), observer.GetInputPort("measured_torque_nm"))
+        builder.Connect(readings.motor_angles_rad, observer.GetInputPort("motor_angles_rad"))
+        builder.Connect(readings.measured_torque_nm, observer.GetInputPort("measured_torque_nm"))
         observers.append(observer)
     return observers
 
 
 def log_common(builder, period, parts: ArmParts, gravity_observer, momentum_observer) -> dict:
-    """Loggers of the signals every task records."""
-    sensor, encoders = parts.sensor, parts.encoders
+    """Loggers of the signals every task records (the readings as the controllers get them)."""
     signals = {
         "plant_state": parts.plant.get_state_output_port(),
-        "measured_torque_nm": sensor.GetOutputPort("measured_torque_nm"),
-        "spring_torque_nm": sensor.GetOutputPort("spring_torque_nm"),
-        "motor_angles_rad": encoders.GetOutputPort("motor_angles_rad"),
+        "measured_torque_nm": parts.readings.measured_torque_nm,
+        "spring_torque_nm": parts.sensor.GetOutputPort("spring_torque_nm"),
+        "motor_angles_rad": parts.readings.motor_angles_rad,
         "external_torque_nm": gravity_observer.GetOutputPort("external_torque_nm"),
         "model_gravity_torque_nm": gravity_observer.GetOutputPort("model_gravity_torque_nm"),
         "contact_flags": gravity_observer.GetOutputPort("contact_flags"),
@@ -192,6 +234,12 @@ def built_station(builder, scenario, plant, scene_graph, arm, objects, loggers: 
     diagram = builder.Build()
     diagram.set_name(f"{scenario.task}_{scenario.arm}")
     return Station(diagram, plant, arm, objects, loggers, visualizer, dict(final_ports or {}), finished)
+
+
+def any_finished(*tests):
+    """A Station's `finished` test that holds when any of `tests` (None ignored) does."""
+    tests = [test for test in tests if test is not None]
+    return lambda root_context: any(test(root_context) for test in tests)
 
 
 def entry_in(port, index: int, values):

@@ -14,7 +14,7 @@ START = np.radians([55.0, 0.0, 0.0, 0.0])
 TARGET = np.radians([45.0, 0.0, 0.0, 20.0])
 
 
-def run_tracker(duration_s, contact=0.0, external=(0.0, 0.0, 0.0, 0.0), estimate=None, link=START, params=None, force_n=0.0):
+def run_tracker(duration_s, contact=0.0, external=(0.0, 0.0, 0.0, 0.0), estimate=None, link=START, params=None, force_n=0.0, fault=0.0):
     params = params or ContourTrackerParams(
         target_rad=TARGET,
         moving_joints=np.array([1.0, 0.0, 0.0, 1.0]),
@@ -33,6 +33,7 @@ def run_tracker(duration_s, contact=0.0, external=(0.0, 0.0, 0.0, 0.0), estimate
         "contact_distance_m": [0.1],
         "push_direction": [0.0, 0.0, 1.0],
         "contact_force_n": [force_n],
+        "fault": [fault],
     }
     for name, value in inputs.items():
         source = builder.AddSystem(ConstantVectorSource(np.asarray(value, dtype=float)))

@@ -38,6 +38,7 @@ def _hold_force(elbow_stiffness, offset_deg=4.0):
     builder.Connect(builder.AddSystem(TrajectorySource(goal)).get_output_port(), controller.GetInputPort("desired_angles_rad"))
     stiffness = np.array([200.0, 200.0, 100.0, elbow_stiffness])
     builder.Connect(builder.AddSystem(ConstantVectorSource(stiffness)).get_output_port(), controller.GetInputPort("stiffness_nm_per_rad"))
+    builder.Connect(builder.AddSystem(ConstantVectorSource([0.0])).get_output_port(), controller.GetInputPort("fault"))
     for port in ("external_torque_nm", "model_gravity_torque_nm"):
         builder.Connect(gravity_observer.GetOutputPort(port), controller.GetInputPort(port))
     builder.Connect(encoders.GetOutputPort("motor_angles_rad"), controller.GetInputPort("motor_angles_rad"))

@@ -77,6 +77,9 @@ class ContourTrackerParams:
     upper_arm_torque_ratio: float = 0.05
     safety_torque_nm: float = 2.5  # a larger external torque at any joint stops the arm (fault) ...
     safety_time_s: float = 0.02  # ... when it lasts this long (an impact's spike does not)
+    # In the fault stage (the safety limit, or the fault monitor's flag) the arm holds where it is
+    # with this share of the nominal joint stiffness: it gives way, and pushes nothing further.
+    fault_stiffness_ratio: float = 0.1
     target_tolerance_rad: float = 0.01  # desired and measured angles this near the target: reached
 
 
@@ -129,7 +132,11 @@ class ContourTracker(DiscreteBlocksSystem):
               stayed under `release_force_fraction` of the set value for `release_s` the arm
               is free;
     reached   the target is reached: hold;
-    fault     an external torque stayed over the safety limit: hold;
+    fault     an external torque stayed over the safety limit, or the fault monitor saw a sensor
+              fail (its flag): hold the link angles of that moment, the stiffness
+              `fault_stiffness_ratio` times the nominal, and move no further (the joint
+              impedance, given the monitor's flag too, then holds its motors softly without the
+              torques);
     blocked   the first contact was on the upper arm (`on_upper_arm`: its flag stays up through
               `upper_arm_confirm_s` of backing off, and the elbow feels none of it): the upper
               arm's joints turn the way the object pushes them until the flag has been down for
@@ -147,6 +154,7 @@ class ContourTracker(DiscreteBlocksSystem):
         contact_distance_m: the estimator's running contact distance from the elbow.
         push_direction: the estimator's running direction of the force on the arm.
         contact_force_n: the estimator's running force magnitude, newtons.
+        fault: the fault monitor's flag (1: a sensor has failed).
     Output ports:
         desired_angles_rad: theta_d for the joint impedance.
         stiffness_nm_per_rad: K for the joint impedance.
@@ -180,6 +188,7 @@ class ContourTracker(DiscreteBlocksSystem):
         self._distance_port = self.DeclareVectorInputPort("contact_distance_m", 1)
         self._push_port = self.DeclareVectorInputPort("push_direction", 3)
         self._force_port = self.DeclareVectorInputPort("contact_force_n", 1)
+        self._fault_port = self.DeclareVectorInputPort("fault", 1)
         self._declare_blocks(
             {"desired": n, "rate": n, "stiffness": n, "stage": 1, "press_sign": 1, "since": 1,
              "measure": 1, "following": 1, "indentation": 1, "force": 1, "distance": 1, "probe_end": 1, "follow_start": 1, "force_integral": 1, "push": 3, "over_limit": 1,
@@ -291,6 +300,8 @@ class ContourTracker(DiscreteBlocksSystem):
             self._probe(tick, x)
         elif tick.stage == FOLLOW:
             self._follow(context, tick, x)
+        if self._fault_port.Eval(context)[0]:
+            tick.stage = FAULT
         self._write(discrete_state, tick, x)
 
     def _elbow(self, x):
@@ -391,6 +402,13 @@ class ContourTracker(DiscreteBlocksSystem):
                 stage = FAULT
         else:
             x["over_limit"][0] = 0.0
+        if stage == FAULT:
+            if x["stage"][0] != FAULT:  # entered now: hold here, soft
+                desired = tick.link
+                tick.stiffness = p.fault_stiffness_ratio * np.asarray(p.nominal_stiffness_nm_per_rad, dtype=float)
+            else:
+                tick.stiffness = x["stiffness"]
+            rate, tick.correction, force = np.zeros_like(rate), np.zeros_like(rate), 0.0
         if tick.known:
             x["indentation"][0] = indentation_from_estimate_m(force, tick.estimate)
         steady = abs(force - p.force_setpoint_n) <= p.steady_force_fraction * p.force_setpoint_n

@@ -8,7 +8,7 @@ from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.joint_impedance import discrete_critically_damped_impedance, impedance_step
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.arms.description import MotorLoopGains
-from tactile_drake.systems.press_controller import motor_pd_torque_nm
+from tactile_drake.systems.press_controller import motor_pd_torque_nm, safe_hold_torque_nm
 
 # Against a dangerous object the arm softens (seed 000 IV: a compliant arm limits the force on
 # what it must not strike); against a safe one it keeps the nominal stiffness.
@@ -37,11 +37,16 @@ class JointImpedanceController(DiscreteBlocksSystem):
     feed-forward tracks it through the spring. Stiffness can change while it runs (an input port); the
     damping follows as D = 2 sqrt(K J), so it stays critically damped.
 
+    Once the fault monitor's flag rises, a sensor it reads may be the one that failed: it drops
+    the external torque, holds the motors where they are then with the stiffness K of its input
+    (the tracker's soft fault stiffness) and the gravity feed-forward (`safe_hold_torque_nm`).
+
     Input ports:
         desired_angles_rad: theta_d, the link angles wanted.
         stiffness_nm_per_rad: K per joint.
         external_torque_nm, model_gravity_torque_nm: from the gravity observer.
         motor_angles_rad, motor_velocities_rad_per_s: from the encoders.
+        fault: the fault monitor's flag (1: a sensor has failed).
     Output ports:
         motor_torque_command_nm: for the motor drive.
         compliant_angles_rad: theta_c.
@@ -62,7 +67,8 @@ class JointImpedanceController(DiscreteBlocksSystem):
         self._gravity_port = self.DeclareVectorInputPort("model_gravity_torque_nm", n)
         self._angles_port = self.DeclareVectorInputPort("motor_angles_rad", n)
         self._rates_port = self.DeclareVectorInputPort("motor_velocities_rad_per_s", n)
-        self._declare_blocks({"deflection": n, "rate": n, "compliant": n, "command": n}, initial={"command": hold_torque_nm})
+        self._fault_port = self.DeclareVectorInputPort("fault", 1)
+        self._declare_blocks({"deflection": n, "rate": n, "compliant": n, "command": n, "hold": n, "holding": 1}, initial={"command": hold_torque_nm})
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
         self._declare_block_output("motor_torque_command_nm", "command")
         self._declare_block_output("compliant_angles_rad", "compliant")
@@ -77,8 +83,11 @@ class JointImpedanceController(DiscreteBlocksSystem):
             return  # the observers take their first sample now: hold until the next
         x = self._read_blocks(context)
         stiffness = self._stiffness_port.Eval(context)
-        external = self._external_port.Eval(context)
         gravity = self._gravity_port.Eval(context)
+        if self._fault_port.Eval(context)[0]:
+            self._safe_stop(context, discrete_state, x, stiffness, gravity)
+            return
+        external = self._external_port.Eval(context)
         deflection, rate = x["deflection"], x["rate"]
         for i, (k, j) in enumerate(zip(stiffness, self._inertia)):
             A_d, B_d = self._matrices(float(k), float(j))
@@ -94,3 +103,13 @@ class JointImpedanceController(DiscreteBlocksSystem):
             gravity,
         )
         self._write_blocks(discrete_state, {"deflection": deflection, "rate": rate, "compliant": compliant, "command": command})
+
+    def _safe_stop(self, context, discrete_state, x, stiffness, gravity):
+        """The motors held where they were at the first faulty tick, softly (`safe_hold_torque_nm`)."""
+        angles = self._angles_port.Eval(context)
+        if not x["holding"][0]:
+            x.update(hold=angles, holding=1.0)
+        command = safe_hold_torque_nm(
+            x["hold"], angles, self._rates_port.Eval(context), stiffness, self._gains.motor_damping_nm_s_per_rad, gravity
+        )
+        self._write_blocks(discrete_state, {"hold": x["hold"], "holding": x["holding"], "command": command})

@@ -6,12 +6,23 @@ from tactile_drake.arms.description import MotorLoopGains
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 
-APPROACH, PRESS = 0, 1
+APPROACH, PRESS, FAULT = 0, 1, 2
+STAGE_NAMES = ("approach", "press", "fault")
+# The safe stop's motor loop, once the fault monitor has seen a sensor fail: this share of the
+# loop's stiffness (its damping kept), so that the arm gives way.
+FAULT_STIFFNESS_RATIO = 0.1
 
 
 def motor_pd_torque_nm(reference, angle, rate, stiffness, damping, feedforward):
     """The motor position loop: K (ref - theta_m) - D omega_m + feed-forward."""
     return stiffness * (reference - angle) - damping * rate + feedforward
+
+
+def safe_hold_torque_nm(hold_rad, angles_rad, rates_rad_per_s, stiffness_nm_per_rad, damping_nm_s_per_rad, gravity_torque_nm):
+    """The safe stop's motor command once a sensor has failed: the motors held at `hold_rad`
+    (where they were when it failed) by a soft position loop of `stiffness_nm_per_rad`, with the
+    model gravity torque as feed-forward; no measured torque goes in, and nothing pushes on."""
+    return motor_pd_torque_nm(hold_rad, angles_rad, rates_rad_per_s, stiffness_nm_per_rad, damping_nm_s_per_rad, gravity_torque_nm)
 
 
 def smooth_start(time_s, ramp_s):
@@ -31,15 +42,18 @@ class PressController(DiscreteBlocksSystem):
     the pressing joint (from an observer) opposes the motion by more than a threshold, then
     regulates it to the set force times the nominal contact lever (the force's distance from the
     elbow along the forearm, a commanded value). The motor loops add the model gravity torque as
-    feed-forward. It sees encoder angles and the observer's estimates only.
+    feed-forward. It sees encoder angles and the observer's estimates only. When the fault
+    monitor's flag rises it stops (stage fault): the motors held where they are then, the loop's
+    stiffness cut to FAULT_STIFFNESS_RATIO of its own (`safe_hold_torque_nm`).
 
     Input ports:
         motor_angles_rad, motor_velocities_rad_per_s: from the encoders.
         external_torque_nm: the environment's push on the links, from an observer.
         model_gravity_torque_nm: the model gravity torque at the estimated link angles.
+        fault: the fault monitor's flag (1: a sensor has failed).
     Output ports:
         motor_torque_command_nm: for the motor drive.
-        stage: 0 approach, 1 press.
+        stage: 0 approach, 1 press, 2 fault (STAGE_NAMES).
         motor_reference_rad: the motor position references.
 
     Args:
@@ -83,6 +97,7 @@ class PressController(DiscreteBlocksSystem):
         self._rates_port = self.DeclareVectorInputPort("motor_velocities_rad_per_s", n)
         self._external_port = self.DeclareVectorInputPort("external_torque_nm", n)
         self._gravity_port = self.DeclareVectorInputPort("model_gravity_torque_nm", n)
+        self._fault_port = self.DeclareVectorInputPort("fault", 1)
         self._declare_blocks(
             {"reference": n, "stage": 1, "command": n},
             initial={"reference": start_angles_rad, "stage": APPROACH, "command": hold_torque_nm},
@@ -99,6 +114,14 @@ class PressController(DiscreteBlocksSystem):
         x = self._read_blocks(context)
         reference, stage = x["reference"], int(x["stage"][0])
         angles = self._angles_port.Eval(context)
+        if stage == FAULT or self._fault_port.Eval(context)[0]:
+            hold = reference if stage == FAULT else angles
+            command = safe_hold_torque_nm(
+                hold, angles, self._rates_port.Eval(context), FAULT_STIFFNESS_RATIO * self._gains.motor_stiffness_nm_per_rad,
+                self._gains.motor_damping_nm_s_per_rad, self._gravity_port.Eval(context),
+            )
+            self._write_blocks(discrete_state, {"reference": hold, "stage": FAULT, "command": command})
+            return
         # The object resists the motion: its push on the link opposes the direction of motion.
         resistance = -self._direction * self._external_port.Eval(context)[j]
         if stage == APPROACH:

@@ -11,9 +11,9 @@ from tactile_drake.contour_following import along_surface_rate, contact_normal_i
 from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.arms.description import MotorLoopGains
-from tactile_drake.systems.press_controller import motor_pd_torque_nm, press_reference_rate
+from tactile_drake.systems.press_controller import FAULT_STIFFNESS_RATIO, motor_pd_torque_nm, press_reference_rate, safe_hold_torque_nm
 
-APPROACH, SLIDE, HOLD = 0, 1, 2
+APPROACH, SLIDE, HOLD, FAULT = 0, 1, 2, 3
 # The slide's push counts as steady once it has stayed within this fraction of its set torque
 # for STEADY_DWELL_S: while it still settles, the forearm turns partly about the elbow and the
 # lines' meeting moves toward it (by 1-2 cm at 10 % of the turn).
@@ -45,7 +45,9 @@ class ProbeController(DiscreteBlocksSystem):
     """Drives the motor references along a given motion (constant joint velocities after a
     smooth start, for the probe) until the contact estimator reports its estimate, or the
     external torque of any joint passes a safety limit; then holds them. The motor loops add the
-    model gravity torque as feed-forward.
+    model gravity torque as feed-forward. When the fault monitor's flag rises it stops (phase
+    fault): the motors held where they are then, the loop's stiffness cut to
+    FAULT_STIFFNESS_RATIO of its own (`safe_hold_torque_nm`).
 
     Input ports:
         motor_angles_rad, motor_velocities_rad_per_s: from the encoders.
@@ -55,10 +57,11 @@ class ProbeController(DiscreteBlocksSystem):
         contact_distance_m: the estimator's running P_C (for the slide's force loop).
         link_angles_rad: the observer's link angles; push_direction: the estimator's direction
             of the contact force on the arm (for the slide's motion along the object).
+        fault: the fault monitor's flag (1: a sensor has failed).
     Output ports:
         motor_torque_command_nm: for the motor drive.
         motor_reference_rad: the references.
-        phase: 0 approach, 1 slide, 2 hold.
+        phase: 0 approach, 1 slide, 2 hold, 3 fault.
         sliding: 1 in the slide phase once the pressing joint's torque has held within
             STEADY_FRACTION of its set value for STEADY_DWELL_S.
 
@@ -119,6 +122,7 @@ class ProbeController(DiscreteBlocksSystem):
         self._distance_port = self.DeclareVectorInputPort("contact_distance_m", 1)
         self._link_port = self.DeclareVectorInputPort("link_angles_rad", n)
         self._push_port = self.DeclareVectorInputPort("push_direction", 3)
+        self._fault_port = self.DeclareVectorInputPort("fault", 1)
         self._declare_blocks(
             {"reference": n, "phase": 1, "command": n, "steady": 1, "band_since": 1},
             initial={"reference": self._reference(0.0), "phase": APPROACH, "command": hold_torque_nm, "steady": 0.0, "band_since": -1.0},
@@ -142,6 +146,9 @@ class ProbeController(DiscreteBlocksSystem):
             return  # the observers take their first sample now: hold until the next
         x = self._read_blocks(context)
         phase = int(x["phase"][0])
+        if phase == FAULT or self._fault_port.Eval(context)[0]:
+            self._safe_stop(context, discrete_state, x, phase)
+            return
         external = self._external_port.Eval(context)
         if np.any(np.abs(external) > self._safety):
             phase = HOLD
@@ -173,3 +180,13 @@ class ProbeController(DiscreteBlocksSystem):
         self._write_blocks(
             discrete_state, {"reference": reference, "phase": float(phase), "command": command, "steady": steady, "band_since": band_since}
         )
+
+    def _safe_stop(self, context, discrete_state, x, phase):
+        """The motors held where they were at the first faulty tick, softly (`safe_hold_torque_nm`)."""
+        angles = self._angles_port.Eval(context)
+        hold = x["reference"] if phase == FAULT else angles
+        command = safe_hold_torque_nm(
+            hold, angles, self._rates_port.Eval(context), FAULT_STIFFNESS_RATIO * self._gains.motor_stiffness_nm_per_rad,
+            self._gains.motor_damping_nm_s_per_rad, self._gravity_port.Eval(context),
+        )
+        self._write_blocks(discrete_state, {"reference": hold, "phase": float(FAULT), "command": command, "steady": 0.0, "band_since": -1.0})

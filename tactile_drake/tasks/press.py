@@ -8,15 +8,16 @@ from pydrake.systems.framework import DiagramBuilder
 
 from tactile_drake.plotting import pyplot
 from tactile_drake.scenario import Scenario
-from tactile_drake.scoring import at_first, common_contact_summary, true_class, true_force_n, true_stiffness_at
-from tactile_drake.station import Station, add_elastic_arm_plant, add_observers, finish, set_resting_start
-from tactile_drake.systems.press_controller import PRESS, PressController
+from tactile_drake.scoring import at_first, common_contact_summary, fault_summary, true_class, true_force_n, true_stiffness_at
+from tactile_drake.station import Station, add_elastic_arm_plant, add_fault_monitor, add_observers, entry_in, fault_logs, finish, set_resting_start
+from tactile_drake.systems.press_controller import FAULT, PRESS, PressController
 from tactile_drake.tasks import Task
 from tactile_drake.truth import TRUTH
 
 
 def build_press(scenario: Scenario, meshcat=None) -> Station:
-    """The `press` task: the forearm moves into an object and holds a set force.
+    """The `press` task: the forearm moves into an object and holds a set force; the fault
+    monitor's flag stops it safely (and ends the run a settle time later).
 
     Args:
         scenario: a validated scenario with task `press`.
@@ -24,7 +25,7 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
     """
     builder = DiagramBuilder()
     parts = add_elastic_arm_plant(builder, scenario)
-    arm, encoders = parts.arm, parts.encoders
+    arm, readings = parts.arm, parts.readings
     press = scenario.press
     link_start = np.radians(press.start_angles_deg)
     motor_start = set_resting_start(parts, link_start)
@@ -43,18 +44,19 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
             period_s=scenario.sensor.period_s,
         ),
     )
-    builder.Connect(encoders.GetOutputPort("motor_angles_rad"), controller.GetInputPort("motor_angles_rad"))
-    builder.Connect(
-        encoders.GetOutputPort("motor_velocities_rad_per_s"),
-        controller.GetInputPort("motor_velocities_rad_per_s"),
-    )
+    builder.Connect(readings.motor_angles_rad, controller.GetInputPort("motor_angles_rad"))
+    builder.Connect(readings.motor_velocities_rad_per_s, controller.GetInputPort("motor_velocities_rad_per_s"))
     for port in ("external_torque_nm", "model_gravity_torque_nm"):
         builder.Connect(gravity_observer.GetOutputPort(port), controller.GetInputPort(port))
-    builder.Connect(
-        controller.GetOutputPort("motor_torque_command_nm"), parts.drive.GetInputPort("motor_torque_command_nm")
-    )
+    command = controller.GetOutputPort("motor_torque_command_nm")
+    builder.Connect(command, parts.drive.GetInputPort("motor_torque_command_nm"))
+    monitor = add_fault_monitor(builder, scenario, parts, command)
+    builder.Connect(monitor.GetOutputPort("fault"), controller.GetInputPort("fault"))
     logs = {name: controller.GetOutputPort(name) for name in ("motor_torque_command_nm", "stage")}
-    return finish(builder, scenario, parts, (gravity_observer, momentum_observer), logs, meshcat)
+    logs.update(fault_logs(monitor))
+    # A press holds to the end of its duration; a fault stop ends it a settle time later.
+    finished = entry_in(controller.GetOutputPort("stage"), 0, (FAULT,))
+    return finish(builder, scenario, parts, (gravity_observer, momentum_observer), logs, meshcat, finished=finished)
 
 
 def summarize_press(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
@@ -66,6 +68,9 @@ def summarize_press(scenario: Scenario, station: Station, log: dict, status: str
     pressing = log["stage"][:, 0] == PRESS
     force = truth[:, TRUTH["force_n"]]
     in_contact = force > 0
+    summary.update(fault_summary(scenario, log))
+    if (log["stage"][:, 0] == FAULT).any() and status == "ok":
+        summary["status"] = "fault_stop"
     summary.update(
         contact_detected=bool(pressing.any()),
         first_contact_time_s=at_first(t, pressing),

@@ -14,20 +14,23 @@ from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.arms.tsetserukou import TSETSERUKOU
 from tactile_drake.plotting import pyplot
 from tactile_drake.scenario import Scenario
-from tactile_drake.scoring import at_first, common_contact_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
+from tactile_drake.scoring import at_first, common_contact_summary, fault_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
 from tactile_drake.simulation import collect_log, simulate
 from tactile_drake.station import (
     Station,
     add_elastic_arm_plant,
+    add_fault_monitor,
     add_line_locator,
     add_observers,
+    any_finished,
     entry_in,
+    fault_logs,
     finish,
     set_resting_start,
 )
 from tactile_drake.systems.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
 from tactile_drake.systems.line_contact_locator import POINT, unpack_points
-from tactile_drake.systems.probe_controller import ProbeController, sinusoid_reference
+from tactile_drake.systems.probe_controller import FAULT, ProbeController, sinusoid_reference
 from tactile_drake.tasks import Task
 from tactile_drake.truth import TRUTH
 
@@ -58,7 +61,7 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
     """
     builder = DiagramBuilder()
     parts = add_elastic_arm_plant(builder, scenario)
-    arm, encoders = parts.arm, parts.encoders
+    arm, readings = parts.arm, parts.readings
     probe = scenario.probe
     link_start = np.radians(probe.start_angles_deg)
     motor_start = set_resting_start(parts, link_start)
@@ -89,13 +92,13 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
             period_s=period,
         ),
     )
-    angles = encoders.GetOutputPort("motor_angles_rad")
+    angles = readings.motor_angles_rad
     builder.Connect(angles, estimator.GetInputPort("motor_angles_rad"))
     builder.Connect(gravity_observer.GetOutputPort("external_torque_nm"), estimator.GetInputPort("external_torque_nm"))
     builder.Connect(gravity_observer.GetOutputPort("link_angles_rad"), estimator.GetInputPort("link_angles_rad"))
     builder.Connect(gravity_observer.GetOutputPort("contact"), estimator.GetInputPort("contact"))
     builder.Connect(angles, controller.GetInputPort("motor_angles_rad"))
-    builder.Connect(encoders.GetOutputPort("motor_velocities_rad_per_s"), controller.GetInputPort("motor_velocities_rad_per_s"))
+    builder.Connect(readings.motor_velocities_rad_per_s, controller.GetInputPort("motor_velocities_rad_per_s"))
     for port in ("external_torque_nm", "model_gravity_torque_nm"):
         builder.Connect(gravity_observer.GetOutputPort(port), controller.GetInputPort(port))
     builder.Connect(estimator.GetOutputPort("estimate"), controller.GetInputPort("estimate"))
@@ -113,16 +116,22 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
         SLIDE_TURN_RAD,
         SLIDE_TURN_RAD,  # paired with the line just before: the slide turns a few degrees only
     )
-    builder.Connect(controller.GetOutputPort("motor_torque_command_nm"), parts.drive.GetInputPort("motor_torque_command_nm"))
+    command = controller.GetOutputPort("motor_torque_command_nm")
+    builder.Connect(command, parts.drive.GetInputPort("motor_torque_command_nm"))
+    monitor = add_fault_monitor(builder, scenario, parts, command)
+    builder.Connect(monitor.GetOutputPort("fault"), controller.GetInputPort("fault"))
     logs = {
         "estimate": estimator.GetOutputPort("estimate"),
         "contact_distance_m": estimator.GetOutputPort("contact_distance_m"),
         "motor_torque_command_nm": controller.GetOutputPort("motor_torque_command_nm"),
         "probe_phase": controller.GetOutputPort("phase"),
+        **fault_logs(monitor),
     }
     observers = (gravity_observer, momentum_observer)
     # Over once the estimate is made, unless the forearm then slides along the object.
-    finished = None if any(probe.slide_velocity_deg_per_s) else entry_in(estimator.GetOutputPort("estimate"), ESTIMATE["done"], (1.0,))
+    # A fault stop ends it too.
+    estimated = None if any(probe.slide_velocity_deg_per_s) else entry_in(estimator.GetOutputPort("estimate"), ESTIMATE["done"], (1.0,))
+    finished = any_finished(estimated, entry_in(controller.GetOutputPort("phase"), 0, (FAULT,)))
     return finish(builder, scenario, parts, observers, logs, meshcat, {"line_points": lines.GetOutputPort("points")}, finished)
 
 
@@ -152,6 +161,7 @@ def arm_stiffness_scale(scenario: Scenario) -> float:
         for obj in aluminium.objects:
             obj.material = "aluminium"
         aluminium.probe.arm_stiffness_scale = 1.0
+        aluminium.faults = []  # the calibration is the healthy arm's, made before the run
         aluminium.probe.slide_velocity_deg_per_s = [0.0] * len(aluminium.probe.slide_velocity_deg_per_s)
         station = build_stiffness_probe(aluminium)
         status, _, context = simulate(station, aluminium.duration_s, aluminium.seed, progress=False, settle_s=0.0)
@@ -175,6 +185,9 @@ def calibrate(scenario: Scenario) -> dict:
 def summarize_stiffness_probe(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
     """The summary of a `stiffness_probe` run: the estimates beside the truth."""
     summary = common_contact_summary(scenario, station, log, status, rtf)
+    summary.update(fault_summary(scenario, log))
+    if (log["probe_phase"][:, 0] == FAULT).any() and status == "ok":
+        summary["status"] = "fault_stop"
     estimate = log["estimate"]
     done = estimate[:, ESTIMATE["done"]] > 0
     summary["estimate_time_s"] = at_first(log["time_s"], done)

@@ -26,13 +26,15 @@ from tactile_drake.contour_following import planar_inverse_kinematics
 from tactile_drake.outline import true_outlines_xz, true_vertices_xz
 from tactile_drake.plotting import pyplot
 from tactile_drake.scenario import AvoidanceSpec, Scenario
-from tactile_drake.scoring import common_contact_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
+from tactile_drake.scoring import common_contact_summary, fault_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
 from tactile_drake.station import (
     Station,
     add_elastic_arm_plant,
+    add_fault_monitor,
     add_line_locator,
     add_observers,
     entry_in,
+    fault_logs,
     finish,
     set_resting_start,
 )
@@ -69,7 +71,8 @@ def avoidance_estimator_params(arm: ElasticArm, probe_stiffness_nm_per_rad: floa
 
 def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
     """The `tactile_avoidance` task: observers, contact estimator, contour tracker, joint
-    impedance and the gatherer of contact points, on the elastic arm.
+    impedance, the fault monitor (whose flag stops the tracker and the impedance safely) and
+    the gatherer of contact points, on the elastic arm.
 
     Args:
         scenario: a validated scenario with task `tactile_avoidance`.
@@ -77,7 +80,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
     """
     builder = DiagramBuilder()
     parts = add_elastic_arm_plant(builder, scenario)
-    arm, encoders = parts.arm, parts.encoders
+    arm, readings = parts.arm, parts.readings
     avoidance = scenario.avoidance
     period = scenario.sensor.period_s
     link_start = np.radians(avoidance.start_angles_deg)
@@ -110,7 +113,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
 
     external = gravity_observer.GetOutputPort("external_torque_nm")
     link_angles = gravity_observer.GetOutputPort("link_angles_rad")
-    builder.Connect(encoders.GetOutputPort("motor_angles_rad"), estimator.GetInputPort("motor_angles_rad"))
+    builder.Connect(readings.motor_angles_rad, estimator.GetInputPort("motor_angles_rad"))
     builder.Connect(gravity_observer.GetOutputPort("contact"), estimator.GetInputPort("contact"))
     for system in (estimator, tracker):
         builder.Connect(external, system.GetInputPort("external_torque_nm"))
@@ -126,9 +129,13 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
     builder.Connect(tracker.GetOutputPort("stiffness_nm_per_rad"), impedance.GetInputPort("stiffness_nm_per_rad"))
     for name in ("external_torque_nm", "model_gravity_torque_nm"):
         builder.Connect(gravity_observer.GetOutputPort(name), impedance.GetInputPort(name))
-    for name in ("motor_angles_rad", "motor_velocities_rad_per_s"):
-        builder.Connect(encoders.GetOutputPort(name), impedance.GetInputPort(name))
-    builder.Connect(impedance.GetOutputPort("motor_torque_command_nm"), parts.drive.GetInputPort("motor_torque_command_nm"))
+    builder.Connect(readings.motor_angles_rad, impedance.GetInputPort("motor_angles_rad"))
+    builder.Connect(readings.motor_velocities_rad_per_s, impedance.GetInputPort("motor_velocities_rad_per_s"))
+    command = impedance.GetOutputPort("motor_torque_command_nm")
+    builder.Connect(command, parts.drive.GetInputPort("motor_torque_command_nm"))
+    monitor = add_fault_monitor(builder, scenario, parts, command)
+    for system in (tracker, impedance):
+        builder.Connect(monitor.GetOutputPort("fault"), system.GetInputPort("fault"))
     lines = add_line_locator(
         builder, "contact_point_gatherer", parts.model, period, link_angles, tracker.GetOutputPort("following"), estimator.GetOutputPort("push_direction")
     )
@@ -144,6 +151,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         "desired_angles_rad": tracker.GetOutputPort("desired_angles_rad"),
         "stiffness_nm_per_rad": tracker.GetOutputPort("stiffness_nm_per_rad"),
         "compliant_angles_rad": impedance.GetOutputPort("compliant_angles_rad"),
+        **fault_logs(monitor),
     }
     observers = (gravity_observer, momentum_observer)
     final_ports = {"line_points": lines.GetOutputPort("points"), "touch_lines": lines.GetOutputPort("touch_lines")}
@@ -160,6 +168,7 @@ def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict,
     force = true_force_n(log)
     if (stage == FAULT).any():
         summary["status"] = "fault_stop" if status == "ok" else status
+    summary.update(fault_summary(scenario, log))
     estimate = log["estimate"][-1]
     if estimate[ESTIMATE["done"]]:
         done = int(np.argmax(log["estimate"][:, ESTIMATE["done"]] > 0))

@@ -1,0 +1,205 @@
+"""How a controller notices a failing sensor from what it has (issue 17, item 2), as plain
+functions: its encoder angles, its measured torques and its own motor commands. Nothing here
+knows which fault was injected, nor the plant's state or contacts.
+
+Two kinds of evidence:
+
+- Signatures of a broken channel, which no healthy sensor gives. A sensor with white noise of
+  at least half an ADC step (the rating: 0.05 % of full scale against 12-bit steps of 0.049 %)
+  does not repeat one value `stuck_samples` times running (stuck), nor read exactly 0 for
+  `zero_samples` running where the model says its joint carries the arm's weight (zero); it
+  does not sit at its full scale (saturation); its second differences, whose variance is 6
+  sigma^2 for white noise and which a smooth torque hardly moves, keep to its rating (noise);
+  and the share of samples equal to the one before keeps near what its noise gives, about a
+  quarter (dropped samples repeat the last one).
+- The motor's own dynamics, which the torque sensor's spring closes: J_m theta_m'' =
+  tau_command - tau_spring - b theta_m' - friction. A motor-side momentum residual (De Luca's,
+  on the rotor alone: `motor_residual_step`) of the commands, the encoder's rates and the
+  measured torque follows whatever the reading leaves out. Healthy, it stays within the sensor's
+  rated non-linearity and the friction model's error; a bias drift, a zero reading under load or
+  a sensor stuck while the load changes takes it out. An encoder that has stopped while this
+  residual leaves its bound (the motor moves under its command, unseen), or while the spring's
+  torque changes by more than the stiff motor loop allows at a fixed angle, has stopped.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+
+from tactile_drake.systems.motor_drive import coulomb_friction_nm
+
+@dataclasses.dataclass(frozen=True)
+class FaultDetectionParams:
+    """What the monitor knows of the sensors and motors (their ratings and model), and its
+    thresholds. Arrays have one entry per joint."""
+
+    full_scale_nm: np.ndarray  # the torque sensors' range
+    noise_nm: np.ndarray  # their rated noise (standard deviation)
+    resolution_nm: np.ndarray  # their ADC step (0: none)
+    nonlinearity_nm: np.ndarray  # their rated non-linearity (the largest deviation from the line)
+    rotor_inertia_kg_m2: np.ndarray  # the motors' reflected inertia
+    motor_damping_nm_s_per_rad: np.ndarray  # the drives' viscous friction
+    coulomb_friction_nm: np.ndarray  # the drives' Coulomb friction ...
+    friction_velocity_rad_per_s: float  # ... and its regularisation
+    motor_torque_limit_nm: np.ndarray  # where the drives clip the command
+    motor_stiffness_nm_per_rad: np.ndarray  # the motor position loop's stiffness
+    encoder_resolution_rad: float  # one count of the motor encoders
+    period_s: float = 0.001
+    saturation_fraction: float = 0.98  # |reading| at this share of full scale is at the rail ...
+    saturation_samples: int = 5  # ... for this many samples running
+    zero_samples: int = 20  # exact zeros running, where the model's gravity torque is over ...
+    zero_min_gravity_steps: float = 10.0  # ... this many ADC steps (or noise deviations)
+    stuck_samples: int = 40  # one value repeated this many times running
+    repeat_time_constant_s: float = 0.1  # the running share of repeated samples ...
+    repeat_margin: float = 0.25  # ... may exceed what the noise gives by this much
+    noise_time_constant_s: float = 0.05  # the running mean of squared second differences ...
+    noise_variance_ratio: float = 9.0  # ... over this times its rated value: noise over 3 sigma
+    residual_gain_per_s: float = 20.0  # the motor residual's bandwidth
+    residual_friction_share: float = 0.5  # the friction model's error, a share of the Coulomb friction
+    residual_margin_nm: np.ndarray = None  # added to the bound: noise and timing (default 10 sigma)
+    frozen_samples: int = 20  # an encoder count unchanged this long ...
+    frozen_torque_counts: float = 4.0  # ... while the torque changed by the motor loop's stiffness times this many counts
+    warmup_s: float = 0.1  # the residual and the running shares settle this long first
+
+    def residual_bound_nm(self) -> np.ndarray:
+        """The motor residual's healthy bound: the sensor's non-linearity, the friction model's
+        error and a margin for noise and the one-sample offsets between the signals."""
+        margin = 10.0 * self.noise_nm if self.residual_margin_nm is None else self.residual_margin_nm
+        return self.nonlinearity_nm + self.residual_friction_share * self.coulomb_friction_nm + margin
+
+    def signatures_apply(self) -> np.ndarray:
+        """Where the noise makes repeats improbable: the rating at least half an ADC step."""
+        return (self.noise_nm > 0) & ((self.resolution_nm == 0) | (self.noise_nm >= 0.5 * self.resolution_nm))
+
+
+def repeat_probability(noise_nm: float, resolution_nm: float) -> float:
+    """The chance that two successive samples of a steady load read the same ADC code: the
+    difference D ~ N(0, 2 sigma^2) of their noise, over a uniformly placed step q, gives
+    P = E[max(0, 1 - |D| / q)] (0 without quantisation, 1 without noise)."""
+    if resolution_nm <= 0:
+        return 0.0
+    if noise_nm <= 0:
+        return 1.0
+    s = math.sqrt(2.0) * noise_nm / resolution_nm  # D's deviation in steps
+    # E[max(0, 1 - |D|)] for D ~ N(0, s^2) in closed form.
+    phi = math.exp(-0.5 / s**2) / math.sqrt(2.0 * math.pi)
+    return math.erf(1.0 / (math.sqrt(2.0) * s)) - 2.0 * s * (1.0 / math.sqrt(2.0 * math.pi) - phi)
+
+
+def second_difference_variance(noise_nm, resolution_nm):
+    """E[(x_k - 2 x_k-1 + x_k-2)^2] of white noise of deviation sigma and the quantisation's
+    uniform error (q^2 / 12 a sample): (1 + 4 + 1) (sigma^2 + q^2 / 12)."""
+    return 6.0 * (np.asarray(noise_nm) ** 2 + np.asarray(resolution_nm) ** 2 / 12.0)
+
+
+def motor_residual_step(residual, integral, momentum, initial_momentum, command_nm, torque_nm, rate_rad_per_s, params: FaultDetectionParams):
+    """One step of the motor side's momentum residual, per joint:
+
+        r = K (J_m w - J_m w(0) - integral (tau_command - tau_measured - b w + friction(w) + r) dt)
+
+    obeys r' = K (d - r), d what the motor's model leaves out: tau_spring - tau_measured for a
+    healthy encoder. The command is the drive's, clipped at its limit. Returns (residual,
+    integral)."""
+    friction = coulomb_friction_nm(rate_rad_per_s, params.coulomb_friction_nm, params.friction_velocity_rad_per_s)
+    command = np.clip(command_nm, -params.motor_torque_limit_nm, params.motor_torque_limit_nm)
+    drive = command - np.asarray(torque_nm) - params.motor_damping_nm_s_per_rad * np.asarray(rate_rad_per_s) + friction
+    integral = integral + params.period_s * (drive + residual)
+    residual = params.residual_gain_per_s * (momentum - initial_momentum - integral)
+    return residual, integral
+
+
+def run_lengths(run, same) -> np.ndarray:
+    """How many samples running a condition has held: `run` + 1 where `same`, else 0."""
+    return np.where(same, np.asarray(run) + 1, 0)
+
+
+# The monitor's running state, per joint unless it says otherwise: what `detect_step` carries
+# from one sample to the next (the monitor system keeps it as named discrete-state blocks).
+STATE_SIZES = {
+    "residual": "n", "integral": "n", "initial_momentum": "n",
+    "previous_angles": "n", "previous_torque": "n", "previous2_torque": "n",
+    "repeat_run": "n", "zero_run": "n", "rail_run": "n", "frozen_run": "n", "frozen_torque": "n",
+    "repeat_share": "n", "second_difference_mean": "n", "samples": 1,
+}
+
+
+def initial_state(num_joints: int, params: FaultDetectionParams) -> dict:
+    """The state before the first sample: the running share of repeats at its healthy value,
+    the second differences' mean at theirs."""
+    state = {name: np.zeros(num_joints if size == "n" else size) for name, size in STATE_SIZES.items()}
+    state["repeat_share"][:] = [repeat_probability(s, q) for s, q in zip(params.noise_nm, params.resolution_nm)]
+    state["second_difference_mean"][:] = second_difference_variance(params.noise_nm, params.resolution_nm)
+    return state
+
+
+def detect_step(state: dict, angles_rad, torque_nm, command_nm, gravity_nm, params: FaultDetectionParams):
+    """One sample of the monitor: updates `state` (in place) from the encoders' angles, the
+    measured torques and the motor commands, and returns (kind, joint) of a fault it sees now,
+    or None. `gravity_nm` is () -> the model's gravity torque at the angles (evaluated only when
+    a zero reading asks for it).
+
+    Kinds, in the order they are tried at each joint: saturation, zero, stuck, encoder_stop,
+    noise, dropped, and a motor residual out of its bound that no signature explains: bias_drift.
+    """
+    angles, torque = np.asarray(angles_rad, dtype=float), np.asarray(torque_nm, dtype=float)
+    first = state["samples"][0] == 0
+    if first:
+        state.update(previous_angles=angles.copy(), previous_torque=torque.copy(), previous2_torque=torque.copy(), frozen_torque=torque.copy())
+    rate = (angles - state["previous_angles"]) / params.period_s
+    momentum = params.rotor_inertia_kg_m2 * rate
+    if first:
+        state["initial_momentum"][:] = momentum
+    state["residual"], state["integral"] = motor_residual_step(
+        state["residual"], state["integral"], momentum, state["initial_momentum"], command_nm, torque, rate, params
+    )
+    repeated = (torque == state["previous_torque"]) & ~first
+    frozen = (angles == state["previous_angles"]) & ~first
+    state["repeat_run"] = run_lengths(state["repeat_run"], repeated)
+    state["zero_run"] = run_lengths(state["zero_run"], torque == 0.0)
+    state["rail_run"] = run_lengths(state["rail_run"], np.abs(torque) >= params.saturation_fraction * params.full_scale_nm)
+    state["frozen_run"] = run_lengths(state["frozen_run"], frozen)
+    state["frozen_torque"] = np.where(frozen, state["frozen_torque"], torque)
+    share_gain = params.period_s / params.repeat_time_constant_s
+    state["repeat_share"] = state["repeat_share"] + share_gain * (repeated - state["repeat_share"])
+    healthy_variance = second_difference_variance(params.noise_nm, params.resolution_nm)
+    d2 = torque - 2.0 * state["previous_torque"] + state["previous2_torque"]
+    # Each sample's square is capped at 100 times the healthy mean: an impact's kink is one large
+    # sample, noise is many.
+    noise_gain = params.period_s / params.noise_time_constant_s
+    capped = np.minimum(d2**2, 100.0 * healthy_variance)
+    state["second_difference_mean"] = state["second_difference_mean"] + noise_gain * (capped - state["second_difference_mean"])
+    state.update(previous2_torque=state["previous_torque"], previous_torque=torque, previous_angles=angles)
+    state["samples"][0] += 1
+    if state["samples"][0] * params.period_s < params.warmup_s:
+        return None
+    return _diagnose(state, torque, gravity_nm, params)
+
+
+def _diagnose(state, torque, gravity_nm, params: FaultDetectionParams):
+    """(kind, joint) of the first joint with a fault's evidence, or None (see `detect_step`)."""
+    signatures = params.signatures_apply()
+    repeat_healthy = np.array([repeat_probability(s, q) for s, q in zip(params.noise_nm, params.resolution_nm)])
+    frozen_change = params.motor_stiffness_nm_per_rad * params.frozen_torque_counts * params.encoder_resolution_rad + 8.0 * params.noise_nm
+    implausible = np.abs(state["residual"]) > params.residual_bound_nm()
+    gravity = None
+    for j in range(len(torque)):
+        if state["rail_run"][j] >= params.saturation_samples:
+            return "saturation", j
+        if state["zero_run"][j] >= (3 if implausible[j] else params.zero_samples):
+            gravity = gravity_nm() if gravity is None else gravity
+            least = params.zero_min_gravity_steps * max(params.resolution_nm[j], params.noise_nm[j])
+            if abs(gravity[j]) >= least:
+                return "zero", j
+        if signatures[j] and state["repeat_run"][j] >= (3 if implausible[j] else params.stuck_samples):
+            return "stuck", j
+        frozen = state["frozen_run"][j] >= params.frozen_samples
+        if frozen and (implausible[j] or abs(torque[j] - state["frozen_torque"][j]) > frozen_change[j]):
+            return "encoder_stop", j
+        if state["second_difference_mean"][j] > params.noise_variance_ratio * second_difference_variance(params.noise_nm[j], params.resolution_nm[j]):
+            return "noise", j
+        if signatures[j] and state["repeat_share"][j] > repeat_healthy[j] + params.repeat_margin:
+            return "dropped", j
+        if implausible[j]:
+            return "bias_drift", j
+    return None
