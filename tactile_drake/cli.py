@@ -1,15 +1,39 @@
 """The `tactile-drake` command: run | calibrate | diagrams | bench."""
 
 import argparse
+import contextlib
 import json
+import os
 import signal
 import sys
+import tempfile
 from pathlib import Path
 
 from tactile_drake.scenario import ScenarioError
 
 
+@contextlib.contextmanager
+def _matplotlib_cache_kept_out_of_home():
+    """matplotlib writes its font cache (and makes its config folder) under $HOME on first use;
+    a run writes nothing outside --out and the HTML path, so unless MPLCONFIGDIR is set, it is
+    a temporary folder removed at the end (the cache is rebuilt each run, about 2 s of CPU)."""
+    if "MPLCONFIGDIR" in os.environ:
+        yield
+        return
+    with tempfile.TemporaryDirectory(prefix="tactile-drake-matplotlib-") as folder:
+        os.environ["MPLCONFIGDIR"] = folder
+        try:
+            yield
+        finally:
+            del os.environ["MPLCONFIGDIR"]
+
+
 def _cmd_run(args) -> int:
+    with _matplotlib_cache_kept_out_of_home():
+        return _run(args)
+
+
+def _run(args) -> int:
     from tactile_drake.runner import run
     from tactile_drake.scenario import load_scenario
     from tactile_drake.simulation import STOP_REQUEST

@@ -17,9 +17,9 @@ Two kinds of evidence:
   on the rotor alone: `motor_residual_step`) of the commands, the encoder's rates and the
   measured torque follows whatever the reading leaves out. Healthy, it stays within the sensor's
   rated non-linearity and the friction model's error; a bias drift, a zero reading under load or
-  a sensor stuck while the load changes takes it out. An encoder that has stopped while this
-  residual leaves its bound (the motor moves under its command, unseen), or while the spring's
-  torque changes by more than the stiff motor loop allows at a fixed angle, has stopped.
+  a sensor stuck while the load changes takes it out. An encoder whose count stays while the
+  motor loop's command changes by what would turn a healthy motor many counts has stopped (the
+  motor was commanded to move; it moved, unseen).
 """
 
 import dataclasses
@@ -47,10 +47,12 @@ class FaultDetectionParams:
     encoder_resolution_rad: float  # one count of the motor encoders
     period_s: float = 0.001
     saturation_fraction: float = 0.98  # |reading| at this share of full scale is at the rail ...
-    saturation_samples: int = 5  # ... for this many samples running
+    saturation_samples: int = 3  # ... for this many samples running
     zero_samples: int = 20  # exact zeros running, where the model's gravity torque is over ...
     zero_min_gravity_steps: float = 10.0  # ... this many ADC steps (or noise deviations)
     stuck_samples: int = 40  # one value repeated this many times running
+    # Where the motor residual is out of its bound too, this many samples of a signature confirm it.
+    confirm_samples: int = 5
     repeat_time_constant_s: float = 0.1  # the running share of repeated samples ...
     repeat_margin: float = 0.25  # ... may exceed what the noise gives by this much
     noise_time_constant_s: float = 0.05  # the running mean of squared second differences ...
@@ -59,7 +61,10 @@ class FaultDetectionParams:
     residual_friction_share: float = 0.5  # the friction model's error, a share of the Coulomb friction
     residual_margin_nm: np.ndarray = None  # added to the bound: noise and timing (default 10 sigma)
     frozen_samples: int = 20  # an encoder count unchanged this long ...
-    frozen_torque_counts: float = 4.0  # ... while the torque changed by the motor loop's stiffness times this many counts
+    # ... while the command changed by the motor loop's stiffness times this many counts (and
+    # eight deviations of the torque's noise): in the shipped runs a still motor's command
+    # moves by a third of it at most.
+    frozen_command_counts: float = 16.0
     warmup_s: float = 0.1  # the residual and the running shares settle this long first
 
     def residual_bound_nm(self) -> np.ndarray:
@@ -98,8 +103,8 @@ def motor_residual_step(residual, integral, momentum, initial_momentum, command_
 
         r = K (J_m w - J_m w(0) - integral (tau_command - tau_measured - b w + friction(w) + r) dt)
 
-    obeys r' = K (d - r), d what the motor's model leaves out: tau_spring - tau_measured for a
-    healthy encoder. The command is the drive's, clipped at its limit. Returns (residual,
+    obeys r' = K (e - r), e the reading's error tau_measured - tau_spring for a healthy encoder
+    (J_m w' = tau_command - tau_spring - ...): what the motor's model leaves out. The command is the drive's, clipped at its limit. Returns (residual,
     integral)."""
     friction = coulomb_friction_nm(rate_rad_per_s, params.coulomb_friction_nm, params.friction_velocity_rad_per_s)
     command = np.clip(command_nm, -params.motor_torque_limit_nm, params.motor_torque_limit_nm)
@@ -119,7 +124,7 @@ def run_lengths(run, same) -> np.ndarray:
 STATE_SIZES = {
     "residual": "n", "integral": "n", "initial_momentum": "n",
     "previous_angles": "n", "previous_torque": "n", "previous2_torque": "n",
-    "repeat_run": "n", "zero_run": "n", "rail_run": "n", "frozen_run": "n", "frozen_torque": "n",
+    "repeat_run": "n", "zero_run": "n", "rail_run": "n", "frozen_run": "n", "frozen_command": "n",
     "repeat_share": "n", "second_difference_mean": "n", "samples": 1,
 }
 
@@ -139,13 +144,14 @@ def detect_step(state: dict, angles_rad, torque_nm, command_nm, gravity_nm, para
     or None. `gravity_nm` is () -> the model's gravity torque at the angles (evaluated only when
     a zero reading asks for it).
 
-    Kinds, in the order they are tried at each joint: saturation, zero, stuck, encoder_stop,
-    noise, dropped, and a motor residual out of its bound that no signature explains: bias_drift.
+    Kinds, in the order they are tried at each joint: saturation, zero, stuck, noise,
+    encoder_stop, dropped, and a motor residual out of its bound that no signature explains:
+    bias_drift.
     """
     angles, torque = np.asarray(angles_rad, dtype=float), np.asarray(torque_nm, dtype=float)
     first = state["samples"][0] == 0
     if first:
-        state.update(previous_angles=angles.copy(), previous_torque=torque.copy(), previous2_torque=torque.copy(), frozen_torque=torque.copy())
+        state.update(previous_angles=angles.copy(), previous_torque=torque.copy(), previous2_torque=torque.copy(), frozen_command=np.array(command_nm, dtype=float))
     rate = (angles - state["previous_angles"]) / params.period_s
     momentum = params.rotor_inertia_kg_m2 * rate
     if first:
@@ -159,7 +165,7 @@ def detect_step(state: dict, angles_rad, torque_nm, command_nm, gravity_nm, para
     state["zero_run"] = run_lengths(state["zero_run"], torque == 0.0)
     state["rail_run"] = run_lengths(state["rail_run"], np.abs(torque) >= params.saturation_fraction * params.full_scale_nm)
     state["frozen_run"] = run_lengths(state["frozen_run"], frozen)
-    state["frozen_torque"] = np.where(frozen, state["frozen_torque"], torque)
+    state["frozen_command"] = np.where(frozen, state["frozen_command"], command_nm)
     share_gain = params.period_s / params.repeat_time_constant_s
     state["repeat_share"] = state["repeat_share"] + share_gain * (repeated - state["repeat_share"])
     healthy_variance = second_difference_variance(params.noise_nm, params.resolution_nm)
@@ -173,31 +179,32 @@ def detect_step(state: dict, angles_rad, torque_nm, command_nm, gravity_nm, para
     state["samples"][0] += 1
     if state["samples"][0] * params.period_s < params.warmup_s:
         return None
-    return _diagnose(state, torque, gravity_nm, params)
+    return _diagnose(state, torque, np.asarray(command_nm, dtype=float), gravity_nm, params)
 
 
-def _diagnose(state, torque, gravity_nm, params: FaultDetectionParams):
+def _diagnose(state, torque, command, gravity_nm, params: FaultDetectionParams):
     """(kind, joint) of the first joint with a fault's evidence, or None (see `detect_step`)."""
     signatures = params.signatures_apply()
     repeat_healthy = np.array([repeat_probability(s, q) for s, q in zip(params.noise_nm, params.resolution_nm)])
-    frozen_change = params.motor_stiffness_nm_per_rad * params.frozen_torque_counts * params.encoder_resolution_rad + 8.0 * params.noise_nm
+    commanded = params.motor_stiffness_nm_per_rad * params.frozen_command_counts * params.encoder_resolution_rad + 8.0 * params.noise_nm
     implausible = np.abs(state["residual"]) > params.residual_bound_nm()
     gravity = None
     for j in range(len(torque)):
         if state["rail_run"][j] >= params.saturation_samples:
             return "saturation", j
-        if state["zero_run"][j] >= (3 if implausible[j] else params.zero_samples):
+        if state["zero_run"][j] >= (params.confirm_samples if implausible[j] else params.zero_samples):
             gravity = gravity_nm() if gravity is None else gravity
             least = params.zero_min_gravity_steps * max(params.resolution_nm[j], params.noise_nm[j])
             if abs(gravity[j]) >= least:
                 return "zero", j
-        if signatures[j] and state["repeat_run"][j] >= (3 if implausible[j] else params.stuck_samples):
+        if signatures[j] and state["repeat_run"][j] >= (params.confirm_samples if implausible[j] else params.stuck_samples):
             return "stuck", j
-        frozen = state["frozen_run"][j] >= params.frozen_samples
-        if frozen and (implausible[j] or abs(torque[j] - state["frozen_torque"][j]) > frozen_change[j]):
-            return "encoder_stop", j
         if state["second_difference_mean"][j] > params.noise_variance_ratio * second_difference_variance(params.noise_nm[j], params.resolution_nm[j]):
             return "noise", j
+        # The count stays while the command has changed by what would turn a healthy motor
+        # `frozen_command_counts` counts: the motor was commanded to move, and moved unseen.
+        if state["frozen_run"][j] >= params.frozen_samples and abs(command[j] - state["frozen_command"][j]) > commanded[j]:
+            return "encoder_stop", j
         if signatures[j] and state["repeat_share"][j] > repeat_healthy[j] + params.repeat_margin:
             return "dropped", j
         if implausible[j]:

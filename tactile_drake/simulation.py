@@ -39,16 +39,22 @@ STOP_REQUEST = StopRequest()
 # No joint of these arms turns this fast (the motor sides' reflected rates included, the fastest
 # commanded motion is under 5 rad/s): beyond it the simulation has diverged, finite or not.
 MAX_JOINT_SPEED_RAD_PER_S = 200.0
+# Nor does any carry this much kinetic energy: the heaviest, the WAM (about 25 kg), at 2 m/s
+# throughout would carry 50 J; the elastic arm's rotors at their fastest commanded rate, under 1 J.
+MAX_KINETIC_ENERGY_J = 1000.0
 
 
-def divergence(state, num_positions: int, max_speed_rad_per_s: float = MAX_JOINT_SPEED_RAD_PER_S):
-    """Why the plant's state [q; v] cannot be physical, in a few words, or None."""
+def divergence(state, num_positions: int, max_speed_rad_per_s: float = MAX_JOINT_SPEED_RAD_PER_S, kinetic_energy_j: float = 0.0, max_kinetic_energy_j: float = MAX_KINETIC_ENERGY_J):
+    """Why the plant's state [q; v] (with its kinetic energy, J) cannot be physical, in a few
+    words, or None."""
     state = np.asarray(state)
-    if not np.isfinite(state).all():
+    if not np.isfinite(state).all() or not np.isfinite(kinetic_energy_j):
         return "the plant's state is not finite"
     speed = np.abs(state[num_positions:]).max(initial=0.0)
     if speed > max_speed_rad_per_s:
         return f"a joint turns at {speed:.3g} rad/s, beyond the {max_speed_rad_per_s:g} rad/s no arm here reaches"
+    if kinetic_energy_j > max_kinetic_energy_j:
+        return f"the arm's kinetic energy is {kinetic_energy_j:.3g} J, beyond the {max_kinetic_energy_j:g} J no arm here carries"
     return None
 
 
@@ -56,7 +62,7 @@ def simulate(station: Station, duration_s: float, seed: int, progress: bool = Tr
     """Simulates from the station's default state, the noise seeded by `seed`, for `duration_s`
     at most: a monitor ends the run `settle_s` after the station's task is over (its `finished`
     test first holds), or as soon as the plant's state is not finite or not physical
-    (`divergence`).
+    (`divergence`: a joint's speed or the kinetic energy beyond a bound no arm here reaches).
 
     Returns (status, wall time in s, simulator context); status is ok, diverged (the plant's state
     went non-finite or the plant failed) or interrupted (Ctrl-C, or `STOP_REQUEST` set by a
@@ -95,7 +101,8 @@ def simulate(station: Station, duration_s: float, seed: int, progress: bool = Tr
 
 class _Monitor:
     """The Simulator's monitor, called after every step: stops the run where the plant's state is
-    not finite, or `settle_s` after the task is over; moves the progress bar on."""
+    not finite or not physical (its speed or kinetic energy beyond `divergence`'s bounds), or
+    `settle_s` after the task is over; moves the progress bar on."""
 
     def __init__(self, station: Station, plant_context, settle_s: float, bar, duration_s: float):
         self._plant, self._plant_context = station.plant, plant_context
@@ -116,7 +123,9 @@ class _Monitor:
         if STOP_REQUEST.is_set():
             self.status = "interrupted"
             return EventStatus.ReachedTermination(self._diagram, "stopped by a signal")
-        reason = divergence(self._plant.GetPositionsAndVelocities(self._plant_context), self._plant.num_positions())
+        state = self._plant.GetPositionsAndVelocities(self._plant_context)
+        energy = self._plant.CalcKineticEnergy(self._plant_context) if np.isfinite(state).all() else np.nan
+        reason = divergence(state, self._plant.num_positions(), kinetic_energy_j=energy)
         if reason is not None:
             self.status = "diverged"
             print(f"\nsimulation stopped at {t:.3f} s: {reason}", file=sys.stderr)
