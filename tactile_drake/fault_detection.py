@@ -205,7 +205,10 @@ def _diagnose(state, torque, command, gravity_nm, params: FaultDetectionParams):
         # `frozen_command_counts` counts: the motor was commanded to move, and moved unseen.
         if state["frozen_run"][j] >= params.frozen_samples and abs(command[j] - state["frozen_command"][j]) > commanded[j]:
             return "encoder_stop", j
-        if signatures[j] and state["repeat_share"][j] > repeat_healthy[j] + params.repeat_margin:
+        # Lost samples repeat in short runs (ten running at a loss of half of them: 1 in 1000);
+        # a longer run is a stuck sensor's, named above once it is long enough.
+        short_run = state["repeat_run"][j] < params.stuck_samples / 4
+        if signatures[j] and short_run and state["repeat_share"][j] > repeat_healthy[j] + params.repeat_margin:
             return "dropped", j
         if implausible[j]:
             return "bias_drift", j

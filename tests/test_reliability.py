@@ -132,3 +132,76 @@ def test_divergence_names_what_is_not_physical():
     assert "not finite" in divergence([0.1, np.nan, 0.0, 0.0], 2)
     assert "rad/s" in divergence([0.1, 0.2, 0.0, 350.0], 2)
 
+
+
+def test_divergence_bounds_the_kinetic_energy():
+    """A run whose kinetic energy passes the physical bound is stopped even below the speed
+    bound: 30 kg m^2 at 10 rad/s is 1500 J, over the 1000 J no arm here carries. The monitor
+    reads the plant's own: the elbow's rotor (0.005 kg m^2 reflected) at 100 rad/s carries
+    0.5 * 0.005 * 100^2 = 25 J."""
+    from tactile_drake.arms.parse import arm_model_plant
+    from tactile_drake.simulation import MAX_KINETIC_ENERGY_J, divergence
+
+    state = [0.1, 0.2, 0.0, 10.0]
+    assert divergence(state, 2, kinetic_energy_j=0.5 * 30.0 * 10.0**2) == "the arm's kinetic energy is 1.5e+03 J, beyond the 1000 J no arm here carries"
+    assert divergence(state, 2, kinetic_energy_j=0.5 * 1.0 * 10.0**2) is None
+    assert "not finite" in divergence(state, 2, kinetic_energy_j=np.inf)
+    plant, instance = arm_model_plant("tsetserukou")
+    context = plant.CreateDefaultContext()
+    v = np.zeros(plant.num_velocities())
+    v[plant.GetJointByName("j4_motor", instance).velocity_start()] = 100.0
+    plant.SetVelocities(context, v)
+    assert plant.CalcKineticEnergy(context) == pytest.approx(25.0)
+    assert plant.CalcKineticEnergy(context) < MAX_KINETIC_ENERGY_J
+
+
+def _non_loopback_address():
+    """This machine's address on its default route (a UDP socket's, sending nothing), or None."""
+    import socket
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+        try:
+            probe.connect(("10.254.254.254", 1))
+        except OSError:
+            return None
+        address = probe.getsockname()[0]
+    return None if address.startswith("127.") else address
+
+
+def _tree(folder):
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
+
+
+def test_a_run_writes_nothing_outside_out_and_the_html_and_meshcat_listens_on_localhost(tmp_path):
+    """A short press with Meshcat and its HTML, run from an empty folder, HOME and TMPDIR
+    pointed at two others: afterwards all three are as empty as before, --out holds the
+    results and the HTML is where it was asked for; the live Meshcat's address is localhost,
+    and it answers there but not on the machine's other address."""
+    import os
+    import socket
+    from urllib.parse import urlparse
+
+    cwd, home, tmp, out, html = (tmp_path / name for name in ("cwd", "home", "tmp", "out", "press.html"))
+    for folder in (cwd, home, tmp):
+        folder.mkdir()
+    scenario = tmp_path / "press.yaml"
+    scenario.write_text(PRESS.read_text().replace("duration_s: 6.0", "duration_s: 0.3"))
+    env = {k: v for k, v in os.environ.items() if k != "MPLCONFIGDIR"}
+    env.update(HOME=str(home), TMPDIR=str(tmp), PYTHONUNBUFFERED="1")
+    command = [sys.executable, "-m", "tactile_drake.cli", "run", str(scenario), "--out", str(out), "--meshcat", "--html", str(html), "--no-progress"]
+    process = subprocess.Popen(command, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first = process.stdout.readline()
+    assert first.startswith("Meshcat is live at "), first
+    url = urlparse(first.split(" at ")[1].strip())
+    assert url.hostname in ("localhost", "127.0.0.1")
+    with socket.create_connection(("127.0.0.1", url.port), timeout=5):
+        pass  # listening on the loopback
+    other = _non_loopback_address()
+    if other is not None:
+        with pytest.raises(OSError):
+            socket.create_connection((other, url.port), timeout=5).close()
+    stdout, stderr = process.communicate(timeout=300)
+    assert process.returncode == 0, stderr[-2000:]
+    assert (_tree(cwd), _tree(home), _tree(tmp)) == ([], [], [])
+    assert {"summary.json", "log.npz", "press.png"} <= set(_tree(out)) and html.is_file()
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["cwd", "home", "tmp", "out", "press.html", "press.yaml"])

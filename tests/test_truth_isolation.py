@@ -59,3 +59,29 @@ def test_a_controller_wired_to_the_truth_is_caught():
     builder.Connect(parts.encoders.GetOutputPort("motor_angles_rad"), parts.drive.GetInputPort("motor_torque_command_nm"))
     station = finish(builder, scenario, parts, observers, {}, None)
     assert truth_leaks(station) == ["contact_truth.truth -> sneaky_controller.u0"]
+
+
+def writers_to(diagram, system) -> dict:
+    """Input port name of `system` -> the system that feeds it."""
+    return {system.get_input_port(int(index)).get_name(): writer for (reader, index), (writer, _) in diagram.connection_map().items() if reader is system}
+
+
+@pytest.mark.parametrize("name", ["press", "stiffness_probe", "tactile_avoidance"])
+def test_the_fault_monitor_reads_what_a_controller_has(name):
+    """With a fault injected, the monitor reads the (faulty) encoders and torque sensors and
+    the controller's own command: not the plant, its contacts, the truth nor the fault's spec
+    (which only the injection block holds); and truth still feeds only the loggers."""
+    from tactile_drake.scenario import FaultSpec
+    from tactile_drake.systems.fault_monitor import FaultMonitor
+    from tactile_drake.systems.sensor_faults import SensorFaults
+
+    scenario = load_scenario(shipped_scenarios()[name])
+    scenario.faults = [FaultSpec(kind="stuck", joint=3, start_s=1.0)]
+    station = build_station(scenario)
+    (monitor,) = [s for s in station.diagram.GetSystems() if isinstance(s, FaultMonitor)]
+    writers = writers_to(station.diagram, monitor)
+    assert isinstance(writers["motor_angles_rad"], SensorFaults) and isinstance(writers["measured_torque_nm"], SensorFaults)
+    assert writers["motor_torque_command_nm"].get_name().endswith("controller")
+    (faults,) = [s for s in station.diagram.GetSystems() if isinstance(s, SensorFaults)]
+    assert {type(w).__name__ for w in writers_to(station.diagram, faults).values()} == {"TorqueSensor", "Encoders"}
+    assert truth_leaks(station) == []
