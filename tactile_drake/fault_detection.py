@@ -119,97 +119,133 @@ def run_lengths(run, same) -> np.ndarray:
     return np.where(same, np.asarray(run) + 1, 0)
 
 
+@dataclasses.dataclass(frozen=True)
+class DetectionLimits:
+    """The thresholds of `detect_step`, per joint, computed once from FaultDetectionParams."""
+
+    residual_bound_nm: np.ndarray  # FaultDetectionParams.residual_bound_nm
+    signatures: np.ndarray  # where the noise makes repeats improbable (signatures_apply)
+    repeat_share: np.ndarray  # the share of repeats the noise gives (repeat_probability) ...
+    dropped_share: np.ndarray  # ... and over which samples are being lost
+    second_difference_nm2: np.ndarray  # the healthy mean of squared second differences ...
+    noisy_nm2: np.ndarray  # ... and over which the noise is beyond its rating
+    rail_nm: np.ndarray  # |reading| at the rail
+    zero_gravity_nm: np.ndarray  # the least gravity torque under which a zero reading is wrong
+    commanded_nm: np.ndarray  # a command change that would turn a healthy motor (encoder_stop)
+
+
+def detection_limits(params: FaultDetectionParams) -> DetectionLimits:
+    """The thresholds of `detect_step` from the sensors' ratings and the monitor's settings."""
+    repeat = np.array([repeat_probability(s, q) for s, q in zip(params.noise_nm, params.resolution_nm)])
+    healthy = second_difference_variance(params.noise_nm, params.resolution_nm)
+    return DetectionLimits(
+        residual_bound_nm=params.residual_bound_nm(),
+        signatures=params.signatures_apply(),
+        repeat_share=repeat,
+        dropped_share=repeat + params.repeat_margin,
+        second_difference_nm2=healthy,
+        noisy_nm2=params.noise_variance_ratio * healthy,
+        rail_nm=params.saturation_fraction * params.full_scale_nm,
+        zero_gravity_nm=params.zero_min_gravity_steps * np.maximum(params.resolution_nm, params.noise_nm),
+        commanded_nm=params.motor_stiffness_nm_per_rad * params.frozen_command_counts * params.encoder_resolution_rad + 8.0 * params.noise_nm,
+    )
+
+
 # The monitor's running state, per joint unless it says otherwise: what `detect_step` carries
 # from one sample to the next (the monitor system keeps it as named discrete-state blocks).
 STATE_SIZES = {
     "residual": "n", "integral": "n", "initial_momentum": "n",
     "previous_angles": "n", "previous_torque": "n", "previous2_torque": "n",
-    "repeat_run": "n", "zero_run": "n", "rail_run": "n", "frozen_run": "n", "frozen_command": "n",
+    # How many samples running each joint's reading has repeated, read zero, sat at the rail,
+    # and its encoder's count stayed: RUNS rows of n.
+    "runs": "runs", "frozen_command": "n",
     "repeat_share": "n", "second_difference_mean": "n", "samples": 1,
 }
 
+RUNS = ("repeat", "zero", "rail", "frozen")
+REPEAT, ZERO, RAIL, FROZEN = range(len(RUNS))
 
-def initial_state(num_joints: int, params: FaultDetectionParams) -> dict:
+# The kinds `detect_step` names, in the order it tries them at each joint.
+DETECTED_ORDER = ("saturation", "zero", "stuck", "noise", "encoder_stop", "dropped", "bias_drift")
+
+
+def initial_state(num_joints: int, limits: DetectionLimits) -> dict:
     """The state before the first sample: the running share of repeats at its healthy value,
     the second differences' mean at theirs."""
-    state = {name: np.zeros(num_joints if size == "n" else size) for name, size in STATE_SIZES.items()}
-    state["repeat_share"][:] = [repeat_probability(s, q) for s, q in zip(params.noise_nm, params.resolution_nm)]
-    state["second_difference_mean"][:] = second_difference_variance(params.noise_nm, params.resolution_nm)
+    sizes = {"n": num_joints, "runs": len(RUNS) * num_joints}
+    state = {name: np.zeros(sizes.get(size, size)) for name, size in STATE_SIZES.items()}
+    state["repeat_share"][:] = limits.repeat_share
+    state["second_difference_mean"][:] = limits.second_difference_nm2
     return state
 
 
-def detect_step(state: dict, angles_rad, torque_nm, command_nm, gravity_nm, params: FaultDetectionParams):
+def detect_step(state: dict, angles_rad, torque_nm, command_nm, gravity_nm, params: FaultDetectionParams, limits: DetectionLimits):
     """One sample of the monitor: updates `state` (in place) from the encoders' angles, the
     measured torques and the motor commands, and returns (kind, joint) of a fault it sees now,
     or None. `gravity_nm` is () -> the model's gravity torque at the angles (evaluated only when
-    a zero reading asks for it).
+    a zero reading asks for it); `limits` are `detection_limits(params)`.
 
-    Kinds, in the order they are tried at each joint: saturation, zero, stuck, noise,
-    encoder_stop, dropped, and a motor residual out of its bound that no signature explains:
-    bias_drift.
+    Kinds, in the order they are tried at each joint (DETECTED_ORDER): saturation, zero, stuck,
+    noise, encoder_stop, dropped, and a motor residual out of its bound that no signature
+    explains: bias_drift.
     """
-    angles, torque = np.asarray(angles_rad, dtype=float), np.asarray(torque_nm, dtype=float)
-    first = state["samples"][0] == 0
-    if first:
-        state.update(previous_angles=angles.copy(), previous_torque=torque.copy(), previous2_torque=torque.copy(), frozen_command=np.array(command_nm, dtype=float))
-    rate = (angles - state["previous_angles"]) / params.period_s
+    angles, torque, command = np.asarray(angles_rad, dtype=float), np.asarray(torque_nm, dtype=float), np.asarray(command_nm, dtype=float)
+    T = params.period_s
+    if state["samples"][0] == 0:
+        state.update(previous_angles=angles, previous_torque=torque, previous2_torque=torque, frozen_command=command)
+        state["samples"][0] = 1
+        return None
+    rate = (angles - state["previous_angles"]) / T
     momentum = params.rotor_inertia_kg_m2 * rate
-    if first:
-        state["initial_momentum"][:] = momentum
+    if state["samples"][0] == 1:
+        state["initial_momentum"] = momentum
     state["residual"], state["integral"] = motor_residual_step(
-        state["residual"], state["integral"], momentum, state["initial_momentum"], command_nm, torque, rate, params
+        state["residual"], state["integral"], momentum, state["initial_momentum"], command, torque, rate, params
     )
-    repeated = (torque == state["previous_torque"]) & ~first
-    frozen = (angles == state["previous_angles"]) & ~first
-    state["repeat_run"] = run_lengths(state["repeat_run"], repeated)
-    state["zero_run"] = run_lengths(state["zero_run"], torque == 0.0)
-    state["rail_run"] = run_lengths(state["rail_run"], np.abs(torque) >= params.saturation_fraction * params.full_scale_nm)
-    state["frozen_run"] = run_lengths(state["frozen_run"], frozen)
-    state["frozen_command"] = np.where(frozen, state["frozen_command"], command_nm)
-    share_gain = params.period_s / params.repeat_time_constant_s
-    state["repeat_share"] = state["repeat_share"] + share_gain * (repeated - state["repeat_share"])
-    healthy_variance = second_difference_variance(params.noise_nm, params.resolution_nm)
-    d2 = torque - 2.0 * state["previous_torque"] + state["previous2_torque"]
+    repeated = torque == state["previous_torque"]
+    frozen = angles == state["previous_angles"]
+    holds = np.concatenate([repeated, torque == 0.0, np.abs(torque) >= limits.rail_nm, frozen])
+    state["runs"] = run_lengths(state["runs"], holds)
+    state["frozen_command"] = np.where(frozen, state["frozen_command"], command)
+    state["repeat_share"] += (T / params.repeat_time_constant_s) * (repeated - state["repeat_share"])
     # Each sample's square is capped at 100 times the healthy mean: an impact's kink is one large
     # sample, noise is many.
-    noise_gain = params.period_s / params.noise_time_constant_s
-    capped = np.minimum(d2**2, 100.0 * healthy_variance)
-    state["second_difference_mean"] = state["second_difference_mean"] + noise_gain * (capped - state["second_difference_mean"])
+    d2 = torque - 2.0 * state["previous_torque"] + state["previous2_torque"]
+    capped = np.minimum(d2 * d2, 100.0 * limits.second_difference_nm2)
+    state["second_difference_mean"] += (T / params.noise_time_constant_s) * (capped - state["second_difference_mean"])
     state.update(previous2_torque=state["previous_torque"], previous_torque=torque, previous_angles=angles)
     state["samples"][0] += 1
-    if state["samples"][0] * params.period_s < params.warmup_s:
+    if state["samples"][0] * T < params.warmup_s:
         return None
-    return _diagnose(state, torque, np.asarray(command_nm, dtype=float), gravity_nm, params)
+    return _diagnose(state, command, gravity_nm, params, limits)
 
 
-def _diagnose(state, torque, command, gravity_nm, params: FaultDetectionParams):
+def _diagnose(state, command, gravity_nm, params: FaultDetectionParams, limits: DetectionLimits):
     """(kind, joint) of the first joint with a fault's evidence, or None (see `detect_step`)."""
-    signatures = params.signatures_apply()
-    repeat_healthy = np.array([repeat_probability(s, q) for s, q in zip(params.noise_nm, params.resolution_nm)])
-    commanded = params.motor_stiffness_nm_per_rad * params.frozen_command_counts * params.encoder_resolution_rad + 8.0 * params.noise_nm
-    implausible = np.abs(state["residual"]) > params.residual_bound_nm()
-    gravity = None
-    for j in range(len(torque)):
-        if state["rail_run"][j] >= params.saturation_samples:
-            return "saturation", j
-        if state["zero_run"][j] >= (params.confirm_samples if implausible[j] else params.zero_samples):
-            gravity = gravity_nm() if gravity is None else gravity
-            least = params.zero_min_gravity_steps * max(params.resolution_nm[j], params.noise_nm[j])
-            if abs(gravity[j]) >= least:
-                return "zero", j
-        if signatures[j] and state["repeat_run"][j] >= (params.confirm_samples if implausible[j] else params.stuck_samples):
-            return "stuck", j
-        if state["second_difference_mean"][j] > params.noise_variance_ratio * second_difference_variance(params.noise_nm[j], params.resolution_nm[j]):
-            return "noise", j
+    implausible = np.abs(state["residual"]) > limits.residual_bound_nm
+    runs = state["runs"].reshape(len(RUNS), -1)
+    # Where the residual is out of its bound too, a few samples of a signature confirm it.
+    confirmed = np.where(implausible, params.confirm_samples, np.inf)
+    evidence = np.array([
+        runs[RAIL] >= params.saturation_samples,
+        runs[ZERO] >= np.minimum(confirmed, params.zero_samples),
+        limits.signatures & (runs[REPEAT] >= np.minimum(confirmed, params.stuck_samples)),
+        state["second_difference_mean"] > limits.noisy_nm2,
         # The count stays while the command has changed by what would turn a healthy motor
         # `frozen_command_counts` counts: the motor was commanded to move, and moved unseen.
-        if state["frozen_run"][j] >= params.frozen_samples and abs(command[j] - state["frozen_command"][j]) > commanded[j]:
-            return "encoder_stop", j
+        (runs[FROZEN] >= params.frozen_samples) & (np.abs(command - state["frozen_command"]) > limits.commanded_nm),
         # Lost samples repeat in short runs (ten running at a loss of half of them: 1 in 1000);
         # a longer run is a stuck sensor's, named above once it is long enough.
-        short_run = state["repeat_run"][j] < params.stuck_samples / 4
-        if signatures[j] and short_run and state["repeat_share"][j] > repeat_healthy[j] + params.repeat_margin:
-            return "dropped", j
-        if implausible[j]:
-            return "bias_drift", j
-    return None
+        limits.signatures & (runs[REPEAT] < params.stuck_samples / 4) & (state["repeat_share"] > limits.dropped_share),
+        implausible,
+    ])
+    if not evidence.any():
+        return None
+    zero = DETECTED_ORDER.index("zero")
+    if evidence[zero].any():  # a zero reading is wrong only where the joint carries the arm's weight
+        evidence[zero] &= np.abs(gravity_nm()) >= limits.zero_gravity_nm
+    joints = np.flatnonzero(evidence.any(axis=0))
+    if len(joints) == 0:
+        return None
+    joint = int(joints[0])
+    return DETECTED_ORDER[int(np.argmax(evidence[:, joint]))], joint

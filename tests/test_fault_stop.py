@@ -3,7 +3,8 @@ wooden log (examples/scenarios/avoid_cylinder.yaml), the fault injected on the e
 while the probe presses the forearm into the log at 3 deg/s with its stiff impedance (the force
 at 0.8 N and rising to 3 N). The fault monitor must name the fault after it begins, the
 tracker and the impedance stop safely (status fault_stop), and the true contact force (the
-truth's, read here for the score only) stay under 10 N throughout. The run ends a settle time
+truth's, read here for the score only) stay under 10 N throughout, grow no further after the
+stop and fall as the soft hold gives way. The run ends a settle time
 after the stop, about 9 s in. The rest of the kinds run in the full tier."""
 
 import numpy as np
@@ -44,9 +45,14 @@ def test_a_sensor_fault_ends_in_a_safe_stop(kind, tmp_path):
     assert summary["fault_detected_joint"] == ELBOW
     assert START_S <= summary["fault_detected_time_s"] <= START_S + KINDS[kind]
     assert summary["faults_injected"] == [{"kind": kind, "joint": ELBOW, "start_s": START_S, "drift_rate_nm_per_s": 1.0, "noise_factor": 10.0, "drop_fraction": 0.5}]
-    # The true force: under 10 N throughout, and no more than the probe had reached by the stop.
-    force = true_force_n(log)
+    # The true force: under 10 N throughout; after the stop it grows by no more than the few
+    # milliseconds' lag of the command gives (the arm pushes no further), then falls as the soft
+    # hold gives way.
+    force, t = true_force_n(log), log["time_s"]
     assert force.max() < 10.0
+    at_stop = int(np.searchsorted(t, summary["fault_detected_time_s"]))
+    assert force[at_stop:].max() <= force[at_stop] + 0.1
+    assert force[-1] < 0.5 * force[at_stop]
     stage = log["stage"][:, 0]
     assert (stage == FAULT).any() and (stage[np.argmax(stage == FAULT) :] == FAULT).all()
     # A settle time after the stop the run ends, the arm at rest.

@@ -17,6 +17,7 @@ from tactile_drake.arm_model import ArmModel
 from tactile_drake.arms.tsetserukou import TSETSERUKOU_JOINTS
 from tactile_drake.fault_detection import (
     detect_step,
+    detection_limits,
     initial_state,
     motor_residual_step,
     repeat_probability,
@@ -41,6 +42,7 @@ FULL_SCALE = TSETSERUKOU_JOINTS.sensor_full_scale_nm
 SENSOR = TorqueSensorModel(full_scale_nm=FULL_SCALE)
 MODEL = ArmModel("tsetserukou")
 PARAMS = fault_detection_params(MODEL, SENSOR, 0.001)
+LIMITS = detection_limits(PARAMS)
 POSE = np.radians([30.0, 0.0, 0.0, 60.0])  # the forearm's weight on the elbow: 0.9 N m
 ELBOW = np.array([0.0, 0.0, 0.0, 1.0])
 
@@ -127,10 +129,10 @@ def _healthy_readings(seconds, seed=0):
 
 
 def _first_fault(readings, fault=lambda t, torque, angles: (torque, angles)):
-    state = initial_state(4, PARAMS)
+    state = initial_state(4, LIMITS)
     for t, angles, torque, command in readings:
         torque, angles = fault(t, np.array(torque), np.array(angles))
-        seen = detect_step(state, angles, torque, command, lambda: MODEL.torque_nm(POSE), PARAMS)
+        seen = detect_step(state, angles, torque, command, lambda: MODEL.torque_nm(POSE), PARAMS, LIMITS)
         if seen is not None:
             return t, seen
     return None
@@ -306,9 +308,9 @@ def test_faults_only_where_a_monitor_watches():
 
 
 def test_an_encoder_that_stops_while_the_motor_is_commanded_to_move_is_named():
-    """The elbow's count stays from 0.5 s while its command ramps at 15 N m/s (the probe's
-    3 deg/s against the 300 N m/rad motor loop): past 16 counts' worth (0.151 N m, plus eight
-    deviations of noise, 0.018) after 11 ms, named once the count has stayed 20 samples."""
+    """The elbow's count stays (as a resting arm's does) while from 0.5 s its command ramps at
+    15 N m/s (the probe's 3 deg/s against the 300 N m/rad motor loop): past 16 counts' worth
+    (0.151 N m, plus eight deviations of noise, 0.018) after 11 ms."""
 
     def readings():
         for t, angles, torque, command in _healthy_readings(1.0):

@@ -5,7 +5,7 @@ import numpy as np
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.arms import arm_description
 from tactile_drake.arms.parse import arm_model_plant
-from tactile_drake.fault_detection import STATE_SIZES, FaultDetectionParams, detect_step, initial_state
+from tactile_drake.fault_detection import STATE_SIZES, FaultDetectionParams, detect_step, detection_limits, initial_state
 from tactile_drake.sensor_faults import fault_code
 from tactile_drake.sensor_model import TorqueSensorModel
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
@@ -69,13 +69,14 @@ class FaultMonitor(DiscreteBlocksSystem):
         n = arm_model.arm.num_joints
         self._model = arm_model
         self._params = params
+        self._limits = detection_limits(params)
         self._angles_port = self.DeclareVectorInputPort("motor_angles_rad", n)
         self._torque_port = self.DeclareVectorInputPort("measured_torque_nm", n)
         self._command_port = self.DeclareVectorInputPort("motor_torque_command_nm", n)
         self._state_names = tuple(STATE_SIZES)
-        sizes = {name: n if size == "n" else size for name, size in STATE_SIZES.items()}
+        sizes = {name: len(value) for name, value in initial_state(n, self._limits).items()}
         sizes.update(fault=1, fault_kind=1, fault_joint=1, fault_time_s=1)
-        initial = initial_state(n, params)
+        initial = initial_state(n, self._limits)
         initial.update(fault_joint=-1.0, fault_time_s=-1.0)
         self._declare_blocks(sizes, initial=initial)
         self.DeclarePeriodicDiscreteUpdateEvent(params.period_s, 0.0, self._update)
@@ -89,7 +90,7 @@ class FaultMonitor(DiscreteBlocksSystem):
         angles = self._angles_port.Eval(context)
         state = {name: x[name] for name in self._state_names}
         seen = detect_step(
-            state, angles, self._torque_port.Eval(context), self._command_port.Eval(context), lambda: self._model.torque_nm(angles), self._params
+            state, angles, self._torque_port.Eval(context), self._command_port.Eval(context), lambda: self._model.torque_nm(angles), self._params, self._limits
         )
         if seen is not None:
             kind, joint = seen
