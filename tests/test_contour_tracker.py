@@ -8,7 +8,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
-from tactile_drake.systems.contour_tracker import BACK_OFF, BLOCKED, FOLLOW, FREE, REACHED, ContourTracker, ContourTrackerParams
+from tactile_drake.systems.contour_tracker import BACK_OFF, BLOCKED, FAULT, FOLLOW, FREE, REACHED, ContourTracker, ContourTrackerParams
 
 START = np.radians([55.0, 0.0, 0.0, 0.0])
 TARGET = np.radians([45.0, 0.0, 0.0, 20.0])
@@ -97,3 +97,21 @@ def test_known_dangerous_object_is_followed_softly():
     out = run_tracker(0.7, contact=1.0, estimate=estimate, force_n=1.0, external=(0.3, 0.0, 0.0, 0.1))
     assert out["stage"][0] == FOLLOW
     np.testing.assert_allclose(out["stiffness_nm_per_rad"], [18.0, 18.0, 9.0, 9.0])
+
+
+def test_the_fault_monitors_flag_stops_the_tracker_softly():
+    """With the monitor's flag up the tracker goes to its fault stage at once and stays: it
+    holds the (estimated) link angles of that moment, with a tenth of the nominal stiffness."""
+    link = START + np.radians([1.0, 0.0, 0.0, -2.0])
+    out = run_tracker(0.5, link=link, fault=1.0)
+    assert out["stage"][0] == FAULT
+    np.testing.assert_allclose(out["desired_angles_rad"], link)
+    np.testing.assert_allclose(out["stiffness_nm_per_rad"], [6.0, 6.0, 3.0, 3.0])
+
+
+def test_the_safe_holds_command():
+    """K (hold - theta_m) - D omega_m + tau_g: 3 N m/rad x 0.01 rad - 1.7 N m s/rad x 0.1 rad/s
+    + 0.9 N m = 0.76 N m."""
+    from tactile_drake.systems.press_controller import safe_hold_torque_nm
+
+    assert safe_hold_torque_nm(0.51, 0.50, 0.1, 3.0, 1.7, 0.9) == pytest.approx(0.03 - 0.17 + 0.9)
