@@ -29,6 +29,7 @@ import numpy as np
 
 from tactile_drake.systems.motor_drive import coulomb_friction_nm
 
+
 @dataclasses.dataclass(frozen=True)
 class FaultDetectionParams:
     """What the monitor knows of the sensors and motors (their ratings and model), and its
@@ -104,8 +105,8 @@ def motor_residual_step(residual, integral, momentum, initial_momentum, command_
         r = K (J_m w - J_m w(0) - integral (tau_command - tau_measured - b w + friction(w) + r) dt)
 
     obeys r' = K (e - r), e the reading's error tau_measured - tau_spring for a healthy encoder
-    (J_m w' = tau_command - tau_spring - ...): what the motor's model leaves out. The command is the drive's, clipped at its limit. Returns (residual,
-    integral)."""
+    (J_m w' = tau_command - tau_spring - ...): what the motor's model leaves out. The command is
+    the drive's, clipped at its limit. Returns (residual, integral)."""
     friction = coulomb_friction_nm(rate_rad_per_s, params.coulomb_friction_nm, params.friction_velocity_rad_per_s)
     command = np.clip(command_nm, -params.motor_torque_limit_nm, params.motor_torque_limit_nm)
     drive = command - np.asarray(torque_nm) - params.motor_damping_nm_s_per_rad * np.asarray(rate_rad_per_s) + friction
