@@ -57,3 +57,20 @@ def test_a_sensor_fault_ends_in_a_safe_stop(kind, tmp_path):
     assert (stage == FAULT).any() and (stage[np.argmax(stage == FAULT) :] == FAULT).all()
     # A settle time after the stop the run ends, the arm at rest.
     assert summary["end_time_s"] < summary["fault_detected_time_s"] + 1.1
+
+
+@pytest.mark.full
+@pytest.mark.parametrize("scenario_name, start_s", [("press_sponge.yaml", 2.5), ("stiffness_probe_wood.yaml", 3.0)])
+def test_the_press_and_the_probe_stop_on_a_fault(scenario_name, start_s, tmp_path):
+    """The press holding the sponge and the probe pressing into the wooden post, the elbow's
+    reading stuck: named, the controller's fault stage, the force under 10 N and no higher
+    after the stop than the motion under way carries on."""
+    scenario = load_scenario(ROOT / "examples" / "scenarios" / scenario_name)
+    scenario.faults = [FaultSpec(kind="stuck", joint=ELBOW, start_s=start_s)]
+    result = run(scenario, tmp_path, progress=False, plots=False)
+    summary, log = result.summary, result.log
+    assert (summary["status"], summary["fault_detected"], summary["fault_detected_joint"]) == ("fault_stop", "stuck", ELBOW)
+    assert start_s <= summary["fault_detected_time_s"] <= start_s + KINDS["stuck"]
+    force, t = true_force_n(log), log["time_s"]
+    at_stop = int(np.searchsorted(t, summary["fault_detected_time_s"]))
+    assert force.max() < 10.0 and force[at_stop:].max() <= force[at_stop] + 0.5
