@@ -19,7 +19,8 @@ Two kinds of evidence:
   rated non-linearity and the friction model's error; a bias drift, a zero reading under load or
   a sensor stuck while the load changes takes it out. An encoder whose count stays while the
   motor loop's command changes by what would turn a healthy motor many counts has stopped (the
-  motor was commanded to move; it moved, unseen).
+  motor was commanded to move; it moved, unseen); so has one whose turning motor's count stops
+  while the residual leaves its bound.
 """
 
 import dataclasses
@@ -66,6 +67,9 @@ class FaultDetectionParams:
     # eight deviations of the torque's noise): in the shipped runs a still motor's command
     # moves by a third of it at most.
     frozen_command_counts: float = 16.0
+    # A motor that turned this many counts a sample cannot keep one count `confirm_samples`
+    # running: if it does while the residual is out of its bound, its encoder stopped.
+    moving_counts_per_sample: float = 2.0
     warmup_s: float = 0.1  # the residual and the running shares settle this long first
 
     def residual_bound_nm(self) -> np.ndarray:
@@ -133,6 +137,7 @@ class DetectionLimits:
     rail_nm: np.ndarray  # |reading| at the rail
     zero_gravity_nm: np.ndarray  # the least gravity torque under which a zero reading is wrong
     commanded_nm: np.ndarray  # a command change that would turn a healthy motor (encoder_stop)
+    moving_rad_per_s: float  # a motor's rate at which its count changes every sample (encoder_stop)
 
 
 def detection_limits(params: FaultDetectionParams) -> DetectionLimits:
@@ -149,6 +154,7 @@ def detection_limits(params: FaultDetectionParams) -> DetectionLimits:
         rail_nm=params.saturation_fraction * params.full_scale_nm,
         zero_gravity_nm=params.zero_min_gravity_steps * np.maximum(params.resolution_nm, params.noise_nm),
         commanded_nm=params.motor_stiffness_nm_per_rad * params.frozen_command_counts * params.encoder_resolution_rad + 8.0 * params.noise_nm,
+        moving_rad_per_s=params.moving_counts_per_sample * params.encoder_resolution_rad / params.period_s,
     )
 
 
@@ -159,7 +165,7 @@ STATE_SIZES = {
     "previous_angles": "n", "previous_torque": "n", "previous2_torque": "n",
     # How many samples running each joint's reading has repeated, read zero, sat at the rail,
     # and its encoder's count stayed: RUNS rows of n.
-    "runs": "runs", "frozen_command": "n",
+    "runs": "runs", "frozen_command": "n", "moving_rate": "n",
     "repeat_share": "n", "second_difference_mean": "n", "samples": 1,
 }
 
@@ -208,6 +214,7 @@ def detect_step(state: dict, angles_rad, torque_nm, command_nm, gravity_nm, para
     holds = np.concatenate([repeated, torque == 0.0, np.abs(torque) >= limits.rail_nm, frozen])
     state["runs"] = run_lengths(state["runs"], holds)
     state["frozen_command"] = np.where(frozen, state["frozen_command"], command)
+    state["moving_rate"] = np.where(frozen, state["moving_rate"], np.abs(rate))  # before the count stayed
     state["repeat_share"] += (T / params.repeat_time_constant_s) * (repeated - state["repeat_share"])
     # Each sample's square is capped at 100 times the healthy mean: an impact's kink is one large
     # sample, noise is many.
@@ -233,8 +240,11 @@ def _diagnose(state, command, gravity_nm, params: FaultDetectionParams, limits: 
         limits.signatures & (runs[REPEAT] >= np.minimum(confirmed, params.stuck_samples)),
         state["second_difference_mean"] > limits.noisy_nm2,
         # The count stays while the command has changed by what would turn a healthy motor
-        # `frozen_command_counts` counts: the motor was commanded to move, and moved unseen.
-        (runs[FROZEN] >= params.frozen_samples) & (np.abs(command - state["frozen_command"]) > limits.commanded_nm),
+        # `frozen_command_counts` counts: the motor was commanded to move, and moved unseen. Or
+        # it stays, a motor that was turning fast, while the residual leaves its bound: the
+        # motor turns on, unseen (a reading's fault leaves a turning motor's count moving).
+        ((runs[FROZEN] >= params.frozen_samples) & (np.abs(command - state["frozen_command"]) > limits.commanded_nm))
+        | (implausible & (runs[FROZEN] >= params.confirm_samples) & (state["moving_rate"] >= limits.moving_rad_per_s)),
         # Lost samples repeat in short runs (ten running at a loss of half of them: 1 in 1000);
         # a longer run is a stuck sensor's, named above once it is long enough.
         limits.signatures & (runs[REPEAT] < params.stuck_samples / 4) & (state["repeat_share"] > limits.dropped_share),

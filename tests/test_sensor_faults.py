@@ -319,3 +319,20 @@ def test_an_encoder_that_stops_while_the_motor_is_commanded_to_move_is_named():
 
     t, seen = _first_fault(readings())
     assert seen == ("encoder_stop", 3) and 0.5 < t <= 0.5 + 0.025
+
+
+def test_an_encoder_that_stops_on_a_turning_motor_is_named():
+    """The elbow's motor turns at 0.2 rad/s (6.4 counts a sample), its command what the motor's
+    model says that takes; at 0.5 s the count stops and the loop, seeing no motion, ramps its
+    command at 60 N m/s. The residual leaves its 0.21 N m bound within a few samples while the
+    count has stayed: an encoder stop, not a torque fault."""
+    rate = 0.2
+    friction = PARAMS.motor_damping_nm_s_per_rad[3] * rate + PARAMS.coulomb_friction_nm[3] * math.tanh(rate / PARAMS.friction_velocity_rad_per_s)
+
+    def readings():
+        for t, angles, torque, command in _healthy_readings(1.0):
+            turned = quantize(POSE[3] + rate * min(t, 0.5), PARAMS.encoder_resolution_rad)
+            yield t, np.where(ELBOW > 0, turned, angles), torque, command + ELBOW * (friction + 60.0 * max(0.0, t - 0.5))
+
+    t, seen = _first_fault(readings())
+    assert seen == ("encoder_stop", 3) and 0.5 < t <= 0.5 + 0.02
