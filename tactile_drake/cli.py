@@ -12,12 +12,20 @@ from pathlib import Path
 from tactile_drake.scenario import ScenarioError
 
 
+def _matplotlib_cache_exists() -> bool:
+    """Whether matplotlib's font cache is already in its default place ($XDG_CACHE_HOME or
+    ~/.cache, then matplotlib/): then matplotlib only reads it."""
+    cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "matplotlib"
+    return any(cache.glob("fontlist-v*.json"))
+
+
 @contextlib.contextmanager
 def _matplotlib_cache_kept_out_of_home():
     """matplotlib writes its font cache (and makes its config folder) under $HOME on first use;
-    a run writes nothing outside --out and the HTML path, so unless MPLCONFIGDIR is set, it is
-    a temporary folder removed at the end (the cache is rebuilt each run, about 2 s of CPU)."""
-    if "MPLCONFIGDIR" in os.environ:
+    a run writes nothing outside --out and the HTML path, so unless MPLCONFIGDIR is set or the
+    cache is already there, it is a temporary folder removed at the end (the cache is then
+    rebuilt each run, about 2 s of CPU)."""
+    if "MPLCONFIGDIR" in os.environ or _matplotlib_cache_exists():
         yield
         return
     with tempfile.TemporaryDirectory(prefix="tactile-drake-matplotlib-") as folder:
