@@ -19,21 +19,13 @@ import sys
 import time
 
 import numpy as np
-from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, TrajectorySource
-from pydrake.trajectories import PiecewisePolynomial
 
-from tactile_drake.arms.elastic import elastic_arm
-from tactile_drake.arms.parse import add_arm
 from tactile_drake.diagrams import build_station, shipped_scenarios
-from tactile_drake.objects import add_object
 from tactile_drake.runner import run
 from tactile_drake.scenario import Scenario, load_scenario
 from tactile_drake.simulation import collect_log, simulate
-from tactile_drake.station import scale_resolution_hints
-from tactile_drake.systems.torque_sensor import spring_force_matrix
+from tactile_drake.stock_stand_in import stand_in
 
 MATERIALS = ("sponge", "rubber_sponge", "rubber", "wood", "aluminium")
 
@@ -62,53 +54,9 @@ def run_ours(scenario: Scenario):
     return Timed(wall_s, float(context.get_time())), station, collect_log(station, context)
 
 
-def stock_stand_in(scenario: Scenario, default_positions, log: dict):
-    """The same plant (arm, objects, contact model, time step, start state) driven by stock C++
-    systems only: the spring members as a MatrixGain on the plant state, and the motors by the
-    commands our run logged (a TrajectorySource, held) plus a C++ PD (MatrixGains and an Adder) on
-    the motor angles our run went through, so that the arm makes the same motion and contacts.
-    Returns (diagram, plant)."""
-    builder = DiagramBuilder()
-    config = MultibodyPlantConfig(time_step=scenario.time_step_s, contact_model="hydroelastic_with_fallback", discrete_contact_approximation="sap")
-    plant, scene_graph = AddMultibodyPlant(config, builder)
-    instance = add_arm(plant, scenario.arm)
-    scale_resolution_hints(plant, scene_graph, instance, scenario.contact_resolution_scale)
-    for spec in scenario.objects:
-        add_object(plant, spec, scenario.contact_resolution_scale)
-    plant.Finalize()
-    plant.SetDefaultPositions(default_positions)
-    arm = elastic_arm(plant, instance)
-    nq, nv, n = arm.num_positions, arm.num_velocities, arm.num_joints
-    spring = builder.AddSystem(MatrixGain(spring_force_matrix(arm)))
-    builder.Connect(plant.get_state_output_port(), spring.get_input_port())
-    builder.Connect(spring.get_output_port(), plant.get_applied_generalized_force_input_port())
-    t = log["time_s"]
-    x = log["plant_state"]
-    motor = np.hstack([x[:, arm.motor_q], x[:, nq + arm.motor_v]])  # samples x 2n
-    commands = builder.AddSystem(TrajectorySource(PiecewisePolynomial.ZeroOrderHold(t, log["motor_command_nm"].T)))
-    reference = builder.AddSystem(TrajectorySource(PiecewisePolynomial.FirstOrderHold(t, motor.T)))
-    gains = arm.description.default_gains
-    K = np.hstack([np.diag(gains.motor_stiffness_nm_per_rad), np.diag(gains.motor_damping_nm_s_per_rad)])
-    select = np.zeros((2 * n, nq + nv))
-    select[np.arange(n), arm.motor_q] = 1.0
-    select[n + np.arange(n), nq + arm.motor_v] = 1.0
-    feedback = builder.AddSystem(MatrixGain(-K @ select))
-    feedforward = builder.AddSystem(MatrixGain(K))
-    total = builder.AddSystem(Adder(3, n))
-    builder.Connect(plant.get_state_output_port(), feedback.get_input_port())
-    builder.Connect(reference.get_output_port(), feedforward.get_input_port())
-    builder.Connect(commands.get_output_port(), total.get_input_port(0))
-    builder.Connect(feedback.get_output_port(), total.get_input_port(1))
-    builder.Connect(feedforward.get_output_port(), total.get_input_port(2))
-    builder.Connect(total.get_output_port(), plant.get_actuation_input_port())
-    LogVectorOutput(plant.get_state_output_port(), builder, scenario.sensor.period_s)
-    return builder.Build(), plant
-
-
 def run_stock(scenario: Scenario, station, log: dict, simulated_s: float) -> Timed:
-    """The stock stand-in over the same simulated time as our run."""
-    default = station.plant.GetPositions(station.plant.CreateDefaultContext())
-    diagram, _ = stock_stand_in(scenario, default, log)
+    """The stock stand-in (`stock_stand_in.stand_in`) over the same simulated time as our run."""
+    diagram = stand_in(scenario, station, log)
     simulator = Simulator(diagram)
     start = time.perf_counter()
     simulator.AdvanceTo(simulated_s)
@@ -175,7 +123,7 @@ def task_benchmark(scenario: Scenario, repeats: int) -> dict:
 
 def benchmark_cases(materials=MATERIALS) -> dict:
     """name -> scenario: every shipped task, tactile avoidance on each material."""
-    cases = {"press": shipped_scenario("press"), "stiffness_probe": shipped_scenario("stiffness_probe")}
+    cases = {name: shipped_scenario(name) for name in ("press", "stiffness_probe", "minimum_impedance", "extended_impedance")}
     log = shipped_scenario("tactile_avoidance")
     for material in materials:
         scenario = copy.deepcopy(log)
@@ -229,7 +177,7 @@ def scaling(repeats: int = 1, quick: bool = False) -> dict:
     for count in OBJECT_COUNTS:
         scenario = copy.deepcopy(press)
         scenario.duration_s = QUICK_DURATION_S if quick else 5.0
-        scenario.objects = scenario.objects + [_far_sphere(i) for i in range(count - 1)]
+        scenario.objects = scenario.objects + [far_sphere(i) for i in range(count - 1)]
         by_objects[str(count)] = {"wall_s": float(np.median([run_ours(scenario)[0].wall_s for _ in range(repeats)]))}
     by_resolution = {}
     load = load_run(LOAD_OBJECTS, QUICK_DURATION_S if quick else LOAD_DURATION_S)
@@ -275,10 +223,10 @@ def load_run(count: int, duration_s: float) -> dict:
     press = shipped_scenario("press")
     log_bytes_per_s = _log_width(press) * 8 / press.sensor.period_s
     code = (
-        "import tempfile, time\nfrom tactile_drake.bench_tasks import shipped_scenario, _far_sphere\n"
+        "import tempfile, time\nfrom tactile_drake.bench_tasks import shipped_scenario, far_sphere\n"
         "from tactile_drake.runner import run\n"
         "s = shipped_scenario('press'); s.duration_s = {duration}\n"
-        f"s.objects = s.objects + [_far_sphere(i) for i in range({count - 1})]\n"
+        f"s.objects = s.objects + [far_sphere(i) for i in range({count - 1})]\n"
         "start = time.perf_counter(); r = run(s, tempfile.mkdtemp(), progress=False, plots=False)\n"
         "print(r.summary['status'], r.summary['end_time_s'], time.perf_counter() - start)"
     )
@@ -341,7 +289,7 @@ def _log_width(scenario: Scenario) -> int:
     return sum(logger.get_input_port().size() for logger in station.loggers.values()) + 1
 
 
-def _far_sphere(i: int):
+def far_sphere(i: int):
     from tactile_drake.scenario import ObjectSpec
 
     return ObjectSpec(name=f"far_sphere_{i}", shape="sphere", size_m=[0.03], position_m=[1.0 + 0.1 * i, 1.0, 0.0], material="wood")

@@ -44,11 +44,9 @@ class WamParts:
     truth: ContactTruth  # for the logs and scores only
 
 
-def add_wam_plant(builder, time_step_s: float, object_specs=(), resolution_scale: float = 1.0, stiction: bool = True,
-                  encoder_resolution_rad: float = ENCODER_RESOLUTION_RAD, sensor_period_s: float = 0.001) -> WamParts:
-    """The plant (SAP, hydroelastic contact) with the WAM, the objects, the joints' Coulomb
-    friction with stiction (or none), the encoders and the contact truth; the actuation input is
-    left for the controller."""
+def add_wam_and_objects(builder, time_step_s: float, object_specs=(), resolution_scale: float = 1.0):
+    """The plant alone (SAP, hydroelastic contact): the WAM, its roll held by its PD actuator at
+    zero, and the objects, finalized. Returns (plant, scene_graph, RigidArm, objects)."""
     config = MultibodyPlantConfig(time_step=time_step_s, contact_model="hydroelastic_with_fallback", discrete_contact_approximation="sap")
     plant, scene_graph = AddMultibodyPlant(config, builder)
     instance = add_arm(plant, "wam")
@@ -57,11 +55,19 @@ def add_wam_plant(builder, time_step_s: float, object_specs=(), resolution_scale
     scale_resolution_hints(plant, scene_graph, instance, resolution_scale)
     objects = [add_object(plant, spec, resolution_scale) for spec in object_specs]
     plant.Finalize()
-    arm = rigid_arm(plant, instance)
-    state = plant.get_state_output_port()
     # The desired state of the PD-controlled roll: zero (the other joints' entries are unused).
     hold = builder.AddNamedSystem("roll_hold_setpoint", ConstantVectorSource(np.zeros(2 * plant.num_actuated_dofs(instance))))
     builder.Connect(hold.get_output_port(), plant.get_desired_state_input_port(instance))
+    return plant, scene_graph, rigid_arm(plant, instance), objects
+
+
+def add_wam_plant(builder, time_step_s: float, object_specs=(), resolution_scale: float = 1.0, stiction: bool = True,
+                  encoder_resolution_rad: float = ENCODER_RESOLUTION_RAD, sensor_period_s: float = 0.001) -> WamParts:
+    """The plant (SAP, hydroelastic contact) with the WAM, the objects, the joints' Coulomb
+    friction with stiction (or none), the encoders and the contact truth; the actuation input is
+    left for the controller."""
+    plant, scene_graph, arm, objects = add_wam_and_objects(builder, time_step_s, object_specs, resolution_scale)
+    state = plant.get_state_output_port()
     friction = None
     if stiction:
         friction = builder.AddNamedSystem("joint_stiction", JointStiction(arm.num_positions, arm.v[ACTIVE_JOINTS], COULOMB_FRICTION_NM, time_step_s, BRISTLE_STIFFNESS_NM_PER_RAD, BRISTLE_DAMPING_NM_S_PER_RAD, arm.num_velocities))
@@ -69,7 +75,7 @@ def add_wam_plant(builder, time_step_s: float, object_specs=(), resolution_scale
         builder.Connect(friction.GetOutputPort("generalized_force_nm"), plant.get_applied_generalized_force_input_port())
     encoders = builder.AddNamedSystem("encoders", IncrementalEncoders(arm.num_positions, arm.num_velocities, arm.q, encoder_resolution_rad, sensor_period_s))
     builder.Connect(state, encoders.GetInputPort("plant_state"))
-    truth = builder.AddNamedSystem("contact_truth", ContactTruth(plant, instance))
+    truth = builder.AddNamedSystem("contact_truth", ContactTruth(plant, arm.model_instance))
     builder.Connect(plant.get_contact_results_output_port(), truth.GetInputPort("contact_results"))
     return WamParts(plant, scene_graph, arm, objects, encoders, friction, truth)
 

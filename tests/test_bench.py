@@ -16,7 +16,7 @@ def test_bench_reports_every_key(tmp_path):
     assert result.returncode == 0, result.stderr[-2000:]
     report = json.loads(result.stdout)
     assert set(report) >= {"tasks", "per_system_us", "scaling", "machine"}
-    assert set(report["tasks"]) == {"press", "stiffness_probe", "tactile_avoidance_wood"}
+    assert set(report["tasks"]) == {"press", "stiffness_probe", "minimum_impedance", "extended_impedance", "tactile_avoidance_wood"}
     for row in report["tasks"].values():
         for key in ("real_time_factor", "stock_real_time_factor", "ratio_vs_stock", "real_time_factor_spread", "simulated_s"):
             assert key in row, key

@@ -90,16 +90,10 @@ def initial_configuration(arm_name: str, guess_deg: tuple, start_m: tuple) -> np
     return q
 
 
-def build_extended_impedance(scenario: Scenario, meshcat=None) -> Station:
-    """The `extended_impedance` task: the arm, its wall, encoders, wrist sensor, the desired path
-    and the scenario's controller (IDIC, general law or operational-space), at 250 Hz.
-
-    Args:
-        scenario: a validated scenario with task `extended_impedance`.
-        meshcat: a pydrake Meshcat to draw to, or None.
-    """
+def add_arm_and_wall(builder, scenario: Scenario):
+    """The plant of the task: the arm with its tip's contact geometry and the wall, finalized,
+    the arm at the seed's initial configuration. Returns (plant, scene_graph, RigidArm)."""
     spec = scenario.extended_impedance
-    builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlant(plant_config(scenario.time_step_s, spec.contact_model), builder)
     instance = add_arm(plant, scenario.arm)
     tip = plant.GetBodyByName(TIP_BODY, instance)
@@ -110,9 +104,24 @@ def build_extended_impedance(scenario: Scenario, meshcat=None) -> Station:
     # surface touches the wall's.
     add_wall(plant, spec.wall_x_m + TIP_SPHERE_RADIUS_M, spec.contact_model, k_e, modulus)
     plant.Finalize()
-    arm = rigid_arm(plant, instance)
     path = seed_path(spec)
     plant.SetDefaultPositions(instance, initial_configuration(scenario.arm, tuple(spec.initial_guess_deg), tuple(path.start_m())))
+    return plant, scene_graph, rigid_arm(plant, instance)
+
+
+def build_extended_impedance(scenario: Scenario, meshcat=None) -> Station:
+    """The `extended_impedance` task: the arm, its wall, encoders, wrist sensor, the desired path
+    and the scenario's controller (IDIC, general law or operational-space), at 250 Hz.
+
+    Args:
+        scenario: a validated scenario with task `extended_impedance`.
+        meshcat: a pydrake Meshcat to draw to, or None.
+    """
+    spec = scenario.extended_impedance
+    builder = DiagramBuilder()
+    plant, scene_graph, arm = add_arm_and_wall(builder, scenario)
+    instance = arm.model_instance
+    path = seed_path(spec)
 
     period = spec.control_period_s
     encoders = builder.AddNamedSystem("encoders", JointEncoders(arm, spec.angle_resolution_rad, spec.velocity_resolution_rad_per_s))
