@@ -1,4 +1,4 @@
-"""The `tactile-drake` command: run | calibrate | diagrams | bench."""
+"""The `tactile-drake` command: run | sweep | sweep-report | calibrate | diagrams | bench."""
 
 import argparse
 import json
@@ -41,6 +41,37 @@ def _cmd_run(args) -> int:
     if args.html:
         print(f"wrote {args.html}")
     return 0 if result.summary["status"] == "ok" else 1
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt(signal.Signals(signum).name)
+
+
+def _cmd_sweep(args) -> int:
+    from tactile_drake.sweep_runner import run_sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise ScenarioError(f"--workers: expected at least 1, got {args.workers}")
+    # SIGTERM stops a sweep as Ctrl-C does: the runs not started are cancelled, those under way
+    # on the pool end at their next step; what finished stays recorded.
+    signal.signal(signal.SIGTERM, _interrupt)
+    result = run_sweep(args.sweep, args.out, args.workers, args.scheduler, progress=not args.no_progress)
+    where = f"the Dask cluster at {args.scheduler}" if args.scheduler else "the process pool"
+    print(
+        f"{result.total} runs: {result.skipped} already done, {result.ran} run on {where}"
+        f"{f' ({result.failed} failed)' if result.failed else ''}"
+        f"{', interrupted: rerun the same command to finish' if result.interrupted else ''}"
+    )
+    print(f"wrote {result.results_path}")
+    return 130 if result.interrupted else 0
+
+
+def _cmd_sweep_report(args) -> int:
+    from tactile_drake.sweep_report import write_report
+
+    for path in write_report(args.dir):
+        print(f"wrote {path}")
+    return 0
 
 
 def calibration_table() -> dict:
@@ -86,6 +117,8 @@ def _cmd_diagrams(args) -> int:
 def _cmd_bench(args) -> int:
     if args.which == "observers":
         return _bench_observers(args)
+    if args.which == "sweep":
+        return _bench_sweep(args)
     from tactile_drake.bench_tasks import MATERIALS, benchmark
 
     out = Path(args.out)
@@ -126,6 +159,25 @@ def _bench_observers(args) -> int:
     return 0
 
 
+def _bench_sweep(args) -> int:
+    from tactile_drake.bench_sweep import sweep_benchmark
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    quiet = (lambda message: print(message, file=sys.stderr)) if args.json else print
+    result = sweep_benchmark(out, args.quick, progress=quiet)
+    (out / "bench_sweep.json").write_text(json.dumps(result, indent=2) + "\n")
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    print(f"\n{result['runs']} independent {result['task']} runs of {result['duration_s']} s simulated, {result['machine']['cores']} cores")
+    for workers, wall in result["wall_s"].items():
+        print(f"{workers} worker(s): {wall:7.1f} s")
+    print(f"2 workers / 1 worker: {result['ratio_2_over_1']:.2f} (goal <= 0.6); tables identical: {result['tables_identical']}")
+    print(f"wrote {out / 'bench_sweep.json'}")
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="tactile-drake", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -136,6 +188,16 @@ def main(argv=None) -> int:
     run.add_argument("--html", help="save the Meshcat recording as standalone HTML here")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
     run.set_defaults(func=_cmd_run)
+    sweep = sub.add_parser("sweep", help="run many scenarios (a sweep file) on a process pool or a Dask cluster")
+    sweep.add_argument("sweep", help="sweep YAML file (a base scenario and the fields to vary)")
+    sweep.add_argument("--out", required=True, help="output folder (a rerun into it skips the runs done)")
+    sweep.add_argument("--workers", type=int, help="processes of the local pool (default: the cores)")
+    sweep.add_argument("--scheduler", help="a Dask scheduler's address, tcp://host:port, to run on instead of the pool")
+    sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sweep.set_defaults(func=_cmd_sweep)
+    sweep_report = sub.add_parser("sweep-report", help="plots and report.md of a sweep's results.csv")
+    sweep_report.add_argument("dir", help="the sweep's output folder")
+    sweep_report.set_defaults(func=_cmd_sweep_report)
     calibrate = sub.add_parser("calibrate", help="probe every library material's stiffness")
     calibrate.add_argument("--json", action="store_true", help='print {"sponge": k, ...} in N/m')
     calibrate.set_defaults(func=_cmd_calibrate)
@@ -144,13 +206,13 @@ def main(argv=None) -> int:
     diagrams.set_defaults(func=_cmd_diagrams)
     bench = sub.add_parser("bench", help="benchmarks, measured side by side in one run")
     bench.add_argument(
-        "which", nargs="?", default="tasks", choices=["tasks", "observers"],
-        help="tasks (default): every shipped task against the plant alone, per-system costs, scaling; observers: gravity vs momentum over arm speeds",
+        "which", nargs="?", default="tasks", choices=["tasks", "observers", "sweep"],
+        help="tasks (default): every shipped task against the plant alone, per-system costs, scaling; observers: gravity vs momentum over arm speeds; sweep: one sweep on 1 and on 2 workers",
     )
-    bench.add_argument("--json", action="store_true", help="tasks: print the results as one JSON object")
+    bench.add_argument("--json", action="store_true", help="tasks, sweep: print the results as one JSON object")
     bench.add_argument("--repeats", type=int, default=3, help="tasks: runs of each case (the median is reported)")
     bench.add_argument("--materials", nargs="+", help="tasks: the avoidance's materials (default: all five)")
-    bench.add_argument("--quick", action="store_true", help="tasks: every run cut to 0.6 s simulated (checks that the bench runs)")
+    bench.add_argument("--quick", action="store_true", help="tasks, sweep: every run cut short (checks that the bench runs)")
     bench.add_argument("--speeds", type=float, nargs="+", default=[1, 2, 3, 4], help="observers: speed factors")
     bench.add_argument("--out", default="out/bench", help="output folder")
     bench.set_defaults(func=_cmd_bench)

@@ -1,4 +1,4 @@
-"""A text progress bar over simulated time, for long runs."""
+"""Text progress bars: over simulated time, for long runs; over runs, for sweeps."""
 
 import sys
 import time
@@ -29,6 +29,46 @@ class ProgressBar:
             ("\r" if self._interactive else "")
             + f"[{'#' * filled}{'.' * (self._width - filled)}] "
             f"{sim_time_s:5.1f} / {self._total:.1f} s simulated, real-time factor {rtf:.2f}"
+            + ("" if self._interactive else "\n")
+        )
+        self._stream.flush()
+
+    def close(self) -> None:
+        if self._interactive:
+            self._stream.write("\n")
+        self._stream.flush()
+
+
+class CountBar:
+    """Prints `[#####.....] 12 / 50 runs, 1 failed, 3.4 min, about 10.2 min left` to stderr: one
+    line a run when the stream is a log file, refreshed in place on a terminal."""
+
+    def __init__(self, total: int, done: int = 0, width: int = 30, stream=None):
+        self._total = total
+        self._done = done
+        self._started_with = done
+        self._failed = 0
+        self._width = width
+        self._stream = stream or sys.stderr
+        self._start = time.perf_counter()
+        self._interactive = self._stream.isatty()
+
+    def update(self, failed: bool = False) -> None:
+        """One more run finished (`failed`: it failed)."""
+        self._done += 1
+        self._failed += int(failed)
+        self.show()
+
+    def show(self) -> None:
+        fraction = self._done / self._total if self._total else 1.0
+        filled = int(round(fraction * self._width))
+        elapsed = time.perf_counter() - self._start
+        ran = self._done - self._started_with
+        left = f", about {elapsed / ran * (self._total - self._done) / 60:.1f} min left" if ran and self._done < self._total else ""
+        failed = f", {self._failed} failed" if self._failed else ""
+        self._stream.write(
+            ("\r" if self._interactive else "")
+            + f"[{'#' * filled}{'.' * (self._width - filled)}] {self._done} / {self._total} runs{failed}, {elapsed / 60:.1f} min{left}"
             + ("" if self._interactive else "\n")
         )
         self._stream.flush()
