@@ -106,7 +106,8 @@ class RunSpec:
     index: int
     # index and a short hash of the scenario, e.g. 0007-3fa2b9c1.
     run_id: str
-    # The swept fields of this run: field path -> value (the `set` section's fields are not).
+    # The swept fields of this run: field path -> its value in the run's scenario (the `set`
+    # section's fields are not swept).
     overrides: typing.Dict[str, typing.Any]
     # The run's whole scenario as raw YAML data.
     scenario: dict
@@ -139,6 +140,8 @@ def set_path(data, path: str, value):
             if not last and not isinstance(node.get(key, {}), (dict, list)):
                 raise ValueError(f"{where}: is {node[key]!r}, not a mapping or a list")
             if not last and key not in node:
+                if keys[depth + 1].isdigit():
+                    raise ValueError(f"{where}: missing, so it has no item {keys[depth + 1]}")
                 node[key] = {}
         else:
             raise ValueError(f"{where}: cannot go into {node!r}")
@@ -146,6 +149,13 @@ def set_path(data, path: str, value):
             node[key] = copy.deepcopy(value)
         else:
             node = node[key]
+    return data
+
+
+def get_path(data, path: str):
+    """The value at dotted `path` in raw YAML `data` (KeyError or IndexError if absent)."""
+    for key in path.split("."):
+        data = data[int(key)] if isinstance(data, list) else data[key]
     return data
 
 
@@ -329,11 +339,13 @@ def expand(spec: SweepSpec) -> list:
     runs = []
     combos = itertools.product(grid_points(spec.grid), spec.points or [{}], random_points(spec.random))
     for index, parts in enumerate(combos):
-        scenario, overrides = base, {}
+        scenario, paths = base, []
         for section, part in zip(("grid", "points", "random"), parts):
             for path, value in part.items():
                 scenario = _set_or_raise(scenario, path, value, section)
-                overrides[path] = value
+                paths.append(path)
+        # Each swept field as the run has it: a list a point gave, with the item a draw set.
+        overrides = {path: copy.deepcopy(get_path(scenario, path)) for path in paths}
         runs.append(RunSpec(index, f"{index:04d}-{scenario_hash(scenario)}", overrides, scenario))
     return runs
 

@@ -1,0 +1,213 @@
+"""`tactile-drake sweep-report DIR`: what a sweep's results.csv says, in figures and report.md.
+
+It plots what the table has, for a sweep of any task: the stiffness estimate against the truth
+with its error band, the histogram of the sweep's main error (the stiffness estimate's, else the
+contour's, else the contact point's, else the final position's), the success rate by material
+(where the sweep names success criteria), and writes report.md: the runs by status, the error
+statistics, the success rate by material and the failures' causes.
+"""
+
+import collections
+import math
+import typing
+from pathlib import Path
+
+import numpy as np
+
+from tactile_drake.sweep_folder import read_manifest
+from tactile_drake.sweep_table import RESULTS, cell_value, read_table
+
+ESTIMATE, TRUTH = "summary.stiffness_estimate_n_per_m", "summary.stiffness_true_n_per_m"
+# The error a histogram shows: the first of these columns the table has, with its unit's scale.
+ERRORS = (
+    ("derived.stiffness_relative_error", "stiffness estimate's relative error", "%", 100.0),
+    ("summary.contour_error_max_m", "contour's largest error", "mm", 1000.0),
+    ("summary.contact_point_error_m", "contact point's error", "mm", 1000.0),
+    ("summary.final_position_error_m", "final position error", "mm", 1000.0),
+)
+
+
+def error_statistics(values) -> dict:
+    """count, mean, standard deviation, median of the size, 95th percentile of the size, largest size."""
+    v = np.asarray([x for x in values if x is not None and math.isfinite(x)], dtype=float)
+    if not len(v):
+        return {"count": 0}
+    size = np.abs(v)
+    return {
+        "count": int(len(v)),
+        "mean": float(v.mean()),
+        "std": float(v.std(ddof=1)) if len(v) > 1 else 0.0,
+        "median_abs": float(np.median(size)),
+        "p95_abs": float(np.percentile(size, 95)),
+        "max_abs": float(size.max()),
+    }
+
+
+def stiffness_band_label(stiffness_n_per_m: float) -> str:
+    """The half-decade a stiffness falls in: 1000-3162 N/m for 2000 N/m."""
+    k = math.floor(2 * math.log10(stiffness_n_per_m))
+    lo, hi = 10 ** (k / 2), 10 ** ((k + 1) / 2)
+    return f"{lo:.0f}-{hi:.0f} N/m"
+
+
+def rate_by_group(labels, successes) -> typing.Dict[str, tuple]:
+    """label -> (successes, runs), labels in sorted order."""
+    counts = collections.defaultdict(lambda: [0, 0])
+    for label, success in zip(labels, successes):
+        counts[label][0] += int(bool(success))
+        counts[label][1] += 1
+    return {label: tuple(counts[label]) for label in sorted(counts)}
+
+
+def material_labels(rows: list) -> typing.Tuple[str, list]:
+    """(what the groups are, one label per row): the swept material's name, else the half-decade
+    of its swept stiffness, else the true class."""
+    columns = rows[0].keys() if rows else ()
+    names = [c for c in columns if c.endswith(".material")]
+    stiffness = [c for c in columns if c.endswith(".material.stiffness_n_per_m")]
+    labels = []
+    for row in rows:
+        name = next((row[c] for c in names if row[c]), None)
+        k = next((cell_value(row[c]) for c in stiffness if row[c]), None)
+        labels.append(name or (stiffness_band_label(k) if k else None) or row.get("summary.classification_true") or "unknown")
+    what = "material" if names else "stiffness" if stiffness else "true class"
+    return what, labels
+
+
+def _numbers(rows: list, column: str) -> list:
+    return [cell_value(r.get(column, "")) for r in rows]
+
+
+def _plot_estimate_against_truth(rows: list, out: Path):
+    pairs = [(t, e) for t, e in zip(_numbers(rows, TRUTH), _numbers(rows, ESTIMATE)) if isinstance(t, float) and isinstance(e, float) and math.isfinite(e)]
+    if len(pairs) < 2:
+        return None
+    import matplotlib.pyplot as plt
+
+    truth, estimate = np.array(pairs).T
+    relative = (estimate - truth) / truth
+    mean, std = relative.mean(), relative.std(ddof=1)
+    line = np.geomspace(truth.min() * 0.8, truth.max() * 1.25, 50)
+    fig, ax = plt.subplots(figsize=(5.5, 5))
+    ax.fill_between(line, line * (1 + mean - 2 * std), line * (1 + mean + 2 * std), color="C0", alpha=0.2, label=f"mean {100 * mean:+.1f} % \u00b1 2 s.d. ({200 * std:.1f} %)")
+    ax.plot(line, line, "k--", lw=1, label="estimate = truth")
+    ax.plot(truth, estimate, "C0o", ms=4, label=f"{len(truth)} runs")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("true stiffness at the contact [N/m]")
+    ax.set_ylabel("estimated stiffness [N/m]")
+    ax.legend(loc="upper left")
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    path = out / "estimate_vs_truth.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def _main_error(rows: list):
+    for column, name, unit, scale in ERRORS:
+        values = [v * scale for v in _numbers(rows, column) if isinstance(v, float)]
+        if values:
+            return column, name, unit, values
+    return None
+
+
+def _plot_error_histogram(error, out: Path):
+    if error is None:
+        return None
+    import matplotlib.pyplot as plt
+
+    _, name, unit, values = error
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.hist(values, bins=min(20, max(5, len(values) // 3)), color="C1", edgecolor="k")
+    ax.set_xlabel(f"{name} [{unit}]")
+    ax.set_ylabel("runs")
+    fig.tight_layout()
+    path = out / "error_histogram.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def _plot_success_by_material(rates: dict, what: str, out: Path):
+    if not rates:
+        return None
+    import matplotlib.pyplot as plt
+
+    labels = list(rates)
+    fractions = [100 * s / n for s, n in rates.values()]
+    fig, ax = plt.subplots(figsize=(max(4.5, 1.3 * len(labels)), 4))
+    bars = ax.bar(labels, fractions, color="C2", edgecolor="k")
+    for bar, (s, n) in zip(bars, rates.values()):
+        ax.annotate(f"{s}/{n}", (bar.get_x() + bar.get_width() / 2, bar.get_height()), ha="center", va="bottom")
+    ax.set_ylim(0, 110)
+    ax.set_xlabel(what)
+    ax.set_ylabel("success rate [%]")
+    ax.tick_params(axis="x", rotation=20)
+    fig.tight_layout()
+    path = out / "success_by_material.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def failure_causes(rows: list) -> typing.Dict[str, int]:
+    """Cause -> runs: each failed criterion's figure, an error, or a status other than ok."""
+    causes = collections.Counter()
+    for row in rows:
+        if row["status"] == "error":
+            causes["error: " + row["error"].split(":")[0]] += 1
+        elif row["status"] not in ("ok", "pending"):
+            causes[f"status {row['status']}"] += 1
+        for phrase in filter(None, (row.get("failed") or "").split("; ")):
+            if phrase != "error":
+                causes[phrase.split(" ")[0]] += 1
+    return dict(causes.most_common())
+
+
+def _markdown(rows, manifest, error, rates, what, figures) -> str:
+    status = collections.Counter(r["status"] for r in rows)
+    lines = [f"# Sweep report: {manifest.source}", "", f"{len(rows)} runs: " + ", ".join(f"{n} {s}" for s, n in sorted(status.items())) + "."]
+    if error is not None:
+        column, name, unit, values = error
+        stats = error_statistics(values)
+        lines += ["", f"## The {name} ({unit}, `{column}`)", "", "| runs | mean | s.d. | median of size | 95th percentile of size | largest size |", "|---|---|---|---|---|---|"]
+        lines.append(f"| {stats['count']} | {stats['mean']:+.2f} | {stats['std']:.2f} | {stats['median_abs']:.2f} | {stats['p95_abs']:.2f} | {stats['max_abs']:.2f} |")
+    if rates:
+        done = sum(n for _, n in rates.values())
+        won = sum(s for s, _ in rates.values())
+        criteria = ", ".join(f"{c.key} {c.test.replace('_', ' ')} {c.value}" for c in manifest.success)
+        lines += ["", f"## Success ({criteria})", "", f"{won} of {done} finished runs ({100 * won / done:.0f} %).", "", f"| {what} | successes | runs | rate |", "|---|---|---|---|"]
+        lines += [f"| {label} | {s} | {n} | {100 * s / n:.0f} % |" for label, (s, n) in rates.items()]
+        causes = failure_causes(rows)
+        if causes:
+            lines += ["", "Failures' causes (a run may have several):", ""] + [f"- {cause}: {n}" for cause, n in causes.items()]
+            failed = [r for r in rows if r.get("success") == "false"]
+            lines += ["", "| run | why |", "|---|---|"] + [f"| {r['id']} | {r['failed'] if r['failed'] != 'error' else r['error']} |" for r in failed[:30]]
+    if figures:
+        lines += ["", "## Figures", ""] + [f"![{p.stem}]({p.name})" for p in figures]
+    return "\n".join(lines) + "\n"
+
+
+def write_report(sweep_dir) -> list:
+    """The figures the table allows and report.md, into `sweep_dir`; their paths."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    out = Path(sweep_dir)
+    rows = read_table(out / RESULTS)
+    manifest = read_manifest(out)
+    finished = [r for r in rows if r["status"] != "pending"]
+    error = _main_error(finished)
+    what, labels = material_labels(finished)
+    scored = [(label, r["success"] == "true") for label, r in zip(labels, finished) if r.get("success")]
+    rates = rate_by_group(*zip(*scored)) if scored else {}
+    figures = [p for p in (
+        _plot_estimate_against_truth(finished, out),
+        _plot_error_histogram(error, out),
+        _plot_success_by_material(rates, what, out),
+    ) if p is not None]
+    report = out / "report.md"
+    report.write_text(_markdown(rows, manifest, error, rates, what, figures))
+    return figures + [report]
