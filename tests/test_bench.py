@@ -1,5 +1,5 @@
-"""`tactile-drake bench` runs and reports every key (its figures are for the README and the
-notes, never asserted: a benchmark is no timed test)."""
+"""`tactile-drake bench` and `bench sweep` run and report every key (their figures are for the
+README and the notes, never asserted: a benchmark is no timed test)."""
 
 import json
 import subprocess
@@ -26,3 +26,20 @@ def test_bench_reports_every_key(tmp_path):
     assert set(report["scaling"]["objects"]) == {"1", "5", "20"}
     assert set(report["scaling"]["resolution_hint_scale"]) == {"0.5", "1.0", "2.0"}
     assert json.loads((tmp_path / "bench.json").read_text()) == report
+
+
+def test_bench_sweep_reports_every_key(tmp_path):
+    """The sweep bench in its quick mode: the same sweep on 1 and on 2 workers, its keys (the
+    ratio is for the README, never asserted)."""
+    result = subprocess.run(
+        [sys.executable, "-m", "tactile_drake.cli", "bench", "sweep", "--json", "--quick", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    report = json.loads(result.stdout)
+    assert set(report) == {"task", "runs", "duration_s", "wall_s", "ratio_2_over_1", "tables_identical", "machine"}
+    assert set(report["wall_s"]) == {"1", "2"} and report["ratio_2_over_1"] > 0
+    assert report["tables_identical"] is True
+    assert json.loads((tmp_path / "bench_sweep.json").read_text()) == report
