@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from tactile_drake.sweep_folder import read_manifest
-from tactile_drake.sweep_table import RESULTS, cell_value, read_table
+from tactile_drake.sweep_table import RESULTS, cell_value, flatten, read_table
 
 ESTIMATE, TRUTH = "summary.stiffness_estimate_n_per_m", "summary.stiffness_true_n_per_m"
 # The error a histogram shows: the first of these columns the table has, with its unit's scale.
@@ -50,13 +50,22 @@ def stiffness_band_label(stiffness_n_per_m: float) -> str:
     return f"{lo:.0f}-{hi:.0f} N/m"
 
 
+def _label_order(label: str) -> tuple:
+    """Labels that start with a number (stiffness bands) by that number, then the others by name."""
+    head = label.split("-")[0].split(" ")[0]
+    try:
+        return (0, float(head), label)
+    except ValueError:
+        return (1, 0.0, label)
+
+
 def rate_by_group(labels, successes) -> typing.Dict[str, tuple]:
-    """label -> (successes, runs), labels in sorted order."""
+    """label -> (successes, runs); stiffness bands in increasing order, names in sorted order."""
     counts = collections.defaultdict(lambda: [0, 0])
     for label, success in zip(labels, successes):
         counts[label][0] += int(bool(success))
         counts[label][1] += 1
-    return {label: tuple(counts[label]) for label in sorted(counts)}
+    return {label: tuple(counts[label]) for label in sorted(counts, key=_label_order)}
 
 
 def material_labels(rows: list) -> typing.Tuple[str, list]:
@@ -70,8 +79,19 @@ def material_labels(rows: list) -> typing.Tuple[str, list]:
         name = next((row[c] for c in names if row[c]), None)
         k = next((cell_value(row[c]) for c in stiffness if row[c]), None)
         labels.append(name or (stiffness_band_label(k) if k else None) or row.get("summary.classification_true") or "unknown")
-    what = "material" if names else "stiffness" if stiffness else "true class"
+    what = "material" if names else "nominal stiffness (swept)" if stiffness else "true class"
     return what, labels
+
+
+def other_groupings(rows: list, swept: typing.Iterable[str]) -> typing.Dict[str, list]:
+    """column -> one label per row, for the swept text columns of 2-8 values (a shape, say) and
+    the true class: the success rate by each is in report.md beside the one by material."""
+    groupings = {}
+    for column in [c for c in swept if not c.endswith(".material")] + ["summary.classification_true"]:
+        labels = [row.get(column) or "none" for row in rows]
+        if 2 <= len(set(labels)) <= 8 and all(isinstance(cell_value(x), str) for x in labels):
+            groupings[column] = labels
+    return groupings
 
 
 def _numbers(rows: list, column: str) -> list:
@@ -83,6 +103,7 @@ def _plot_estimate_against_truth(rows: list, out: Path):
     if len(pairs) < 2:
         return None
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
 
     truth, estimate = np.array(pairs).T
     relative = (estimate - truth) / truth
@@ -94,6 +115,11 @@ def _plot_estimate_against_truth(rows: list, out: Path):
     ax.plot(truth, estimate, "C0o", ms=4, label=f"{len(truth)} runs")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    ticks = [m * 10**e for e in range(1, 8) for m in (1, 2, 5) if line[0] <= m * 10**e <= line[-1]]
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_ticks(ticks)
+        axis.set_minor_formatter(NullFormatter())
+        axis.set_major_formatter(ScalarFormatter())
     ax.set_xlabel("true stiffness at the contact [N/m]")
     ax.set_ylabel("estimated stiffness [N/m]")
     ax.legend(loc="upper left")
@@ -166,7 +192,11 @@ def failure_causes(rows: list) -> typing.Dict[str, int]:
     return dict(causes.most_common())
 
 
-def _markdown(rows, manifest, error, rates, what, figures) -> str:
+def _rate_table(what: str, rates: dict) -> list:
+    return ["", f"| {what} | successes | runs | rate |", "|---|---|---|---|"] + [f"| {label} | {s} | {n} | {100 * s / n:.0f} % |" for label, (s, n) in rates.items()]
+
+
+def _markdown(rows, manifest, error, rates, what, other_rates, figures) -> str:
     status = collections.Counter(r["status"] for r in rows)
     lines = [f"# Sweep report: {manifest.source}", "", f"{len(rows)} runs: " + ", ".join(f"{n} {s}" for s, n in sorted(status.items())) + "."]
     if error is not None:
@@ -178,8 +208,10 @@ def _markdown(rows, manifest, error, rates, what, figures) -> str:
         done = sum(n for _, n in rates.values())
         won = sum(s for s, _ in rates.values())
         criteria = ", ".join(f"{c.key} {c.test.replace('_', ' ')} {c.value}" for c in manifest.success)
-        lines += ["", f"## Success ({criteria})", "", f"{won} of {done} finished runs ({100 * won / done:.0f} %).", "", f"| {what} | successes | runs | rate |", "|---|---|---|---|"]
-        lines += [f"| {label} | {s} | {n} | {100 * s / n:.0f} % |" for label, (s, n) in rates.items()]
+        lines += ["", f"## Success ({criteria})", "", f"{won} of {done} finished runs ({100 * won / done:.0f} %)."]
+        lines += _rate_table(what, rates)
+        for column, column_rates in other_rates.items():
+            lines += _rate_table(f"`{column}`", column_rates)
         causes = failure_causes(rows)
         if causes:
             lines += ["", "Failures' causes (a run may have several):", ""] + [f"- {cause}: {n}" for cause, n in causes.items()]
@@ -203,11 +235,16 @@ def write_report(sweep_dir) -> list:
     what, labels = material_labels(finished)
     scored = [(label, r["success"] == "true") for label, r in zip(labels, finished) if r.get("success")]
     rates = rate_by_group(*zip(*scored)) if scored else {}
+    swept = {column for run in manifest.runs for column in flatten(run.overrides, "").keys()}
+    other_rates = {}
+    if rates:
+        for column, column_labels in other_groupings(finished, sorted(c[1:] for c in swept)).items():
+            other_rates[column] = rate_by_group(column_labels, [r["success"] == "true" for r in finished])
     figures = [p for p in (
         _plot_estimate_against_truth(finished, out),
         _plot_error_histogram(error, out),
         _plot_success_by_material(rates, what, out),
     ) if p is not None]
     report = out / "report.md"
-    report.write_text(_markdown(rows, manifest, error, rates, what, figures))
+    report.write_text(_markdown(rows, manifest, error, rates, what, other_rates, figures))
     return figures + [report]

@@ -156,6 +156,7 @@ def test_report_statistics():
     assert stats["median_abs"] == pytest.approx(0.2) and stats["std"] == pytest.approx(np.std([0.1, -0.2, 0.3], ddof=1))
     assert [stiffness_band_label(k) for k in (300.0, 2000.0, 9000.0)] == ["100-316 N/m", "1000-3162 N/m", "3162-10000 N/m"]
     assert rate_by_group(["wood", "sponge", "wood"], [True, True, False]) == {"sponge": (1, 1), "wood": (1, 2)}
+    assert list(rate_by_group(["1000-3162 N/m", "316-1000 N/m"], [True, False])) == ["316-1000 N/m", "1000-3162 N/m"]
 
 
 def _small_sweep(tmp_path, runs_ok: int = 2, overlapping: bool = True):
