@@ -32,10 +32,10 @@ def sweep_benchmark(out_dir, quick: bool = False, progress=print) -> dict:
     """Times the benchmark's sweep on 1 and on 2 workers into `out_dir`/workers_<n>.
 
     Args:
-        quick: 2 runs of 0.3 s simulated (checks that the bench runs), not 8 of 4 s.
+        quick: 2 runs of 0.3 s simulated (checks that the bench runs), not 6 of 3 s.
     """
     out = Path(out_dir)
-    runs, duration_s = (2, 0.3) if quick else (8, 4.0)
+    runs, duration_s = (2, 0.3) if quick else (6, 3.0)
     sweep = bench_sweep_file(out / "bench_sweep.yaml", runs, duration_s)
     wall_s, tables = {}, {}
     for workers in (1, 2):

@@ -21,6 +21,16 @@ from tactile_drake.sweep_worker import SINGLE_THREAD_ENVIRONMENT, RunOutcome, ex
 Job = typing.Tuple[str, str]  # (run id, scenario YAML)
 
 
+def _outcome(future, run_id: str) -> RunOutcome:
+    """The future's outcome; a worker that failed outside the run (killed, or without the
+    package) is that run's error, so the sweep goes on."""
+    try:
+        return future.result()
+    except Exception as e:
+        line = (str(e).splitlines() or [""])[0]
+        return RunOutcome(run_id, None, f"the worker failed: {type(e).__name__}: {line}", None, 0.0)
+
+
 @contextlib.contextmanager
 def environment(variables: dict):
     """`os.environ` with `variables` set, restored after (child processes started inside inherit them)."""
@@ -44,8 +54,9 @@ def pool_outcomes(jobs: typing.List[Job], workers: int) -> typing.Iterator[RunOu
     try:
         with environment(SINGLE_THREAD_ENVIRONMENT):  # the workers start at the first submits
             futures = [executor.submit(execute_run, *job) for job in jobs]
+        run_ids = {future: run_id for future, (run_id, _) in zip(futures, jobs)}
         for future in as_completed(futures):
-            yield future.result()
+            yield _outcome(future, run_ids[future])
         finished = True
     finally:
         if not finished:
@@ -69,8 +80,9 @@ def dask_outcomes(jobs: typing.List[Job], address: str) -> typing.Iterator[RunOu
     futures = []
     try:
         futures = [client.submit(execute_run, *job, pure=False) for job in jobs]
+        run_ids = {future.key: run_id for future, (run_id, _) in zip(futures, jobs)}
         for future in dask_as_completed(futures):
-            yield future.result()
+            yield _outcome(future, run_ids[future.key])
     finally:
         client.cancel(futures)
         client.close()

@@ -190,7 +190,7 @@ def test_pool_and_dask_give_the_same_table_and_a_failed_run_is_recorded(tmp_path
     assert (tmp_path / "dask" / "results.csv").read_bytes() == (tmp_path / "pool" / "results.csv").read_bytes()
 
 
-def test_an_interrupted_sweep_reruns_only_the_missing_runs(tmp_path):
+def test_an_interrupted_sweep_reruns_only_the_missing_runs(tmp_path, capsys):
     sweep = _small_sweep(tmp_path, runs_ok=4, overlapping=False)
     out = tmp_path / "out"
     process = subprocess.Popen([sys.executable, "-m", "tactile_drake.cli", "sweep", str(sweep), "--out", str(out), "--workers", "1", "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -212,10 +212,9 @@ def test_an_interrupted_sweep_reruns_only_the_missing_runs(tmp_path):
     after = {p.parent.name: p.stat().st_mtime_ns for p in out.glob("runs/*/summary.json")}
     assert len(after) == 4 and all(after[run_id] == mtime for run_id, mtime in done.items())
     assert [r["status"] for r in read_table(out / "results.csv")] == ["ok"] * 4
-    again = _cli("sweep", str(sweep), "--out", str(out), "--no-progress")
-    assert "4 runs: 4 already done, 0 run" in again.stdout
+    assert main(["sweep", str(sweep), "--out", str(out), "--no-progress"]) == 0
+    assert "4 runs: 4 already done, 0 run" in capsys.readouterr().out
 
-    report = _cli("sweep-report", str(out))
-    assert report.returncode == 0, report.stderr[-2000:]
+    assert main(["sweep-report", str(out)]) == 0
     text = (out / "report.md").read_text()
     assert "4 runs: 4 ok." in text and "contact point" not in text  # a press has no error to histogram
