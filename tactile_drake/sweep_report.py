@@ -2,7 +2,7 @@
 
 It plots what the table has, for a sweep of any task: the stiffness estimate against the truth
 with its error band, the histogram of the sweep's main error (the stiffness estimate's, else the
-contour's, else the contact point's, else the final position's), the success rate by material
+contour's, the contact point's, the final position's or the tracking's), the success rate by material
 (where the sweep names success criteria), and writes report.md: the runs by status, the error
 statistics, the success rate by material and the failures' causes.
 """
@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tactile_drake.sweep_folder import read_manifest
+from tactile_drake.scenario import ScenarioError
+from tactile_drake.sweep_folder import MANIFEST, read_manifest
 from tactile_drake.sweep_table import RESULTS, cell_value, flatten, read_table
 
 ESTIMATE, TRUTH = "summary.stiffness_estimate_n_per_m", "summary.stiffness_true_n_per_m"
@@ -24,6 +25,7 @@ ERRORS = (
     ("summary.contour_error_max_m", "contour's largest error", "mm", 1000.0),
     ("summary.contact_point_error_m", "contact point's error", "mm", 1000.0),
     ("summary.final_position_error_m", "final position error", "mm", 1000.0),
+    ("summary.rms_tracking_error_m", "RMS tracking error", "mm", 1000.0),
 )
 
 
@@ -228,6 +230,8 @@ def write_report(sweep_dir) -> list:
 
     matplotlib.use("Agg")
     out = Path(sweep_dir)
+    if not (out / RESULTS).is_file() or not (out / MANIFEST).is_file():
+        raise ScenarioError(f"{out}: not a sweep's folder (no {RESULTS} and {MANIFEST}); run tactile-drake sweep SWEEP.yaml --out {out} first")
     rows = read_table(out / RESULTS)
     manifest = read_manifest(out)
     finished = [r for r in rows if r["status"] != "pending"]

@@ -136,6 +136,11 @@ def test_the_example_sweeps_validate(name, at_least, task):
     assert len({r.run_id for r in runs}) == len(runs)
 
 
+def test_a_report_of_a_folder_that_is_no_sweep_ends_in_one_line(tmp_path, capsys):
+    assert main(["sweep-report", str(tmp_path)]) == 2
+    assert "not a sweep's folder" in capsys.readouterr().err
+
+
 def test_flatten_and_cells():
     summary = {"a": 1.5, "b": None, "c": [1, 2, 3], "d": list(range(10)), "e": [[1, 2]], "f": {"g": True}}
     assert flatten(summary, "summary") == {"summary.a": 1.5, "summary.c.0": 1, "summary.c.1": 2, "summary.c.2": 3, "summary.f.g": True}
