@@ -172,7 +172,7 @@ def _bench_sweep(args) -> int:
         return 0
     print(f"\n{result['runs']} independent {result['task']} runs of {result['duration_s']} s simulated, {result['machine']['cores']} cores")
     for workers, wall in result["wall_s"].items():
-        print(f"{workers} worker(s): {wall:7.1f} s")
+        print(f"{workers} worker(s): {wall:7.1f} s, the runs' CPU time {100 * result['cpu_share'][workers]:.0f} % of their wall time")
     print(f"2 workers / 1 worker: {result['ratio_2_over_1']:.2f} (goal <= 0.6); tables identical: {result['tables_identical']}")
     print(f"wrote {out / 'bench_sweep.json'}")
     return 0

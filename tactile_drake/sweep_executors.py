@@ -28,7 +28,7 @@ def _outcome(future, run_id: str) -> RunOutcome:
         return future.result()
     except Exception as e:
         line = (str(e).splitlines() or [""])[0]
-        return RunOutcome(run_id, None, f"the worker failed: {type(e).__name__}: {line}", None, 0.0)
+        return RunOutcome(run_id, None, f"the worker failed: {type(e).__name__}: {line}", None, 0.0, 0.0)
 
 
 @contextlib.contextmanager

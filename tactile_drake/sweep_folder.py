@@ -3,12 +3,12 @@
 ```
 DIR/sweep.json               the sweep: its file, every run's id and swept fields, the success criteria
 DIR/results.csv              one row per run (sweep_table), rebuilt after each run
-DIR/timing.csv               each finished run's wall time and real-time factor (not in results.csv)
+DIR/timing.csv               each finished run's wall and CPU time, its real-time factor (not in results.csv)
 DIR/runs/<id>/spec.json      the run's id, index and swept fields
 DIR/runs/<id>/scenario.yaml  its whole scenario (`tactile-drake run` it for the log and the plots)
 DIR/runs/<id>/summary.json   its summary, once it has run to the end (any status but interrupted)
 DIR/runs/<id>/error.json     or the one-line error (and the traceback) of a run that failed
-DIR/runs/<id>/timing.json    the worker's wall time for it, seconds
+DIR/runs/<id>/timing.json    the worker's wall and CPU time for it, seconds
 ```
 
 Every file is written atomically (files.write_atomically): a killed sweep leaves whole files.
@@ -49,8 +49,9 @@ class RunState:
     summary: typing.Optional[dict]
     # The one-line error of a failed run.
     error: typing.Optional[str]
-    # The worker's wall time for the run, seconds (None before it ran).
+    # The worker's wall and CPU time for the run, seconds (None before it ran).
     wall_s: typing.Optional[float]
+    cpu_s: typing.Optional[float] = None
 
 
 def _write_json(path: Path, data) -> None:
@@ -94,32 +95,32 @@ def read_manifest(out: Path) -> Manifest:
     return Manifest(data["source"], runs, [Criterion(**c) for c in data["success"]])
 
 
-def record_summary(out: Path, run_id: str, summary: dict, wall_s: float) -> None:
-    """A run's summary (its old error, if any, removed) and its wall time."""
+def record_summary(out: Path, run_id: str, summary: dict, wall_s: float, cpu_s: float) -> None:
+    """A run's summary (its old error, if any, removed) and its times."""
     folder = run_dir(out, run_id)
-    _write_json(folder / "timing.json", {"wall_s": wall_s})
+    _write_json(folder / "timing.json", {"wall_s": wall_s, "cpu_s": cpu_s})
     _write_json(folder / "summary.json", summary)
     (folder / "error.json").unlink(missing_ok=True)
 
 
-def record_error(out: Path, run_id: str, error: str, traceback: typing.Optional[str], wall_s: float) -> None:
-    """A failed run's one-line error and traceback, and its wall time."""
+def record_error(out: Path, run_id: str, error: str, traceback: typing.Optional[str], wall_s: float, cpu_s: float) -> None:
+    """A failed run's one-line error and traceback, and its times."""
     folder = run_dir(out, run_id)
-    _write_json(folder / "timing.json", {"wall_s": wall_s})
+    _write_json(folder / "timing.json", {"wall_s": wall_s, "cpu_s": cpu_s})
     _write_json(folder / "error.json", {"error": error, "traceback": traceback})
 
 
 def run_state(out: Path, run_id: str) -> RunState:
     """What the run's folder says about it."""
     folder = run_dir(out, run_id)
-    timing = _read_json(folder / "timing.json")
-    wall_s = timing["wall_s"] if timing else None
+    timing = _read_json(folder / "timing.json") or {}
+    wall_s, cpu_s = timing.get("wall_s"), timing.get("cpu_s")
     summary = _read_json(folder / "summary.json")
     if summary is not None and summary.get("status") != "interrupted":
-        return RunState(str(summary.get("status")), summary, None, wall_s)
+        return RunState(str(summary.get("status")), summary, None, wall_s, cpu_s)
     error = _read_json(folder / "error.json")
     if error is not None:
-        return RunState("error", None, error["error"], wall_s)
+        return RunState("error", None, error["error"], wall_s, cpu_s)
     return RunState("pending", None, None, None)
 
 

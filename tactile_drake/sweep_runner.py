@@ -63,10 +63,10 @@ def run_sweep(
             if outcome.interrupted:
                 continue
             if outcome.error is not None:
-                record_error(out, outcome.run_id, outcome.error, outcome.traceback, outcome.wall_s)
+                record_error(out, outcome.run_id, outcome.error, outcome.traceback, outcome.wall_s, outcome.cpu_s)
                 result.failed += 1
             else:
-                record_summary(out, outcome.run_id, outcome.summary, outcome.wall_s)
+                record_summary(out, outcome.run_id, outcome.summary, outcome.wall_s, outcome.cpu_s)
             result.ran += 1
             write_tables(out)
             if bar:

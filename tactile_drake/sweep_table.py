@@ -9,7 +9,7 @@ lists of lists, are left out (they stay in each run's summary.json). Last the fi
 from the summary (`derived_figures`) as `derived.<name>`; success criteria may name them too.
 
 Timing is not in results.csv: the real-time factor and the wall time differ from one machine
-and one run to the next, so they go to DIR/timing.csv. results.csv is a function of the runs'
+and one run to the next, so they go to DIR/timing.csv (with each run's CPU time). results.csv is a function of the runs'
 scenarios alone: the same sweep gives the same bytes on a process pool and on a Dask cluster.
 """
 
@@ -122,8 +122,8 @@ def write_tables(out: Path) -> Path:
         state = run_state(out, row["id"])
         if state.wall_s is not None:
             rtf = (state.summary or {}).get("real_time_factor")
-            timing_rows.append({"id": row["id"], "wall_s": state.wall_s, "summary.real_time_factor": rtf})
-    timing = _csv_bytes(["id", "wall_s", "summary.real_time_factor"], timing_rows)
+            timing_rows.append({"id": row["id"], "wall_s": state.wall_s, "cpu_s": state.cpu_s, "summary.real_time_factor": rtf})
+    timing = _csv_bytes(["id", "wall_s", "cpu_s", "summary.real_time_factor"], timing_rows)
     write_atomically(out / TIMING, lambda f: f.write(timing))
     return out / RESULTS
 

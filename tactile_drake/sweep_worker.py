@@ -33,8 +33,10 @@ class RunOutcome:
     # The one-line error of a failed run, and its traceback.
     error: typing.Optional[str]
     traceback: typing.Optional[str]
-    # The worker's wall time for the run, seconds.
+    # The worker's wall time for the run, and the CPU time its process spent on it (all its
+    # threads: above the wall time, the run used more than one core), seconds.
     wall_s: float
+    cpu_s: float = 0.0
 
     @property
     def interrupted(self) -> bool:
@@ -60,18 +62,21 @@ def execute_run(run_id: str, scenario_yaml: str) -> RunOutcome:
     from tactile_drake.scenario import ScenarioError, load_scenario_text
     from tactile_drake.simulation import STOP_REQUEST
 
-    start = time.perf_counter()
+    start, start_cpu = time.perf_counter(), time.process_time()
+
+    def outcome(summary=None, error=None, trace=None) -> RunOutcome:
+        return RunOutcome(run_id, summary, error, trace, time.perf_counter() - start, time.process_time() - start_cpu)
+
     try:
         if STOP_REQUEST.is_set():  # queued before the stop: not started
-            return RunOutcome(run_id, None, None, None, 0.0)
+            return outcome()
         scenario = load_scenario_text(scenario_yaml, f"run {run_id}")
         with tempfile.TemporaryDirectory(prefix=f"tactile-drake-{run_id}-") as folder:
-            summary = run(scenario, folder, progress=False, plots=False).summary
-        return RunOutcome(run_id, summary, None, None, time.perf_counter() - start)
+            return outcome(summary=run(scenario, folder, progress=False, plots=False).summary)
     except KeyboardInterrupt:
-        return RunOutcome(run_id, None, None, None, time.perf_counter() - start)
+        return outcome()
     except ScenarioError as e:
-        return RunOutcome(run_id, None, str(e), None, time.perf_counter() - start)
+        return outcome(error=str(e))
     except Exception as e:  # the run's failure is its result: recorded, and the sweep goes on
         line = (str(e).splitlines() or [""])[0]
-        return RunOutcome(run_id, None, f"{type(e).__name__}: {line}", traceback.format_exc(), time.perf_counter() - start)
+        return outcome(error=f"{type(e).__name__}: {line}", trace=traceback.format_exc())

@@ -39,7 +39,7 @@ def test_bench_sweep_reports_every_key(tmp_path):
     )
     assert result.returncode == 0, result.stderr[-2000:]
     report = json.loads(result.stdout)
-    assert set(report) == {"task", "runs", "duration_s", "wall_s", "ratio_2_over_1", "tables_identical", "machine"}
-    assert set(report["wall_s"]) == {"1", "2"} and report["ratio_2_over_1"] > 0
+    assert set(report) == {"task", "runs", "duration_s", "wall_s", "ratio_2_over_1", "tables_identical", "cpu_share", "machine"}
+    assert set(report["wall_s"]) == set(report["cpu_share"]) == {"1", "2"} and report["ratio_2_over_1"] > 0
     assert report["tables_identical"] is True
     assert json.loads((tmp_path / "bench_sweep.json").read_text()) == report
