@@ -21,9 +21,6 @@ success:                                       # what counts as a success, for t
   max_contact_force_n: {below: 10.0}
 ```
 
-Success criteria name a summary key, or a figure `sweep_table.derived_figures` computes from the
-summary (stiffness_relative_error_abs, classification_correct).
-
 A field is a dotted key path into the scenario's YAML: mapping keys, and list indices as numbers
 (`objects.0.size_m.2`). The runs are the product grid x points x random (an absent section counts
 as one empty point); within a run the sections apply in the order set, grid, points, random, so
@@ -33,14 +30,19 @@ the same file gives the same runs.
 
 A run's id is its index and a short hash of its whole scenario (`0007-3fa2b9c1`): a rerun of the
 same sweep finds the runs it has already done; a changed base scenario gives new ids.
+
+Success criteria name a summary key, or a figure `sweep_table.derived_figures` computes from the
+summary (stiffness_relative_error_abs, classification_correct); the report counts the runs that
+pass them all.
 """
 
-import dataclasses
 import copy
+import dataclasses
 import hashlib
 import itertools
 import json
 import math
+import operator
 import typing
 from pathlib import Path
 
@@ -51,7 +53,8 @@ from tactile_drake.scenario import Scenario, ScenarioError, load_scenario_text
 
 SECTIONS = ("base", "set", "grid", "points", "random", "success")
 DRAW_KINDS = ("uniform", "log_uniform", "integers", "choice", "segment")
-CRITERIA = ("equals", "below", "above", "at_most", "at_least")
+# A success criterion's test of a figure against its value.
+CRITERIA = {"equals": operator.eq, "below": operator.lt, "above": operator.gt, "at_most": operator.le, "at_least": operator.ge}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -363,7 +366,7 @@ def check_runs(runs: list) -> typing.Dict[str, Scenario]:
     checked = {}
     for run in runs:
         try:
-            checked[run.run_id] = load_scenario_text(run.scenario_yaml(), f"run {run.run_id}")
+            checked[run.run_id] = load_scenario_text(run.scenario_yaml(), "scenario")
         except ScenarioError as e:
             shown = json.dumps(run.overrides, separators=(", ", ": "))
             raise ScenarioError(f"run {run.run_id} {shown}: {e}") from None
@@ -382,13 +385,6 @@ def success_failures(figures: typing.Optional[dict], criteria: list) -> typing.L
         if c.test != "equals" and (isinstance(value, bool) or not isinstance(value, (int, float))):
             failures.append(f"{c.key} {value!r} is not a number")
             continue
-        passed = {
-            "equals": lambda: value == c.value,
-            "below": lambda: value < c.value,
-            "above": lambda: value > c.value,
-            "at_most": lambda: value <= c.value,
-            "at_least": lambda: value >= c.value,
-        }[c.test]()
-        if not passed:
+        if not CRITERIA[c.test](value, c.value):
             failures.append(f"{c.key} {value:.4g} is not {c.test.replace('_', ' ')} {c.value}" if isinstance(value, float) else f"{c.key} {value!r} is not {c.test.replace('_', ' ')} {c.value!r}")
     return failures
