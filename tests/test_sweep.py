@@ -17,7 +17,8 @@ from tactile_drake.cli import main
 from tactile_drake.scenario import ScenarioError
 from tactile_drake.sweep_report import error_statistics, rate_by_group, stiffness_band_label
 from tactile_drake.sweep_spec import Criterion, check_runs, expand, load_sweep, load_sweep_text, set_path, success_failures
-from tactile_drake.sweep_table import flatten, format_cell, read_table
+from tactile_drake.sweep_folder import is_done, record_error, record_summary, write_manifest
+from tactile_drake.sweep_table import flatten, format_cell, read_table, write_tables
 
 from conftest import ROOT
 
@@ -145,6 +146,32 @@ def test_flatten_and_cells():
     summary = {"a": 1.5, "b": None, "c": [1, 2, 3], "d": list(range(10)), "e": [[1, 2]], "f": {"g": True}}
     assert flatten(summary, "summary") == {"summary.a": 1.5, "summary.c.0": 1, "summary.c.1": 2, "summary.c.2": 3, "summary.f.g": True}
     assert [format_cell(v) for v in (None, True, 3, 0.1, float("nan"), "wood")] == ["", "true", "3", "0.1", "nan", "wood"]
+
+
+def test_the_table_is_built_from_the_runs_folders(tmp_path):
+    """A done run, a failed one and a pending one, recorded by hand: the table's bytes."""
+    spec = load_sweep_text(_sweep(grid={"seed": [0, 1, 2]}, success={"max_contact_force_n": {"below": 10.0}}))
+    runs = expand(spec)
+    write_manifest(tmp_path, "sweep.yaml", runs, spec.success)
+    summary = {
+        "status": "ok", "real_time_factor": 0.31, "max_contact_force_n": 2.5, "contact_link": "forearm",
+        "stiffness_estimate_n_per_m": 1100.0, "stiffness_true_n_per_m": 1000.0, "classification": "safe",
+        "classification_true": "safe", "contour_estimated_m": [[0.1, 0.0, -0.3]] * 10, "first_contact_time_s": None,
+    }
+    record_summary(tmp_path, runs[0].run_id, summary, wall_s=12.0, cpu_s=11.5)
+    record_error(tmp_path, runs[1].run_id, "RuntimeError: boom", "Traceback ...", wall_s=1.0, cpu_s=0.9)
+    write_tables(tmp_path)
+    a, b, c = (r.run_id for r in runs)
+    assert (tmp_path / "results.csv").read_text() == (
+        "id,status,error,success,failed,seed,summary.classification,summary.classification_true,summary.contact_link,"
+        "summary.max_contact_force_n,summary.status,summary.stiffness_estimate_n_per_m,summary.stiffness_true_n_per_m,"
+        "derived.classification_correct,derived.stiffness_relative_error,derived.stiffness_relative_error_abs\n"
+        f"{a},ok,,true,,0,safe,safe,forearm,2.5,ok,1100.0,1000.0,true,0.1,0.1\n"
+        f"{b},error,RuntimeError: boom,false,error,1,,,,,,,,,,\n"
+        f"{c},pending,,,,2,,,,,,,,,,\n"
+    )
+    assert (tmp_path / "timing.csv").read_text() == f"id,wall_s,cpu_s,summary.real_time_factor\n{a},12.0,11.5,0.31\n{b},1.0,0.9,\n"
+    assert is_done(tmp_path, a) and not is_done(tmp_path, b) and not is_done(tmp_path, c)
 
 
 def test_success_criteria_name_what_failed():
