@@ -55,7 +55,11 @@ def _cmd_sweep(args) -> int:
     # SIGTERM stops a sweep as Ctrl-C does: the runs not started are cancelled, those under way
     # on the pool end at their next step; what finished stays recorded.
     signal.signal(signal.SIGTERM, _interrupt)
-    result = run_sweep(args.sweep, args.out, args.workers, args.scheduler, progress=not args.no_progress)
+    try:
+        result = run_sweep(args.sweep, args.out, args.workers, args.scheduler, progress=not args.no_progress)
+    except KeyboardInterrupt as e:  # while the sweep was being expanded and checked
+        print(f"tactile-drake: interrupted before any run began ({e or 'signal'})", file=sys.stderr)
+        return 130
     where = f"the Dask cluster at {args.scheduler}" if args.scheduler else "the process pool"
     print(
         f"{result.total} runs: {result.skipped} already done, {result.ran} run on {where}"
