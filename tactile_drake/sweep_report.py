@@ -182,17 +182,20 @@ def _plot_success_by_material(rates: dict, what: str, out: Path):
 
 
 def failure_causes(rows: list) -> typing.Dict[str, int]:
-    """Cause -> runs: each failed criterion's figure, an error, or a status other than ok."""
+    """Cause -> runs, over the runs that ran: each failed criterion's figure, and a status other
+    than ok."""
     causes = collections.Counter()
     for row in rows:
-        if row["status"] == "error":
-            causes["error: " + row["error"].split(":")[0]] += 1
-        elif row["status"] not in ("ok", "pending"):
+        if row["status"] not in ("ok", "pending", "error"):
             causes[f"status {row['status']}"] += 1
         for phrase in filter(None, (row.get("failed") or "").split("; ")):
-            if phrase != "error":
-                causes[phrase.split(" ")[0]] += 1
+            causes[phrase.split(" ")[0]] += 1
     return dict(causes.most_common())
+
+
+def error_causes(rows: list) -> typing.Dict[str, int]:
+    """The errors of the runs that failed to run, by what they name first (a key, an exception)."""
+    return dict(collections.Counter(r["error"].split(":")[0] for r in rows if r["status"] == "error").most_common())
 
 
 def _rate_table(what: str, rates: dict) -> list:
@@ -211,7 +214,7 @@ def _markdown(rows, manifest, error, rates, what, other_rates, figures) -> str:
         done = sum(n for _, n in rates.values())
         won = sum(s for s, _ in rates.values())
         criteria = ", ".join(f"{c.key} {c.test.replace('_', ' ')} {c.value}" for c in manifest.success)
-        lines += ["", f"## Success ({criteria})", "", f"{won} of {done} finished runs ({100 * won / done:.0f} %)."]
+        lines += ["", f"## Success ({criteria})", "", f"{won} of the {done} runs that ran ({100 * won / done:.0f} %)."]
         lines += _rate_table(what, rates)
         for column, column_rates in other_rates.items():
             lines += _rate_table(f"`{column}`", column_rates)
@@ -219,7 +222,11 @@ def _markdown(rows, manifest, error, rates, what, other_rates, figures) -> str:
         if causes:
             lines += ["", "Failures' causes (a run may have several):", ""] + [f"- {cause}: {n}" for cause, n in causes.items()]
             failed = [r for r in rows if r.get("success") == "false"]
-            lines += ["", "| run | why |", "|---|---|"] + [f"| {r['id']} | {r['failed'] if r['failed'] != 'error' else r['error']} |" for r in failed[:30]]
+            lines += ["", "| run | why |", "|---|---|"] + [f"| {r['id']} | {r['failed']} |" for r in failed[:30]]
+    errors = error_causes(rows)
+    if errors:
+        lines += ["", f"## Runs that failed to run ({sum(errors.values())}, in error.json)", ""] + [f"- {cause}: {n}" for cause, n in errors.items()]
+        lines += ["", "| run | error |", "|---|---|"] + [f"| {r['id']} | {r['error']} |" for r in rows if r["status"] == "error"][:30]
     if figures:
         lines += ["", "## Figures", ""] + [f"![{p.stem}]({p.name})" for p in figures]
     return "\n".join(lines) + "\n"

@@ -2,7 +2,7 @@
 
 Columns: `id`, `status` (pending | error | the summary's status), `error` (a failed run's one-line
 error), `success` and `failed` (when the sweep names success criteria: true/false and the
-criteria a run failed), the swept fields under their paths (`objects.0.material.stiffness_n_per_m`),
+criteria a run failed; empty for a run that failed to run, whose `error` says why), the swept fields under their paths (`objects.0.material.stiffness_n_per_m`),
 then the summary's scalar figures as `summary.<key>`, nested ones flattened with dots
 (`summary.contact_centre_of_pressure_m.0`); lists of more than `MAX_FLATTENED_ITEMS` items, and
 lists of lists, are left out (they stay in each run's summary.json). Last the figures derived
@@ -82,8 +82,6 @@ def table_rows(out: Path) -> typing.Tuple[list, list]:
         if criteria and state.status not in ("pending", "error"):
             failed = success_failures({**state.summary, **derived}, criteria)
             row.update(success=not failed, failed="; ".join(failed))
-        elif criteria and state.status == "error":
-            row.update(success=False, failed="error")
         for path, value in run.overrides.items():
             for column, cell in flatten(value, path).items():
                 swept_columns.setdefault(column, None)

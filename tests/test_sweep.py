@@ -167,7 +167,7 @@ def test_the_table_is_built_from_the_runs_folders(tmp_path):
         "summary.max_contact_force_n,summary.status,summary.stiffness_estimate_n_per_m,summary.stiffness_true_n_per_m,"
         "derived.classification_correct,derived.stiffness_relative_error,derived.stiffness_relative_error_abs\n"
         f"{a},ok,,true,,0,safe,safe,forearm,2.5,ok,1100.0,1000.0,true,0.1,0.1\n"
-        f"{b},error,RuntimeError: boom,false,error,1,,,,,,,,,,\n"
+        f"{b},error,RuntimeError: boom,,,1,,,,,,,,,,\n"
         f"{c},pending,,,,2,,,,,,,,,,\n"
     )
     assert (tmp_path / "timing.csv").read_text() == f"id,wall_s,cpu_s,summary.real_time_factor\n{a},12.0,11.5,0.31\n{b},1.0,0.9,\n"
