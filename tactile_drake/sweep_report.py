@@ -134,12 +134,23 @@ def _plot_estimate_against_truth(rows: list, out: Path):
     return path
 
 
-def _main_error(rows: list):
+def present_errors(rows: list) -> list:
+    """(column, name, unit, values in that unit) of each of ERRORS the rows have."""
+    found = []
     for column, name, unit, scale in ERRORS:
         values = [v * scale for v in _numbers(rows, column) if isinstance(v, float)]
         if values:
-            return column, name, unit, values
-    return None
+            found.append((column, name, unit, values))
+    return found
+
+
+def main_error(errors: list, criteria: list):
+    """The error the histogram shows: the first whose figure a success criterion names (its key
+    starts with the column's name), else the first there is; None without any."""
+    for error in errors:
+        if any(c.key.startswith(error[0].split(".")[-1]) for c in criteria):
+            return error
+    return errors[0] if errors else None
 
 
 def _plot_error_histogram(error, out: Path):
@@ -202,14 +213,14 @@ def _rate_table(what: str, rates: dict) -> list:
     return ["", f"| {what} | successes | runs | rate |", "|---|---|---|---|"] + [f"| {label} | {s} | {n} | {100 * s / n:.0f} % |" for label, (s, n) in rates.items()]
 
 
-def _markdown(rows, manifest, error, rates, what, other_rates, figures) -> str:
+def _markdown(rows, manifest, errors, rates, what, other_rates, figures) -> str:
     status = collections.Counter(r["status"] for r in rows)
     lines = [f"# Sweep report: {manifest.source}", "", f"{len(rows)} runs: " + ", ".join(f"{n} {s}" for s, n in sorted(status.items())) + "."]
-    if error is not None:
-        column, name, unit, values = error
-        stats = error_statistics(values)
-        lines += ["", f"## The {name} ({unit}, `{column}`)", "", "| runs | mean | s.d. | median of size | 95th percentile of size | largest size |", "|---|---|---|---|---|---|"]
-        lines.append(f"| {stats['count']} | {stats['mean']:+.2f} | {stats['std']:.2f} | {stats['median_abs']:.2f} | {stats['p95_abs']:.2f} | {stats['max_abs']:.2f} |")
+    if errors:
+        lines += ["", "## Errors", "", "| figure | runs | mean | s.d. | median of size | 95th percentile of size | largest size |", "|---|---|---|---|---|---|---|"]
+        for column, name, unit, values in errors:
+            stats = error_statistics(values)
+            lines.append(f"| {name} [{unit}] (`{column}`) | {stats['count']} | {stats['mean']:+.2f} | {stats['std']:.2f} | {stats['median_abs']:.2f} | {stats['p95_abs']:.2f} | {stats['max_abs']:.2f} |")
     if rates:
         done = sum(n for _, n in rates.values())
         won = sum(s for s, _ in rates.values())
@@ -243,20 +254,18 @@ def write_report(sweep_dir) -> list:
     rows = read_table(out / RESULTS)
     manifest = read_manifest(out)
     finished = [r for r in rows if r["status"] != "pending"]
-    error = _main_error(finished)
-    what, labels = material_labels(finished)
-    scored = [(label, r["success"] == "true") for label, r in zip(labels, finished) if r.get("success")]
-    rates = rate_by_group(*zip(*scored)) if scored else {}
-    swept = {column for run in manifest.runs for column in flatten(run.overrides, "").keys()}
-    other_rates = {}
-    if rates:
-        for column, column_labels in other_groupings(finished, sorted(c[1:] for c in swept)).items():
-            other_rates[column] = rate_by_group(column_labels, [r["success"] == "true" for r in finished])
+    errors = present_errors(finished)
+    scored = [r for r in finished if r.get("success")]  # the runs that ran, where criteria are named
+    successes = [r["success"] == "true" for r in scored]
+    what, labels = material_labels(scored)
+    rates = rate_by_group(labels, successes) if scored else {}
+    swept = sorted({column[1:] for run in manifest.runs for column in flatten(run.overrides, "")})
+    other_rates = {column: rate_by_group(column_labels, successes) for column, column_labels in other_groupings(scored, swept).items()}
     figures = [p for p in (
         _plot_estimate_against_truth(finished, out),
-        _plot_error_histogram(error, out),
+        _plot_error_histogram(main_error(errors, manifest.success), out),
         _plot_success_by_material(rates, what, out),
     ) if p is not None]
     report = out / "report.md"
-    report.write_text(_markdown(rows, manifest, error, rates, what, other_rates, figures))
+    report.write_text(_markdown(rows, manifest, errors, rates, what, other_rates, figures))
     return figures + [report]

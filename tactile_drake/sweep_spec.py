@@ -22,9 +22,11 @@ success:                                       # what counts as a success, for t
 ```
 
 A field is a dotted key path into the scenario's YAML: mapping keys, and list indices as numbers
-(`objects.0.size_m.2`). The runs are the product grid x points x random (an absent section counts
-as one empty point); within a run the sections apply in the order set, grid, points, random, so
-that a later one may set part of a list an earlier one gave. Random draws come from one
+(`objects.0.size_m.2`). The runs are the product of the random draws, the grid and the points (an
+absent section counts as one empty point), the draws outermost and the points innermost: a sweep
+cut short has covered every grid point and point for the draws it reached. Within a run the
+sections apply in the order set, grid, points, random, so that a later one may set part of a
+list an earlier one gave. Random draws come from one
 `numpy.random.default_rng(seed)`, draw after draw and field after field in the file's order, so
 the same file gives the same runs.
 
@@ -335,13 +337,14 @@ def scenario_hash(scenario: dict) -> str:
 
 
 def expand(spec: SweepSpec) -> list:
-    """Every run of the sweep, in order: the product grid x points x random."""
+    """Every run of the sweep, in order: for each random draw, for each grid point, each point."""
     base = spec.base
     for path, value in spec.fixed.items():
         base = _set_or_raise(base, path, value, "set")
     runs = []
-    combos = itertools.product(grid_points(spec.grid), spec.points or [{}], random_points(spec.random))
-    for index, parts in enumerate(combos):
+    combos = itertools.product(random_points(spec.random), grid_points(spec.grid), spec.points or [{}])
+    for index, (drawn, grid_point, point) in enumerate(combos):
+        parts = (grid_point, point, drawn)
         scenario, paths = base, []
         for section, part in zip(("grid", "points", "random"), parts):
             for path, value in part.items():

@@ -66,13 +66,17 @@ def test_grid_is_the_cartesian_product_last_field_fastest():
     assert not {r.run_id for r in longer} & {r.run_id for r in runs}
 
 
-def test_points_times_grid_and_a_later_section_sets_part_of_a_list():
+def test_draws_times_grid_times_points_and_a_later_section_sets_part_of_a_list():
     points = [{"objects.0.size_m": [0.1, 0.1, 0.1]}, {"objects.0.size_m": [0.2, 0.1, 0.1]}]
-    runs = expand(load_sweep_text(_sweep(grid={"seed": [3, 4]}, points=points, random={"count": 1, "seed": 0, "fields": {"objects.0.size_m.2": {"uniform": [0.05, 0.06]}}})))
-    assert len(runs) == 4
-    assert [(r.scenario["seed"], r.scenario["objects"][0]["size_m"][0]) for r in runs] == [(3, 0.1), (3, 0.2), (4, 0.1), (4, 0.2)]
-    z = np.random.default_rng(0).random()
-    assert all(r.scenario["objects"][0]["size_m"][2] == pytest.approx(0.05 + 0.01 * z) for r in runs)
+    random = {"count": 2, "seed": 0, "fields": {"objects.0.size_m.2": {"uniform": [0.05, 0.06]}}}
+    runs = expand(load_sweep_text(_sweep(grid={"seed": [3, 4]}, points=points, random=random)))
+    z0, z1 = (0.05 + (0.06 - 0.05) * float(u) for u in np.random.default_rng(0).random(2))
+    assert [(r.scenario["seed"], r.scenario["objects"][0]["size_m"]) for r in runs] == [
+        (3, [0.1, 0.1, z0]), (3, [0.2, 0.1, z0]), (4, [0.1, 0.1, z0]), (4, [0.2, 0.1, z0]),
+        (3, [0.1, 0.1, z1]), (3, [0.2, 0.1, z1]), (4, [0.1, 0.1, z1]), (4, [0.2, 0.1, z1]),
+    ]
+    # The swept fields as the run has them: the point's list with the drawn item in it.
+    assert runs[1].overrides == {"seed": 3, "objects.0.size_m": [0.2, 0.1, z0], "objects.0.size_m.2": z0}
 
 
 def test_random_draws_are_seeded_field_after_field():
