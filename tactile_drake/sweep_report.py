@@ -1,8 +1,9 @@
 """`tactile-drake sweep-report DIR`: what a sweep's results.csv says, in figures and report.md.
 
 It plots what the table has, for a sweep of any task: the stiffness estimate against the truth
-with its error band, the histogram of the sweep's main error (the stiffness estimate's, else the
-contour's, the contact point's, the final position's or the tracking's), the success rate by
+with its error band, the histogram of the sweep's main error (`main_error`: of the stiffness
+estimate, the contour, the contact point, the final position and the tracking, the first a
+success criterion names, else the first there is), the success rate by
 material (where the sweep names success criteria), and writes report.md: the runs by status, the
 error's statistics, the success rate by material, by any other swept name and by the true class,
 and the failures' causes.
