@@ -15,7 +15,7 @@ import yaml
 
 from tactile_drake.cli import main
 from tactile_drake.scenario import ScenarioError
-from tactile_drake.sweep_report import error_statistics, rate_by_group, stiffness_band_label
+from tactile_drake.sweep_report import error_statistics, main_error, present_errors, rate_by_group, stiffness_band_label
 from tactile_drake.sweep_spec import Criterion, check_runs, expand, load_sweep, load_sweep_text, set_path, success_failures
 from tactile_drake.sweep_folder import is_done, record_error, record_summary, write_manifest
 from tactile_drake.sweep_table import flatten, format_cell, read_table, write_tables
@@ -193,6 +193,11 @@ def test_report_statistics():
     assert [stiffness_band_label(k) for k in (300.0, 2000.0, 9000.0)] == ["100-316 N/m", "1000-3162 N/m", "3162-10000 N/m"]
     assert rate_by_group(["wood", "sponge", "wood"], [True, True, False]) == {"sponge": (1, 1), "wood": (1, 2)}
     assert list(rate_by_group(["1000-3162 N/m", "316-1000 N/m"], [True, False])) == ["316-1000 N/m", "1000-3162 N/m"]
+    rows = [{"derived.stiffness_relative_error": "0.05", "summary.contour_error_max_m": "0.002"}, {"derived.stiffness_relative_error": "", "summary.contour_error_max_m": "0.004"}]
+    errors = present_errors(rows)
+    assert [(column, values) for column, _, _, values in errors] == [("derived.stiffness_relative_error", [5.0]), ("summary.contour_error_max_m", [2.0, 4.0])]
+    assert main_error(errors, [Criterion("contour_error_max_m", "at_most", 0.005)])[0] == "summary.contour_error_max_m"
+    assert main_error(errors, [])[0] == "derived.stiffness_relative_error" and main_error([], []) is None
 
 
 def _small_sweep(tmp_path, runs_ok: int = 2, overlapping: bool = True):
