@@ -5,8 +5,8 @@ shipped scenario with our systems, then the same plant, objects, contact model a
 with our systems replaced by a stock C++ stand-in (`stock_stand_in`), side by side in one
 process, several times: the real-time factor of each, their ratio, and the cost of each of our
 systems per tick (`per_system_us`). The scaling study times the press over 5-60 s simulated,
-with 1, 5 and 20 untouched objects in the scene, 20 objects for 60 s (the load case), and the sponge log at three hydroelastic
-resolutions. Nothing here is a timed test: machines are noisy, so only ratios measured side by
+with 1, 5 and 20 untouched objects in the scene, 20 objects for 60 s (the load case), and the
+sponge log at three hydroelastic resolutions. Nothing here is a timed test: machines are noisy, so only ratios measured side by
 side mean anything.
 """
 
@@ -150,8 +150,9 @@ QUICK_DURATION_S = 0.6
 def scaling(repeats: int = 1, quick: bool = False) -> dict:
     """Cost against simulated time (the press, which holds its force to the end: wall time per
     simulated second, peak memory of a fresh process, and the logs' own size), against the number
-    of untouched objects, under load (`load_run`: 20 objects for 60 s), and the sponge log at three hydroelastic resolution hints (speed, and
-    what the coarser or finer contact does to the force and the contour)."""
+    of untouched objects, under load (`load_run`: 20 objects for 60 s), and the sponge log at
+    three hydroelastic resolution hints (speed, and what the coarser or finer contact does to the
+    force and the contour)."""
     press = shipped_scenario("press")
     durations = (QUICK_DURATION_S, 2 * QUICK_DURATION_S) if quick else DURATIONS_S
     log_bytes_per_s = _log_width(press) * 8 / press.sensor.period_s
