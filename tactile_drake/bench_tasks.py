@@ -132,11 +132,11 @@ def benchmark_cases(materials=MATERIALS) -> dict:
     return cases
 
 
-def _peak_rss_mb_of(code: str) -> float:
-    """Peak resident memory (MB) of a fresh Python running `code`."""
+def _fresh_python(code: str):
+    """Runs `code` in a fresh Python: (the lines it printed, its peak resident memory in MB)."""
     probe = code + "\nimport resource; print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
-    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
-    return int(out.stdout.strip().splitlines()[-1]) / 1024.0
+    lines = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.strip().splitlines()
+    return lines[:-1], int(lines[-1]) / 1024.0
 
 
 # Simulated times, object counts and resolution scales of the scaling study; `quick` ones for the
@@ -169,7 +169,7 @@ def scaling(repeats: int = 1, quick: bool = False) -> dict:
         by_time[str(duration)] = {
             "wall_s": wall,
             "wall_s_per_simulated_s": wall / duration,
-            "peak_rss_mb": _peak_rss_mb_of(code),
+            "peak_rss_mb": _fresh_python(code)[1],
             "log_mb": duration * log_bytes_per_s / 1e6,
         }
     per_s = [v["wall_s_per_simulated_s"] for v in by_time.values()]
@@ -181,7 +181,7 @@ def scaling(repeats: int = 1, quick: bool = False) -> dict:
         scenario.objects = scenario.objects + [far_sphere(i) for i in range(count - 1)]
         by_objects[str(count)] = {"wall_s": float(np.median([run_ours(scenario)[0].wall_s for _ in range(repeats)]))}
     by_resolution = {}
-    load = load_run(LOAD_OBJECTS, QUICK_DURATION_S if quick else LOAD_DURATION_S)
+    load = load_run(LOAD_OBJECTS, QUICK_DURATION_S if quick else LOAD_DURATION_S, log_bytes_per_s)
     for scale in RESOLUTION_SCALES:
         scenario = shipped_scenario("tactile_avoidance")
         scenario.objects[0].material = "sponge"
@@ -217,12 +217,11 @@ LOAD_OBJECTS = 20
 LOAD_DURATION_S = 60.0
 
 
-def load_run(count: int, duration_s: float) -> dict:
+def load_run(count: int, duration_s: float, log_bytes_per_s: float) -> dict:
     """The press with `count` objects in the scene for `duration_s`, in a fresh process: its
     status, wall time, and its peak memory beside that of the same scene over a tenth of the time
-    (flat memory: the growth is the logs' own size, `log_mb_beyond_a_tenth`)."""
-    press = shipped_scenario("press")
-    log_bytes_per_s = _log_width(press) * 8 / press.sensor.period_s
+    (flat memory: the growth is the logs' own size, `log_mb_beyond_a_tenth`, from the press's
+    `log_bytes_per_s`)."""
     code = (
         "import tempfile, time\nfrom tactile_drake.bench_tasks import shipped_scenario, far_sphere\n"
         "from tactile_drake.runner import run\n"
@@ -246,10 +245,9 @@ def load_run(count: int, duration_s: float) -> dict:
 def _fresh_run(code: str) -> dict:
     """Runs `code` (which prints status, simulated seconds and wall seconds) in a fresh Python:
     those and its peak resident memory (MB)."""
-    probe = code + "\nimport resource; print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
-    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.strip().splitlines()
-    status, simulated_s, wall_s = out[-2].split()
-    return {"status": status, "simulated_s": float(simulated_s), "wall_s": float(wall_s), "peak_rss_mb": int(out[-1]) / 1024.0}
+    lines, peak_rss_mb = _fresh_python(code)
+    status, simulated_s, wall_s = lines[-1].split()
+    return {"status": status, "simulated_s": float(simulated_s), "wall_s": float(wall_s), "peak_rss_mb": peak_rss_mb}
 
 
 def machine() -> dict:
