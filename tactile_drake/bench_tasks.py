@@ -6,7 +6,9 @@ with our systems replaced by a stock C++ stand-in (`stock_stand_in`), side by si
 process, several times: the real-time factor of each, their ratio, and the cost of each of our
 systems per tick (`per_system_us`). The scaling study times the press over 5-60 s simulated,
 with 1, 5 and 20 untouched objects in the scene, 20 objects for 60 s (the load case), and the
-sponge log at three hydroelastic resolutions. Nothing here is a timed test: machines are noisy, so only ratios measured side by
+sponge log at three hydroelastic resolutions. The Python floor (`bench_floor`) measures what
+pydrake's dispatch of one idle Python system costs a tick, and so the least ratio to stock a
+diagram of our systems' number can reach. Nothing here is a timed test: machines are noisy, so only ratios measured side by
 side mean anything.
 """
 
@@ -21,6 +23,7 @@ import time
 import numpy as np
 from pydrake.systems.analysis import Simulator
 
+from tactile_drake.bench_floor import python_floor
 from tactile_drake.diagrams import build_station, shipped_scenarios
 from tactile_drake.runner import run
 from tactile_drake.scenario import Scenario, load_scenario
@@ -273,8 +276,12 @@ def benchmark(repeats: int = 3, materials=MATERIALS, quick: bool = False, progre
     main = next(s for n, s in cases.items() if n.startswith("tactile_avoidance"))
     systems = per_system_us(main)
     progress("per-system costs measured")
+    timed, station, log = run_ours(main)
+    floor = python_floor(main, station, log, timed.simulated_s, repeats)
+    progress(f"Python floor: {floor['per_python_system_us_per_tick']:.1f} us a tick per idle system, {floor['python_systems_in_ours']} of ours: ratio to stock at least {floor['floor_ratio_vs_stock']:.2f}")
     return {
         "tasks": tasks,
+        "python_floor": floor,
         "per_system_us": systems["per_tick_us"],
         "per_system_share_of_wall": systems["share_of_wall"],
         "ours_share_of_wall": systems["ours_share_of_wall"],

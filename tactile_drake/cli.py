@@ -170,7 +170,12 @@ def _cmd_bench(args) -> int:
     print(f"{'case':<30} {'real-time factor':>16} {'stock':>8} {'ours / stock':>13} {'simulated s':>12}")
     for name, row in result["tasks"].items():
         print(f"{name:<30} {row['real_time_factor']:16.2f} {row['stock_real_time_factor']:8.2f} {row['ratio_vs_stock']:13.2f} {row['simulated_s']:12.1f}")
-    print("\nour systems on the main demo, per tick (under cProfile): " + ", ".join(f"{m} {us:.0f} us" for m, us in result["per_system_us"].items()))
+    floor = result["python_floor"]
+    print(
+        f"\nthe Python floor: an idle Python system adds {floor['per_python_system_us_per_tick']:.1f} us a tick to the stand-in's "
+        f"{floor['stock_us_per_tick']:.0f}; our {floor['python_systems_in_ours']} make the least ratio to stock {floor['floor_ratio_vs_stock']:.2f}"
+    )
+    print("our systems on the main demo, per tick (under cProfile): " + ", ".join(f"{m} {us:.0f} us" for m, us in result["per_system_us"].items()))
     scaling = result["scaling"]
     print(f"wall time per simulated second, largest over smallest from {min(scaling['simulated_time'], key=float)} to {max(scaling['simulated_time'], key=float)} s: {scaling['simulated_time_linearity']:.2f}")
     print(f"wrote {out / 'bench.json'}")

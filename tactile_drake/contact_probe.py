@@ -133,6 +133,7 @@ class ContactProbe:
         max_depth_m: how deep below `surface_point_m` the force search goes.
         tip: probe with the forearm's end, its rounded tip at `surface_point_m` (a sphere of its
             radius) and its side behind it along `probe_axis`, instead of with its side.
+        resolution_hint_m: the object's hydroelastic mesh resolution (a placed object's own).
     """
 
     def __init__(
@@ -145,12 +146,13 @@ class ContactProbe:
         probe_axis,
         max_depth_m: float = _MAX_PROBE_DEPTH_M,
         tip: bool = False,
+        resolution_hint_m: float = 0.01,
     ):
         builder = DiagramBuilder()
         plant, _ = AddMultibodyPlantSceneGraph(builder, 0.0)
         plant.set_contact_model(ContactModel.kHydroelastic)
         compliant = ProximityProperties()
-        AddCompliantHydroelasticProperties(0.01, hydroelastic_modulus_pa, compliant)
+        AddCompliantHydroelasticProperties(resolution_hint_m, hydroelastic_modulus_pa, compliant)
         plant.RegisterCollisionGeometry(
             plant.world_body(), RigidTransform(), make_shape(shape, size_m), "object", compliant
         )

@@ -1,6 +1,7 @@
 """The world's objects: boxes, cylinders, spheres and tables of a material, welded in place."""
 
 import dataclasses
+import math
 
 import numpy as np
 from pydrake.geometry import (
@@ -11,17 +12,40 @@ from pydrake.geometry import (
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 
-from tactile_drake.contact_probe import make_shape, shape_depth_m
+from tactile_drake.contact_probe import STIFFNESS_WINDOW_N, make_shape, shape_depth_m
 from tactile_drake.materials import Material, calibrated_pressure_gradient
 from tactile_drake.scenario import ObjectSpec, resolve_material
 
-# The mesh resolution of compliant objects (their pressure fields are exact for these shapes;
-# the hint only matters for cylinders and spheres): 10 mm, the truth probe's own
-# (contact_probe.py), so that the simulated arm and the probe that scores it meet the same mesh.
-# It was 5 mm: 10 mm takes 37 % off the plant's cost on the wooden log (measured side by side on
-# the stock stand-in) and more on sponge, and a log's 90 mm radius faceted at 10 mm is within
-# 0.14 mm of round.
-OBJECT_MESH_RESOLUTION_M = 0.010
+# The mesh resolution of compliant objects. A box's pressure field is exact at any hint; a
+# cylinder's or a sphere's round surface (radius r) is faceted, each facet of width h turning the
+# surface by h / r. A facet is harmless if either
+#   - it turns the surface little, h <= r / 8 (7 degrees): the contact force, whose direction
+#     locates the contact, then swings little as the contact crosses from facet to facet; or
+#   - the contact patch spans it: pressed in by delta, a round surface meets the forearm over a
+#     half-width sqrt(2 r delta), so the force law is the round surface's where h is no wider
+#     (its facets then sag h^2 / (8 r), at most a quarter of delta).
+# The hint is the coarser of the two, with delta = F / k at the stiffness window's upper force
+# (k the material's flat-face stiffness), kept within 5-10 mm. Measured on the stiffness probe's
+# wooden post (r = 0.04 m, delta = 0.35 mm, hint 5.3 mm): at 10 mm the contact point came 5.04 mm
+# off at 0.18 m from the elbow (5 mm allowed), at 6.7 mm 6.3 mm, at 5.3 mm 2.4 mm. The wooden log
+# (r = 0.09 m) keeps 10 mm, at which its contour and force match 5 mm's to 0.1 mm and 0.3 %; soft
+# objects, whose patch is centimetres wide, 10 mm.
+OBJECT_MESH_RESOLUTION_M = 0.010  # the coarsest hint, and every box's
+FINEST_OBJECT_MESH_RESOLUTION_M = 0.005
+FACET_TURN_RAD = 1.0 / 8.0
+
+
+def mesh_resolution_m(shape: str, size_m, stiffness_n_per_m: float) -> float:
+    """The hydroelastic resolution hint of a compliant `shape` of `size_m` and flat-face
+    stiffness `stiffness_n_per_m` (see above): h = max(r FACET_TURN_RAD, sqrt(2 r F / k)), F the
+    stiffness window's upper force, within FINEST_OBJECT_MESH_RESOLUTION_M and
+    OBJECT_MESH_RESOLUTION_M."""
+    if shape not in ("cylinder", "sphere"):
+        return OBJECT_MESH_RESOLUTION_M
+    radius_m = size_m[0]
+    patch_half_width_m = math.sqrt(2.0 * radius_m * STIFFNESS_WINDOW_N[1] / stiffness_n_per_m)
+    hint_m = max(radius_m * FACET_TURN_RAD, patch_half_width_m)
+    return min(max(hint_m, FINEST_OBJECT_MESH_RESOLUTION_M), OBJECT_MESH_RESOLUTION_M)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -32,6 +56,7 @@ class PlacedObject:
     X_WO: RigidTransform  # the object's pose in the world
     hydroelastic_modulus_pa: float
     geometry_id: object  # pydrake GeometryId of the collision geometry
+    resolution_hint_m: float = OBJECT_MESH_RESOLUTION_M  # its mesh's (the truth probe meets the same)
 
 
 def object_pose(spec: ObjectSpec) -> RigidTransform:
@@ -40,14 +65,15 @@ def object_pose(spec: ObjectSpec) -> RigidTransform:
 
 def add_object(plant: MultibodyPlant, spec: ObjectSpec, resolution_scale: float = 1.0) -> PlacedObject:
     """Registers `spec` as compliant-hydroelastic collision and visual geometry on the world, its
-    mesh resolution hint OBJECT_MESH_RESOLUTION_M times `resolution_scale`."""
+    mesh resolution hint `mesh_resolution_m` times `resolution_scale`."""
     material = resolve_material(spec.material)
     shape = "box" if spec.shape == "table" else spec.shape
     modulus = calibrated_pressure_gradient(material.stiffness_n_per_m) * shape_depth_m(
         shape, spec.size_m
     )
+    resolution_m = mesh_resolution_m(shape, spec.size_m, material.stiffness_n_per_m) * resolution_scale
     props = ProximityProperties()
-    AddCompliantHydroelasticProperties(OBJECT_MESH_RESOLUTION_M * resolution_scale, modulus, props)
+    AddCompliantHydroelasticProperties(resolution_m, modulus, props)
     mu = material.friction_coefficient
     AddContactMaterial(
         material.hunt_crossley_dissipation_s_per_m, None, CoulombFriction(mu, mu), props
@@ -61,7 +87,7 @@ def add_object(plant: MultibodyPlant, spec: ObjectSpec, resolution_scale: float 
     plant.RegisterVisualGeometry(
         plant.world_body(), X_WO, geometry, spec.name + "_visual", np.asarray(material.rgba)
     )
-    return PlacedObject(spec, material, shape, X_WO, modulus, geometry_id)
+    return PlacedObject(spec, material, shape, X_WO, modulus, geometry_id, resolution_m)
 
 
 def outward_normal_O(shape: str, size_m, point_O) -> np.ndarray:

@@ -23,14 +23,16 @@ from tactile_drake.wam_station import add_wam_and_objects
 RIGID_PATH_GAINS = (50.0, 2.0)
 
 
-def stand_in(scenario: Scenario, station, log: dict):
-    """The stand-in diagram of `station` (built from `scenario`, whose run logged `log`)."""
+def stand_in(scenario: Scenario, station, log: dict, extra=None):
+    """The stand-in diagram of `station` (built from `scenario`, whose run logged `log`).
+    `extra(builder, plant)`, where given, adds systems of its own before the build (the bench's
+    idle Python systems, `bench_floor.py`)."""
     default = station.plant.GetPositions(station.plant.CreateDefaultContext())
     if scenario.task == "minimum_impedance":
-        return rigid_stand_in(lambda builder: _wam_plant(builder, scenario), default, log, "actuation_nm")
+        return rigid_stand_in(lambda builder: _wam_plant(builder, scenario), default, log, "actuation_nm", extra)
     if scenario.task == "extended_impedance":
-        return rigid_stand_in(lambda builder: _planar_plant(builder, scenario), default, log, "joint_torque_nm")
-    return stock_stand_in(scenario, default, log)
+        return rigid_stand_in(lambda builder: _planar_plant(builder, scenario), default, log, "joint_torque_nm", extra)
+    return stock_stand_in(scenario, default, log, extra)
 
 
 def _wam_plant(builder, scenario: Scenario):
@@ -64,7 +66,7 @@ def _path_follower(builder, plant, instance, log: dict, torque_key: str, select,
     LogVectorOutput(plant.get_state_output_port(), builder, float(t[1] - t[0]) if len(t) > 1 else 0.001)
 
 
-def rigid_stand_in(add_plant, default_positions, log: dict, torque_key: str):
+def rigid_stand_in(add_plant, default_positions, log: dict, torque_key: str, extra=None):
     """A rigid arm's stand-in: the plant `add_plant(builder)` returns as (plant, RigidArm), its
     actuators driven by the torques our run logged under `torque_key` and kept on our run's
     joint path by a C++ PD (`RIGID_PATH_GAINS`)."""
@@ -81,10 +83,12 @@ def rigid_stand_in(add_plant, default_positions, log: dict, torque_key: str):
     kp, kd, n = *RIGID_PATH_GAINS, len(joints)
     gains = np.hstack([kp * np.eye(n), kd * np.eye(n)])
     _path_follower(builder, plant, instance, log, torque_key, select, gains)
+    if extra is not None:
+        extra(builder, plant)
     return builder.Build()
 
 
-def stock_stand_in(scenario: Scenario, default_positions, log: dict):
+def stock_stand_in(scenario: Scenario, default_positions, log: dict, extra=None):
     """The elastic arm's stand-in: the same plant (arm, objects, contact model, time step, start
     state) driven by stock C++ systems only: the spring members as a MatrixGain on the plant
     state, and the motors by the commands our run logged plus a C++ PD on the motor angles it
@@ -110,4 +114,6 @@ def stock_stand_in(scenario: Scenario, default_positions, log: dict):
     select[np.arange(n), arm.motor_q] = 1.0
     select[n + np.arange(n), nq + arm.motor_v] = 1.0
     _path_follower(builder, plant, instance, log, "motor_command_nm", select, K)
+    if extra is not None:
+        extra(builder, plant)
     return builder.Build()

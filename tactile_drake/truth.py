@@ -130,5 +130,6 @@ def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W, 
         probe_axis=R_OW @ np.asarray(forearm_axis_W),
         max_depth_m=0.095,
         tip=tip,
+        resolution_hint_m=obj.resolution_hint_m,
     )
     return probe.secant_stiffness().stiffness_n_per_m
