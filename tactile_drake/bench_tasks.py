@@ -176,6 +176,7 @@ def scaling(repeats: int = 1, quick: bool = False) -> dict:
             "log_mb": duration * log_bytes_per_s / 1e6,
         }
     per_s = [v["wall_s_per_simulated_s"] for v in by_time.values()]
+    marginal = marginal_cost_s_per_s(list(map(float, by_time)), [v["wall_s"] for v in by_time.values()])
     rss = [v["peak_rss_mb"] - v["log_mb"] for v in by_time.values()]
     by_objects = {}
     for count in OBJECT_COUNTS:
@@ -205,14 +206,26 @@ def scaling(repeats: int = 1, quick: bool = False) -> dict:
         }
     return {
         "simulated_time": by_time,
-        # the largest over the smallest wall time per simulated second (1 is linear)
+        # the largest over the smallest wall time per simulated second (1 is linear; the press's
+        # cheap approach weighs more in a short run, so this is above 1 even for linear cost)
         "simulated_time_linearity": float(max(per_s) / min(per_s)),
+        # wall time per simulated second between successive durations (the cost of each further
+        # stretch of the hold), and the largest over the smallest: 1 is linear
+        "simulated_time_marginal_s_per_s": marginal,
+        "simulated_time_marginal_linearity": float(max(marginal) / min(marginal)),
         # peak memory less the logs' own size, largest less smallest (MB)
         "memory_beyond_logs_growth_mb": float(max(rss) - min(rss)),
         "objects": by_objects,
         "load": load,
         "resolution_hint_scale": by_resolution,
     }
+
+
+def marginal_cost_s_per_s(durations_s, walls_s) -> list:
+    """Wall seconds per simulated second between successive runs: (w_i+1 - w_i) / (T_i+1 - T_i).
+    Constant where the cost is linear in simulated time, whatever a run's fixed start costs."""
+    t, w = np.asarray(durations_s, dtype=float), np.asarray(walls_s, dtype=float)
+    return [float(x) for x in np.diff(w) / np.diff(t)]
 
 
 # The load case: this many objects in the scene (one pressed, the rest untouched) for this long.

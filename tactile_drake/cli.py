@@ -177,7 +177,10 @@ def _cmd_bench(args) -> int:
     )
     print("our systems on the main demo, per tick (under cProfile): " + ", ".join(f"{m} {us:.0f} us" for m, us in result["per_system_us"].items()))
     scaling = result["scaling"]
-    print(f"wall time per simulated second, largest over smallest from {min(scaling['simulated_time'], key=float)} to {max(scaling['simulated_time'], key=float)} s: {scaling['simulated_time_linearity']:.2f}")
+    print(
+        f"wall time per further simulated second, largest over smallest from {min(scaling['simulated_time'], key=float)} to "
+        f"{max(scaling['simulated_time'], key=float)} s: {scaling['simulated_time_marginal_linearity']:.2f} (1 is linear)"
+    )
     print(f"wrote {out / 'bench.json'}")
     return 0
 

@@ -25,7 +25,7 @@ def test_bench_reports_every_key(tmp_path):
     floor = report["python_floor"]
     assert set(floor) >= {"per_python_system_us_per_tick", "stock_us_per_tick", "python_systems_in_ours", "floor_ratio_vs_stock"}
     assert floor["python_systems_in_ours"] > 0 and floor["stock_us_per_tick"] > 0
-    assert set(report["scaling"]) >= {"simulated_time", "simulated_time_linearity", "objects", "resolution_hint_scale"}
+    assert set(report["scaling"]) >= {"simulated_time", "simulated_time_linearity", "simulated_time_marginal_linearity", "objects", "resolution_hint_scale"}
     assert set(report["scaling"]["objects"]) == {"1", "5", "20"}
     load = report["scaling"]["load"]
     assert load["objects"] == 20 and load["status"] == "ok"
@@ -49,3 +49,11 @@ def test_bench_sweep_reports_every_key(tmp_path):
     assert set(report["wall_s"]) == set(report["cpu_share"]) == {"1", "2"} and report["ratio_2_over_1"] > 0
     assert report["tables_identical"] is True
     assert json.loads((tmp_path / "bench_sweep.json").read_text()) == report
+
+
+def test_marginal_cost_is_the_slope_between_durations():
+    from tactile_drake.bench_tasks import marginal_cost_s_per_s
+
+    # A run costing 2 s to start and 0.5 s a simulated second: 4.5, 9.5, 17, 32 s at 5, 15, 30, 60 s.
+    assert marginal_cost_s_per_s([5, 15, 30, 60], [4.5, 9.5, 17.0, 32.0]) == [0.5, 0.5, 0.5]
+    assert marginal_cost_s_per_s([5, 15], [4.5, 14.5]) == [1.0]

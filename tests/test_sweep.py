@@ -200,10 +200,11 @@ def test_report_statistics():
     assert main_error(errors, [])[0] == "derived.stiffness_relative_error" and main_error([], []) is None
 
 
-def _small_sweep(tmp_path, runs_ok: int = 2, overlapping: bool = True):
-    """Presses of 0.4 s simulated, one per noise seed, and (`overlapping`) one whose block starts
-    inside the forearm: an error at the run's start."""
-    points = [{"seed": s} for s in range(runs_ok)]
+def _small_sweep(tmp_path, runs_ok: int = 2, overlapping: bool = True, later_duration_s: float | None = None):
+    """Presses of 0.4 s simulated, one per noise seed (those after the first `later_duration_s`
+    long, where given), and (`overlapping`) one whose block starts inside the forearm: an error
+    at the run's start."""
+    points = [{"seed": s} if s == 0 or later_duration_s is None else {"seed": s, "duration_s": later_duration_s} for s in range(runs_ok)]
     if overlapping:
         points.append({"seed": 0, "objects.0.position_m": [0.12, 0.0, -0.30]})
     path = tmp_path / "small.yaml"
@@ -232,7 +233,10 @@ def test_pool_and_dask_give_the_same_table_and_a_failed_run_is_recorded(tmp_path
 
 
 def test_an_interrupted_sweep_reruns_only_the_missing_runs(tmp_path, capsys):
-    sweep = _small_sweep(tmp_path, runs_ok=4, overlapping=False)
+    # The runs after the first are 2 s simulated (several seconds each on one worker), so that the
+    # interrupt lands while one is under way even on a loaded machine: with every run 0.4 s long,
+    # a test process starved of its core once saw the first summary only after the last run.
+    sweep = _small_sweep(tmp_path, runs_ok=4, overlapping=False, later_duration_s=2.0)
     out = tmp_path / "out"
     process = subprocess.Popen([sys.executable, "-m", "tactile_drake.cli", "sweep", str(sweep), "--out", str(out), "--workers", "1", "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120
