@@ -84,8 +84,11 @@ def _cmd_sweep(args) -> int:
 
     if args.workers is not None and args.workers < 1:
         raise ScenarioError(f"--workers: expected at least 1, got {args.workers}")
-    # SIGTERM stops a sweep as Ctrl-C does: the runs not started are cancelled, those under way
-    # on the pool end at their next step; what finished stays recorded.
+    # SIGINT (Ctrl-C) and SIGTERM stop a sweep: the runs not started are cancelled, those under
+    # way on the pool end at their next step; what finished stays recorded. SIGINT's handler is
+    # set here too: Python leaves SIGINT ignored where it started ignored (a job started with `&`
+    # by a script, or under nohup), and the sweep would then run on to its end.
+    signal.signal(signal.SIGINT, _interrupt)
     signal.signal(signal.SIGTERM, _interrupt)
     try:
         result = run_sweep(args.sweep, args.out, args.workers, args.scheduler, progress=not args.no_progress)

@@ -234,11 +234,15 @@ def test_pool_and_dask_give_the_same_table_and_a_failed_run_is_recorded(tmp_path
 
 def test_an_interrupted_sweep_reruns_only_the_missing_runs(tmp_path, capsys):
     # The runs after the first are 2 s simulated (several seconds each on one worker), so that the
-    # interrupt lands while one is under way even on a loaded machine: with every run 0.4 s long,
-    # a test process starved of its core once saw the first summary only after the last run.
+    # interrupt lands while one is under way. The sweep starts with SIGINT ignored, as a job that a
+    # script starts with `&` (or nohup) does: Python then installs no Ctrl-C handler of its own,
+    # and the sweep must (it ran on to its end under .ci/run started so).
     sweep = _small_sweep(tmp_path, runs_ok=4, overlapping=False, later_duration_s=2.0)
     out = tmp_path / "out"
-    process = subprocess.Popen([sys.executable, "-m", "tactile_drake.cli", "sweep", str(sweep), "--out", str(out), "--workers", "1", "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "tactile_drake.cli", "sweep", str(sweep), "--out", str(out), "--workers", "1", "--no-progress"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN),
+    )
     deadline = time.monotonic() + 120
     while not list(out.glob("runs/*/summary.json")) and time.monotonic() < deadline and process.poll() is None:
         time.sleep(0.1)
