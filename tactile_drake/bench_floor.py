@@ -19,8 +19,9 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from tactile_drake.stock_stand_in import stand_in
 
-# Idle systems added to the stand-in: enough that their cost stands well above the noise.
-IDLE_COUNTS = (0, 8, 16)
+# Idle systems added to the stand-in: enough that their cost stands well above the noise (at 8
+# and 16 it did not: 8.7, 11.7 and 9.9 s of wall time for 0, 8 and 16 on the wooden log).
+IDLE_COUNTS = (0, 20, 40)
 
 
 class IdleSystem(LeafSystem):

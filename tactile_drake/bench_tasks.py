@@ -163,7 +163,8 @@ def scaling(repeats: int = 1, quick: bool = False) -> dict:
     for duration in durations:
         scenario = copy.deepcopy(press)
         scenario.duration_s = duration
-        walls = [run_ours(scenario)[0].wall_s for _ in range(repeats)]
+        runs = [run_ours(scenario) for _ in range(repeats)]
+        walls = [timed.wall_s for timed, _, _ in runs]
         code = (
             "from tactile_drake.bench_tasks import shipped_scenario, run_ours\n"
             f"s = shipped_scenario('press'); s.duration_s = {duration}\nrun_ours(s)"
@@ -177,6 +178,12 @@ def scaling(repeats: int = 1, quick: bool = False) -> dict:
         }
     per_s = [v["wall_s_per_simulated_s"] for v in by_time.values()]
     marginal = marginal_cost_s_per_s(list(map(float, by_time)), [v["wall_s"] for v in by_time.values()])
+    # The physics' own cost varies over the press (its stand-in's marginal cost does): the stand-in
+    # of the longest run, timed to each duration, and ours less it, the pipeline's own.
+    _, station, log = runs[-1]
+    stock_walls = [run_stock(scenario, station, log, duration).wall_s for duration in durations]
+    stock_marginal = marginal_cost_s_per_s(durations, stock_walls)
+    pipeline_marginal = [ours - stock for ours, stock in zip(marginal, stock_marginal)]
     rss = [v["peak_rss_mb"] - v["log_mb"] for v in by_time.values()]
     by_objects = {}
     for count in OBJECT_COUNTS:
@@ -213,6 +220,10 @@ def scaling(repeats: int = 1, quick: bool = False) -> dict:
         # stretch of the hold), and the largest over the smallest: 1 is linear
         "simulated_time_marginal_s_per_s": marginal,
         "simulated_time_marginal_linearity": float(max(marginal) / min(marginal)),
+        # the same of the stock stand-in, and of ours less it (the pipeline's own cost)
+        "stock_marginal_s_per_s": stock_marginal,
+        "pipeline_marginal_s_per_s": pipeline_marginal,
+        "pipeline_marginal_linearity": float(max(pipeline_marginal) / min(pipeline_marginal)) if min(pipeline_marginal) > 0 else None,
         # peak memory less the logs' own size, largest less smallest (MB)
         "memory_beyond_logs_growth_mb": float(max(rss) - min(rss)),
         "objects": by_objects,

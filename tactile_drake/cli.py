@@ -182,7 +182,8 @@ def _cmd_bench(args) -> int:
     scaling = result["scaling"]
     print(
         f"wall time per further simulated second, largest over smallest from {min(scaling['simulated_time'], key=float)} to "
-        f"{max(scaling['simulated_time'], key=float)} s: {scaling['simulated_time_marginal_linearity']:.2f} (1 is linear)"
+        f"{max(scaling['simulated_time'], key=float)} s: {scaling['simulated_time_marginal_linearity']:.2f}, "
+        f"ours less the stock stand-in's {scaling['pipeline_marginal_linearity'] or float('nan'):.2f} (1 is linear)"
     )
     print(f"wrote {out / 'bench.json'}")
     return 0

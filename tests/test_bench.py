@@ -25,7 +25,7 @@ def test_bench_reports_every_key(tmp_path):
     floor = report["python_floor"]
     assert set(floor) >= {"per_python_system_us_per_tick", "stock_us_per_tick", "python_systems_in_ours", "floor_ratio_vs_stock"}
     assert floor["python_systems_in_ours"] > 0 and floor["stock_us_per_tick"] > 0
-    assert set(report["scaling"]) >= {"simulated_time", "simulated_time_linearity", "simulated_time_marginal_linearity", "objects", "resolution_hint_scale"}
+    assert set(report["scaling"]) >= {"simulated_time", "simulated_time_linearity", "simulated_time_marginal_linearity", "pipeline_marginal_linearity", "objects", "resolution_hint_scale"}
     assert set(report["scaling"]["objects"]) == {"1", "5", "20"}
     load = report["scaling"]["load"]
     assert load["objects"] == 20 and load["status"] == "ok"
