@@ -102,8 +102,9 @@ def _spread(values) -> dict:
     return {"median": float(np.median(v)), "min": float(v.min()), "max": float(v.max())}
 
 
-def task_benchmark(scenario: Scenario, repeats: int) -> dict:
-    """Ours and the stock stand-in, alternated `repeats` times in this process."""
+def task_benchmark(scenario: Scenario, repeats: int):
+    """Ours and the stock stand-in, alternated `repeats` times in this process: (the figures,
+    and the last run's station and log, which the Python floor's stand-in replays)."""
     ours, stock = [], []
     for _ in range(repeats):
         timed, station, log = run_ours(scenario)
@@ -112,7 +113,7 @@ def task_benchmark(scenario: Scenario, repeats: int) -> dict:
     rtf = _spread([t.real_time_factor for t in ours])
     stock_rtf = _spread([t.real_time_factor for t in stock])
     ratios = [o.wall_s / s.wall_s for o, s in zip(ours, stock)]
-    return {
+    figures = {
         "real_time_factor": rtf["median"],
         "stock_real_time_factor": stock_rtf["median"],
         "ratio_vs_stock": float(np.median(ratios)),
@@ -122,6 +123,7 @@ def task_benchmark(scenario: Scenario, repeats: int) -> dict:
         "simulated_s": ours[0].simulated_s,
         "repeats": repeats,
     }
+    return figures, station, log
 
 
 def benchmark_cases(materials=MATERIALS) -> dict:
@@ -291,17 +293,18 @@ def benchmark(repeats: int = 3, materials=MATERIALS, quick: bool = False, progre
     """The whole bench: every case's times against its stock stand-in, our systems' costs on the
     main demo's diagram (the wooden log), and the scaling study."""
     cases = benchmark_cases(materials)
-    tasks = {}
+    tasks, last_runs = {}, {}
     for name, scenario in cases.items():
         if quick:
             scenario.duration_s = min(scenario.duration_s, QUICK_DURATION_S)
-        tasks[name] = task_benchmark(scenario, repeats)
+        tasks[name], *last_runs[name] = task_benchmark(scenario, repeats)
         progress(f"{name}: real-time factor {tasks[name]['real_time_factor']:.2f}, stock {tasks[name]['stock_real_time_factor']:.2f}, ratio {tasks[name]['ratio_vs_stock']:.2f}")
-    main = next(s for n, s in cases.items() if n.startswith("tactile_avoidance"))
+    main_name = next(n for n in cases if n.startswith("tactile_avoidance"))
+    main = cases[main_name]
     systems = per_system_us(main)
     progress("per-system costs measured")
-    timed, station, log = run_ours(main)
-    floor = python_floor(main, station, log, timed.simulated_s, repeats)
+    station, log = last_runs[main_name]
+    floor = python_floor(main, station, log, tasks[main_name]["simulated_s"], repeats)
     progress(f"Python floor: {floor['per_python_system_us_per_tick']:.1f} us a tick per idle system, {floor['python_systems_in_ours']} of ours: ratio to stock at least {floor['floor_ratio_vs_stock']:.2f}")
     return {
         "tasks": tasks,

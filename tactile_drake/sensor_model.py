@@ -43,10 +43,8 @@ def nonlinearity_nm(torque_nm, full_scale_nm, fraction):
 def quantize(value, resolution):
     """Rounds to the nearest multiple of `resolution` (elementwise; 0 leaves a value as it is)."""
     value = np.asarray(value, dtype=float)
-    if isinstance(resolution, float) and resolution > 0.0:  # the encoders' case, at 1 kHz
-        return np.round(value / resolution) * resolution
     resolution = np.asarray(resolution, dtype=float)
-    if resolution.shape == value.shape and (resolution > 0).all():  # the torque sensors', at 1 kHz
+    if (resolution > 0).all():  # the sensors' and the encoders' case, at 1 kHz
         return np.round(value / resolution) * resolution
     resolution = np.broadcast_to(resolution, value.shape)
     safe = np.where(resolution > 0, resolution, 1.0)

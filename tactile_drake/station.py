@@ -73,8 +73,10 @@ class ArmParts:
     sensor_model: TorqueSensorModel  # the torque sensors' rating
 
 
-def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmParts:
-    """The plant with the arm and the scenario's objects, its springs, drives and sensors."""
+def add_elastic_plant(builder: DiagramBuilder, scenario: Scenario):
+    """The plant alone (SAP, hydroelastic contact): the elastic arm and the scenario's objects,
+    finalized. Returns (plant, scene_graph, ElasticArm, objects); the task's diagram and the
+    bench's stock stand-in (`stock_stand_in.py`) both build on it."""
     config = MultibodyPlantConfig(
         time_step=scenario.time_step_s,
         contact_model="hydroelastic_with_fallback",
@@ -85,7 +87,13 @@ def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmPar
     scale_resolution_hints(plant, scene_graph, instance, scenario.contact_resolution_scale)
     objects = [add_object(plant, spec, scenario.contact_resolution_scale) for spec in scenario.objects]
     plant.Finalize()
-    arm = elastic_arm(plant, instance)
+    return plant, scene_graph, elastic_arm(plant, instance), objects
+
+
+def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmParts:
+    """The plant with the arm and the scenario's objects, its springs, drives and sensors."""
+    plant, scene_graph, arm, objects = add_elastic_plant(builder, scenario)
+    instance = arm.model_instance
 
     sensor_spec = scenario.sensor
     sensor_model = TorqueSensorModel(

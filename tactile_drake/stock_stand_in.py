@@ -4,16 +4,12 @@ same motion and contacts as our run did. Its cost is the physics' own, the limit
 (`tactile-drake bench`)."""
 
 import numpy as np
-from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from tactile_drake.arms.elastic import elastic_arm
-from tactile_drake.arms.parse import add_arm
-from tactile_drake.objects import add_object
 from tactile_drake.scenario import Scenario
-from tactile_drake.station import scale_resolution_hints
+from tactile_drake.station import add_elastic_plant
 from tactile_drake.systems.torque_sensor import spring_force_matrix
 from tactile_drake.tasks.extended_impedance import add_arm_and_wall
 from tactile_drake.wam_station import add_wam_and_objects
@@ -95,15 +91,9 @@ def stock_stand_in(scenario: Scenario, default_positions, log: dict, extra=None)
     went through (with the arm's own motor-loop gains), so that the arm makes the same motion and
     contacts."""
     builder = DiagramBuilder()
-    config = MultibodyPlantConfig(time_step=scenario.time_step_s, contact_model="hydroelastic_with_fallback", discrete_contact_approximation="sap")
-    plant, scene_graph = AddMultibodyPlant(config, builder)
-    instance = add_arm(plant, scenario.arm)
-    scale_resolution_hints(plant, scene_graph, instance, scenario.contact_resolution_scale)
-    for spec in scenario.objects:
-        add_object(plant, spec, scenario.contact_resolution_scale)
-    plant.Finalize()
+    plant, _, arm, _ = add_elastic_plant(builder, scenario)
+    instance = arm.model_instance
     plant.SetDefaultPositions(default_positions)
-    arm = elastic_arm(plant, instance)
     nq, nv, n = arm.num_positions, arm.num_velocities, arm.num_joints
     spring = builder.AddSystem(MatrixGain(spring_force_matrix(arm)))
     builder.Connect(plant.get_state_output_port(), spring.get_input_port())
