@@ -193,3 +193,34 @@ def line_intersection(p1, u1, p2, u2):
     t = ((u2 @ w) - b * (u1 @ w)) / denominator
     q1, q2 = p1 + s * u1, p2 + t * u2
     return (q1 + q2) / 2.0, float(np.linalg.norm(q1 - q2))
+
+
+def torque_increment_nm(external_torques_nm, regressor, span):
+    """The change of every joint's external torque over a rise of contact force, free of the
+    torques' offsets: each joint's torque regressed on a common, noise-free `regressor` (the
+    measuring joint's motor angle, say), slope times `span` (the regressor's change to report).
+
+    A contact force F(t) on a point of fixed Jacobian gives tau_ext(t) = g F(t) + b, with g = J^T n
+    and b the estimate's offset: the non-linearity of a sensor loaded by gravity, the gravity
+    model's error, the tare. The offset is a few hundredths of a newton-metre at the shoulder
+    (its sensor carries the arm's weight), 2-6 % of the torque the window's 1-3 N give there, and
+    it moves the torque-ratio distance by millimetres; the increments have none of it. Whatever
+    F's shape against the regressor, every joint's least-squares slope is g_j times the same
+    factor, so the slopes' ratios are g's.
+
+    Args:
+        external_torques_nm: k x n, the samples of one rise.
+        regressor: k samples of the common variable.
+        span: the regressor's change over which the increment is reported.
+    Returns:
+        the n-vector of torque increments, or None for fewer than 3 samples or a constant regressor.
+    """
+    tau = np.asarray(external_torques_nm, dtype=float)
+    x = np.asarray(regressor, dtype=float)
+    if len(x) < 3:
+        return None
+    x = x - x.mean()
+    spread = float(x @ x)
+    if spread <= 0.0:
+        return None
+    return (x @ (tau - tau.mean(axis=0))) / spread * span

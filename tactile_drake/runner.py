@@ -12,7 +12,7 @@ from tactile_drake.files import plot_atomically, write_atomically
 from tactile_drake.scenario import Scenario, ScenarioError
 from tactile_drake.scoring import json_ready
 from tactile_drake.simulation import collect_log, simulate
-from tactile_drake.start_check import check_start_clear
+from tactile_drake.start_check import check_start_clear, check_target_clear
 from tactile_drake.station import Station
 from tactile_drake.tasks import task as find_task
 
@@ -41,6 +41,7 @@ def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True
     options = task.prepare(scenario)
     station = task.build(scenario, meshcat, **options)
     check_start_clear(station)
+    check_target_clear(station)
     status, wall_s, context = simulate(station, scenario.duration_s, scenario.seed, progress)
     log = collect_log(station, context)
     end_s = float(context.get_time())

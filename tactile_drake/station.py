@@ -44,6 +44,9 @@ class Station:
     # (root context) -> whether the task is over (its terminal stage reached); None for a task
     # that runs its whole duration. The simulation stops a settle time after it first holds.
     finished: typing.Callable | None = None
+    # The link angles the task means to reach (rad), checked clear of the objects before a run;
+    # None for a task without one.
+    target_link_angles_rad: np.ndarray | None = None
 
 
 @dataclasses.dataclass(frozen=True)

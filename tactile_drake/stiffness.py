@@ -142,3 +142,47 @@ def law_through_secant(secant_stiffness_n_per_m, exponent, window_n=(1.0, 3.0)):
 def indentation_m(force_n, coefficient, exponent):
     """delta = (F / c)^(1/n): the indentation of the contact law at force F."""
     return (max(force_n, 0.0) / coefficient) ** (1.0 / exponent)
+
+
+def torque_sigma_nm(full_scale_nm, noise_fraction, quantization_bits):
+    """The standard deviation of one torque reading: the sensor's white noise (a fraction of full
+    scale) and its quantisation step q = 2 FS / 2^bits, uniform within +/- q/2 (q^2 / 12), added
+    in quadrature."""
+    q = 2.0 * full_scale_nm / 2**quantization_bits if quantization_bits > 0 else 0.0
+    return float(np.hypot(noise_fraction * full_scale_nm, q / np.sqrt(12.0)))
+
+
+def compliance_relative_sigma(delta_tau_nm, torque_sigma, samples_per_level):
+    """The relative standard error of the measured compliance 1/k_i = P_C^2 d_theta / d_tau.
+
+    Each level's angle is read off a line of angle against torque through the N samples within
+    its band (`angle_at_torque`): the torque's noise sigma shifts it by s sigma / sqrt(N), s the
+    line's slope d_theta / d_tau (the encoder's own error is far smaller). d_theta is the
+    difference of two such readings, so sigma(d_theta) / d_theta = sqrt(2) sigma / (d_tau sqrt(N)).
+    Hand-worked for the elbow (FS 4.5 Nm: noise 0.00225 Nm, q = 0.0022 Nm, sigma 0.00234 Nm),
+    d_tau = 0.24 Nm and 120 samples a band: 0.13 %."""
+    n = max(float(samples_per_level), 1.0)
+    return float(np.sqrt(2.0) * torque_sigma / (abs(delta_tau_nm) * np.sqrt(n)))
+
+
+def object_stiffness_or_bound(total_stiffness, arm_stiffness, total_relative_sigma, arm_relative_sigma, max_relative_error: float = 0.05):
+    """k_o from eq. (6), or a lower bound where the object's compliance is too small to resolve.
+
+    The object's compliance is what the arm's own leaves of the total: c_o = 1/k_i - 1/k_r. Its
+    standard error adds the measurement's (`total_relative_sigma` of 1/k_i) and the arm model's
+    (`arm_relative_sigma` of 1/k_r) in quadrature, sigma. An error of k_i or k_r is multiplied by
+    about k_o / k_r in k_o (d k_o / k_o = (k_o / k_i) d k_i / k_i - (k_o / k_r) d k_r / k_r), so
+    the stiffer the object against the arm, the less it can be told from rigid. Where the
+    relative standard error sigma / c_o is at most `max_relative_error`, k_o = 1 / c_o is
+    reported; otherwise the lower bound 1 / (c_o + 2 sigma), which the truth exceeds unless the
+    errors are more than two standard errors out (one-sided, about 98 % of the time).
+    Hand-worked: k_r = 1100 N/m known to 1.5 %, k_i measured to 0.13 %: sigma = 1.37e-5 m/N, so
+    objects up to c_o = 2.7e-4 m/N (3650 N/m, 3.3 k_r) are measured.
+
+    Returns (k_o or its lower bound in N/m, whether it is a lower bound)."""
+    c_i, c_r = 1.0 / float(total_stiffness), 1.0 / float(arm_stiffness)
+    sigma = float(np.hypot(total_relative_sigma * c_i, arm_relative_sigma * c_r))
+    c_o = c_i - c_r
+    if c_o > 0.0 and sigma <= max_relative_error * c_o:
+        return 1.0 / c_o, False
+    return 1.0 / (max(c_o, 0.0) + 2.0 * sigma), True

@@ -5,6 +5,7 @@ import pytest
 
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.contact_localization import (
+    torque_increment_nm,
     fit_along_link,
     force_at_point,
     is_tip_contact,
@@ -269,3 +270,24 @@ def test_stationary_points_of_a_hand_worked_ratio():
     # N = d^2, D = d^2 - 2 d + 2: N' D - N D' = 2 d (d^2 - 2 d + 2) - d^2 (2 d - 2) = -2 d^2 + 4 d,
     # roots 0 and 2.
     np.testing.assert_allclose(sorted(stationary_distances_m([0.0, 0.0, 1.0], [2.0, -2.0, 1.0])), [0.0, 2.0], atol=1e-12)
+
+
+def test_torque_increments_drop_the_offsets_and_keep_the_ratios():
+    """tau = g F(theta) + b with F = 3 (theta / 0.02)^2 over theta in [0, 0.02] rad (a quadratic
+    law), g = (0.40, 0, 0, 0.10) m and an offset b = (-0.025, 0.01, 0, 0.003) Nm: the increments'
+    ratio is g's exactly, 4.0, whatever b, where the absolute torques at the top give
+    (1.2 - 0.025) / (0.3 + 0.003) = 3.878."""
+    theta = np.linspace(0.0, 0.02, 201)
+    force = 3.0 * (theta / 0.02) ** 2
+    g = np.array([0.40, 0.0, 0.0, 0.10])
+    offset = np.array([-0.025, 0.01, 0.0, 0.003])
+    tau = np.outer(force, g) + offset
+    increment = torque_increment_nm(tau, theta, 0.02)
+    assert increment[0] / increment[3] == pytest.approx(4.0, rel=1e-12)
+    assert increment[1] == pytest.approx(0.0, abs=1e-15)
+    assert tau[-1, 0] / tau[-1, 3] == pytest.approx(3.878, abs=1e-3)
+    # The least-squares slope of 3 (x / 0.02)^2 on x over [0, 0.02] is 3 / 0.02 (the chord's),
+    # times the span 0.02: 3 N, so 1.2 Nm at the shoulder.
+    assert increment[0] == pytest.approx(1.2, rel=2e-3)
+    assert torque_increment_nm(tau[:2], theta[:2], 0.02) is None
+    assert torque_increment_nm(tau, np.zeros_like(theta), 0.02) is None

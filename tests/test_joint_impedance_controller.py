@@ -9,9 +9,11 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
+from tactile_drake.arm_model import ArmModel
 from tactile_drake.station import add_elastic_arm_plant, add_observers, set_resting_start
 from tactile_drake.scenario import load_scenario
 from tactile_drake.systems.joint_impedance_controller import JointImpedanceController, stiffness_for_class
+from tactile_drake.truth import TRUTH
 
 from conftest import ROOT
 
@@ -46,6 +48,7 @@ def _hold_force(elbow_stiffness, offset_deg=4.0):
     builder.Connect(controller.GetOutputPort("motor_torque_command_nm"), drive.GetInputPort("motor_torque_command_nm"))
     logs = {
         "truth": LogVectorOutput(truth.GetOutputPort("truth"), builder, 0.01),
+        "plant_state": LogVectorOutput(parts.plant.get_state_output_port(), builder, 0.01),
         "external": LogVectorOutput(gravity_observer.GetOutputPort("external_torque_nm"), builder, 0.01),
         "compliant": LogVectorOutput(controller.GetOutputPort("compliant_angles_rad"), builder, 0.01),
     }
@@ -55,15 +58,27 @@ def _hold_force(elbow_stiffness, offset_deg=4.0):
     diagram.SetRandomContext(context, RandomGenerator(0))
     simulator.AdvanceTo(4.0)
     last = {k: v.FindLog(context).data()[:, -20:].mean(axis=1) for k, v in logs.items()}
+    last["link"] = last["plant_state"][arm.link_q]
     return last, desired
 
 
 @pytest.mark.parametrize("elbow_stiffness", [2.0, 4.0])
 def test_impedance_holds_k_times_deflection(elbow_stiffness):
+    """Eq. (10) at rest, against the plant: the true elbow torque of the post's force, J^T F at
+    the true centre of pressure, over the link's true deflection from the desired angle is the
+    impedance K in series with the motor loop (300 Nm/rad) and the spring (106 Nm/rad):
+    1 / (1/K + 1/300 + 1/106) = 1.954 Nm/rad for K = 2, 3.819 for K = 4; within 3 %."""
     last, desired = _hold_force(elbow_stiffness)
-    deflection = last["compliant"][3] - desired[3]
-    # Eq. (10) at rest: K dtheta = tau_ext, with the forearm stopped by the post.
-    assert last["external"][3] == pytest.approx(elbow_stiffness * deflection, rel=0.02)
+    model = ArmModel("tsetserukou")
+    link = last["link"]
+    elbow, tip = model.forearm_line_m(link)
+    axis = (tip - elbow) / np.linalg.norm(tip - elbow)
+    centre = last["truth"][TRUTH["centre_of_pressure_W"]]
+    _, J = model.forearm_point_jacobian(link, float((centre - elbow) @ axis))
+    true_elbow_torque = float(J[:, 3] @ last["truth"][TRUTH["force_W"]])
+    deflection = link[3] - desired[3]  # the post holds the forearm back from its goal
     assert 0.0 < deflection < np.radians(4.5)
-    # The true force is the elbow torque over the contact's lever (0.12 m), within 10 %.
-    assert last["truth"][3] == pytest.approx(last["external"][3] / 0.12, rel=0.1)
+    series = 1.0 / (1.0 / elbow_stiffness + 1.0 / 300.0 + 1.0 / 106.0)
+    assert abs(true_elbow_torque) == pytest.approx(series * deflection, rel=0.03)
+    # The observer's elbow torque is that torque, within 5 % (the sensor's noise and non-linearity).
+    assert last["external"][3] == pytest.approx(abs(true_elbow_torque), rel=0.05)

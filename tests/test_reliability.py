@@ -205,3 +205,17 @@ def test_a_run_writes_nothing_outside_out_and_the_html_and_meshcat_listens_on_lo
     assert (_tree(cwd), _tree(home), _tree(tmp)) == ([], [], [])
     assert {"summary.json", "log.npz", "press.png"} <= set(_tree(out)) and html.is_file()
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["cwd", "home", "tmp", "out", "press.html", "press.yaml"])
+
+
+def test_a_target_inside_an_object_is_refused_before_the_run(tmp_path):
+    """The log moved onto the target pose's forearm (its middle at (0.167, -0.262) m for the
+    target angles 10 and 100 degrees), clear of the start pose's: no path can reach the target,
+    so the run is refused in one line naming the object, exit 2, and nothing is simulated."""
+    text = (ROOT / "examples" / "scenarios" / "avoid_cylinder.yaml").read_text()
+    scenario = tmp_path / "target_inside.yaml"
+    scenario.write_text(text.replace("size_m: [0.09, 0.10]", "size_m: [0.03, 0.10]").replace("position_m: [0.26, 0.0, -0.37]", "position_m: [0.167, 0.0, -0.262]"))
+    result = _cli("run", str(scenario), "--out", str(tmp_path / "out"))
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "objects[0].position_m" in lines[0] and "at the target pose" in lines[0], result.stderr
+    assert not (tmp_path / "out" / "summary.json").exists()

@@ -4,6 +4,9 @@ import numpy as np
 import pytest
 
 from tactile_drake.stiffness import (
+    compliance_relative_sigma,
+    object_stiffness_or_bound,
+    torque_sigma_nm,
     contact_angle_rad,
     contact_radius_m,
     normal_deformation_m,
@@ -78,3 +81,31 @@ def test_law_through_the_secant():
     assert c == pytest.approx(((np.sqrt(3.0) - 1.0) / 0.01) ** 2)
     assert indentation_m(3.0, c, 2.0) - indentation_m(1.0, c, 2.0) == pytest.approx(0.01)
     assert indentation_m(2.0, c, 2.0) == pytest.approx(0.0193, abs=1e-4)
+
+
+def test_torque_sigma_and_compliance_resolution_hand_worked():
+    """The elbow's sensor (FS 4.5 Nm, noise 0.05 % FS, 12 bits): sqrt(0.00225^2 + (9 / 4096)^2
+    / 12) = 0.002338 Nm; over d_tau = 0.24 Nm with 120 samples a level, sqrt(2) 0.002338 /
+    (0.24 sqrt(120)) = 0.1258 %."""
+    sigma = torque_sigma_nm(4.5, 0.0005, 12)
+    assert sigma == pytest.approx(0.002338, abs=1e-6)
+    assert compliance_relative_sigma(0.24, sigma, 120) == pytest.approx(0.001258, abs=1e-6)
+    assert torque_sigma_nm(4.5, 0.0005, 0) == pytest.approx(0.00225)
+
+
+def test_object_stiffness_measured_inside_the_range_and_bounded_beyond():
+    """k_r = 1100 N/m to 1.5 %, k_i to 0.13 %. A 2000 N/m object: k_i = 1 / (1/1100 + 1/2000) =
+    709.7 N/m, c_o = 5e-4 m/N against sigma = hypot(0.0013 / 709.7, 0.015 / 1100) = 1.376e-5:
+    2.75 % < 5 %, measured as 2000. A 20 kN/m object: k_i = 1042.7, c_o = 5e-5, sigma = 1.37e-5
+    (27 %): a lower bound 1 / (5e-5 + 2.74e-5) = 12.9 kN/m, below the truth. A k_i above k_r
+    (rigid, read with noise): the bound 1 / (2 sigma) = 36.4 kN/m."""
+    k_i = 1.0 / (1.0 / 1100 + 1.0 / 2000)
+    k_o, bound = object_stiffness_or_bound(k_i, 1100.0, 0.0013, 0.015)
+    assert not bound and k_o == pytest.approx(2000.0, rel=1e-9)
+    k_i = 1.0 / (1.0 / 1100 + 1.0 / 20000)
+    k_o, bound = object_stiffness_or_bound(k_i, 1100.0, 0.0013, 0.015)
+    sigma = np.hypot(0.0013 / k_i, 0.015 / 1100)
+    assert bound and k_o == pytest.approx(1.0 / (5e-5 + 2 * sigma), rel=1e-9)
+    assert k_o == pytest.approx(12.9e3, rel=0.01) and k_o < 20000.0
+    k_o, bound = object_stiffness_or_bound(1120.0, 1100.0, 0.0013, 0.015)
+    assert bound and k_o == pytest.approx(1.0 / (2 * np.hypot(0.0013 / 1120, 0.015 / 1100)), rel=1e-9)

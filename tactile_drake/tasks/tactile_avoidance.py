@@ -156,7 +156,9 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
     observers = (gravity_observer, momentum_observer)
     final_ports = {"line_points": lines.GetOutputPort("points"), "touch_lines": lines.GetOutputPort("touch_lines")}
     finished = entry_in(tracker.GetOutputPort("finished"), 0, (1.0,))
-    return finish(builder, scenario, parts, observers, logs, meshcat, final_ports, finished)
+    station = finish(builder, scenario, parts, observers, logs, meshcat, final_ports, finished)
+    station.target_link_angles_rad = target
+    return station
 
 
 def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
@@ -219,6 +221,12 @@ def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict,
             contour_points_error_rms_m=float(np.sqrt(np.mean(distance_to_outlines(points[:, IN_PLANE], outlines) ** 2))),
             contour_traced_span_m=float(np.linalg.norm(contour["control"][-1] - contour["control"][0])),
         )
+    if len(points) and outlines:
+        # What the arm found, unreplaced: the raw points' largest distance to the surface, and
+        # the B-spline through them (the same as the contour's where no pivot was taken).
+        summary["contact_points_error_max_m"] = float(distance_to_outlines(points[:, IN_PLANE], outlines).max())
+        raw = reconstruct_contour(points[:, IN_PLANE]) if pivot_s else contour
+        summary["contour_raw_error_max_m"] = float(distance_to_outlines(raw["bspline"], outlines).max()) if raw else None
     boxes = [obj for obj in station.objects if obj.spec.shape == "box"]  # a table top has no vertex in reach
     if boxes and len(points):
         corners = np.vstack([true_vertices_xz(obj) for obj in boxes])
