@@ -41,7 +41,7 @@ def out_dir(tmp_path_factory):
 
 
 def check_reach_and_force(summary):
-    assert summary["status"] == "ok"
+    assert summary["status"] == "ok" and summary["avoidance_outcome"] == "reached"
     assert summary["target_reached"], f"tip {summary['final_position_error_m']:.4f} m from the target"
     assert summary["final_position_error_m"] <= 0.01
     assert summary["max_contact_force_n"] <= 10.0
@@ -186,8 +186,10 @@ def test_first_contact_on_the_upper_arm_blocks_the_target(material, out_dir):
     scenario.objects[0].material = material
     summary = run(scenario, f"{out_dir}/upper_arm_{material}", progress=False, plots=False).summary
     assert summary["contact_link"] == "upper_arm"  # the truth: the scenario does what it says
-    assert summary["status"] == "ok"
+    assert summary["status"] == "blocked" and summary["avoidance_outcome"] == "blocked"
     assert summary["stages_reached"] == ["free", "back_off", "blocked"]
     assert summary["target_blocked_by"] == "upper_arm"
     assert not summary["target_reached"]
     assert summary["max_contact_force_n"] <= 10.0
+    # it holds off the object: no more than the set force and 1 N at the end
+    assert summary["final_contact_force_n"] <= summary["contact_force_setpoint_n"] + 1.0

@@ -132,7 +132,7 @@ def test_a_bad_run_is_named_with_its_fields():
         check_runs(expand(load_sweep_text(_sweep(grid={"duration_s": [1.0, -2.0]}))))
 
 
-@pytest.mark.parametrize("name, at_least, task", [("stiffness_accuracy", 50, "stiffness_probe"), ("avoidance_robustness", 40, "tactile_avoidance")])
+@pytest.mark.parametrize("name, at_least, task", [("stiffness_accuracy", 50, "stiffness_probe"), ("avoidance_robustness", 40, "tactile_avoidance"), ("avoidance_table_top", 20, "tactile_avoidance"), ("avoidance_upper_arm", 20, "tactile_avoidance")])
 def test_the_example_sweeps_validate(name, at_least, task):
     runs = expand(load_sweep(SWEEPS / f"{name}.yaml"))
     scenarios = check_runs(runs)

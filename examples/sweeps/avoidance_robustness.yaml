@@ -27,7 +27,11 @@ random:
     objects.0.position_m.2: {uniform: [-0.385, -0.35]}
     objects.0.size_m.0: {uniform: [0.07, 0.12]}
     objects.0.material.stiffness_n_per_m: {log_uniform: [250.0, 2000000.0]}
+# Success (tactile_avoidance.avoidance_success): the target reached after touching, with the
+# fitted contour and the raw contact points within 5 mm of the surface, or the target blocked by
+# the upper arm with the arm holding off at no more than the set force and 1 N; and the force
+# never over 10 N. A run that never touched the obstacle has no success value: its report row
+# says "untouched" (avoidance_outcome).
 success:
-  target_reached: {equals: true}
+  avoidance_success: {equals: true}
   max_contact_force_n: {below: 10.0}
-  contour_error_max_m: {at_most: 0.005}

@@ -39,7 +39,7 @@ from tactile_drake.station import (
     set_resting_start,
 )
 from tactile_drake.systems.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
-from tactile_drake.systems.contour_tracker import BLOCKED, FAULT, FOLLOW, REACHED, STAGE_NAMES, ContourTracker, ContourTrackerParams
+from tactile_drake.systems.contour_tracker import BACK_OFF, BLOCKED, FAULT, FOLLOW, PROBE, REACHED, STAGE_NAMES, ContourTracker, ContourTrackerParams
 from tactile_drake.systems.joint_impedance_controller import JointImpedanceController
 from tactile_drake.systems.line_contact_locator import POINT
 from tactile_drake.tasks import Task
@@ -55,6 +55,54 @@ def target_angles_rad(arm: ElasticArm, avoidance: AvoidanceSpec) -> np.ndarray:
         x, z, arm.params.upper_arm_length_m, arm.params.forearm_length_m, avoidance.elbow_sign
     )
     return np.array([theta1, 0.0, 0.0, theta4])
+
+
+# What a successful avoidance keeps to (the robustness study's criteria): the outline found, both
+# the fitted contour and the raw contact points, within this of the true surface ...
+SURFACE_TOLERANCE_M = 0.005
+# ... and a blocked arm holding off the object with no more than the set force and this.
+BLOCKED_HOLD_MARGIN_N = 1.0
+
+
+def avoidance_success(summary: dict):
+    """Whether an avoidance did its job, from its summary: reached after touching, with the
+    fitted contour and the raw points within SURFACE_TOLERANCE_M of the surface; or blocked by
+    its upper arm and holding off with no more than the set force and BLOCKED_HOLD_MARGIN_N.
+    None where the arm never touched anything (nothing was avoided); False otherwise."""
+    outcome = summary["avoidance_outcome"]
+    if outcome == "untouched":
+        return None
+    if outcome == "reached":
+        errors = (summary.get("contour_error_max_m"), summary.get("contour_raw_error_max_m"), summary.get("contact_points_error_max_m"))
+        return all(e is not None and e <= SURFACE_TOLERANCE_M for e in errors)
+    if outcome == "blocked" and summary["target_blocked_by"] == "upper_arm":
+        return summary["final_contact_force_n"] <= summary["contact_force_setpoint_n"] + BLOCKED_HOLD_MARGIN_N
+    return False
+
+
+def avoidance_outcome(stage, fault_detected: bool, target_reached: bool, noticed: bool) -> tuple:
+    """How an avoidance ended, from the tracker's stages (`stage`, one per sample) and what the
+    fault monitor saw: (outcome, what blocked the target or None).
+
+    fault_stop   the fault monitor judged a sensor broken (the tracker then holds, softly);
+    blocked      the target cannot be reached: the first contact was on the upper arm
+                 (`upper_arm`), or the contact's torque passed the tracker's safety limit with
+                 every sensor healthy (`force_limit`: the arm stops rather than press on);
+    reached      the target reached after the arm met the obstacle (`noticed`: its contact
+                 flag took the tracker out of free motion);
+    untouched    the target reached without the arm noticing a contact: the obstacle was not in
+                 the way, or grazed under the detection threshold (`max_contact_force_n` says);
+    not_reached  none of these: the run ended, or timed out, short of the target.
+    """
+    if fault_detected:
+        return "fault_stop", None
+    if (stage == BLOCKED).any():
+        return "blocked", "upper_arm"
+    if (stage == FAULT).any():
+        return "blocked", "force_limit"
+    if target_reached:
+        return ("reached" if noticed else "untouched"), None
+    return "not_reached", None
 
 
 def avoidance_estimator_params(arm: ElasticArm, probe_stiffness_nm_per_rad: float, scale: float) -> StiffnessProbeParams:
@@ -168,8 +216,6 @@ def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict,
     t = log["time_s"]
     stage = log["stage"][:, 0].astype(int)
     force = true_force_n(log)
-    if (stage == FAULT).any():
-        summary["status"] = "fault_stop" if status == "ok" else status
     summary.update(fault_summary(scenario, log))
     estimate = log["estimate"][-1]
     if estimate[ESTIMATE["done"]]:
@@ -246,17 +292,25 @@ def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict,
     final_tip = model.forearm_line_m(log["plant_state"][-1][station.arm.link_q])[1]
     error = float(np.linalg.norm(final_tip - target_tip))
     following = (stage == FOLLOW) & (force > 0)
+    reached = bool(error <= scenario.avoidance.target_tolerance_m)
+    noticed = bool(np.isin(stage, (BACK_OFF, PROBE, FOLLOW, BLOCKED, FAULT)).any())
+    outcome, blocked_by = avoidance_outcome(stage, summary["fault_detected"] is not None, reached, noticed)
+    if status == "ok" and outcome in ("fault_stop", "blocked"):
+        summary["status"] = outcome
     summary.update(
-        target_reached=bool(error <= scenario.avoidance.target_tolerance_m),
-        target_blocked_by="upper_arm" if (stage == BLOCKED).any() else None,
+        avoidance_outcome=outcome,
+        target_reached=reached,
+        target_blocked_by=blocked_by,
         final_position_error_m=error,
         target_tip_m=target_tip.tolist(),
         contact_force_setpoint_n=scenario.avoidance.force_setpoint_n,
         mean_contact_force_n=float(force[following].mean()) if following.any() else None,
+        final_contact_force_n=float(force[-1]),
         following_time_s=float(following.sum() * (t[1] - t[0])) if len(t) > 1 else 0.0,
         stages_reached=[STAGE_NAMES[s] for s in sorted(set(stage.tolist()))],
         reached_time_s=float(t[np.argmax(stage == REACHED)]) if (stage == REACHED).any() else None,
     )
+    summary["avoidance_success"] = avoidance_success(summary)
     return summary
 
 
