@@ -21,6 +21,7 @@ from tactile_drake.sweep_folder import MANIFEST, read_manifest
 from tactile_drake.sweep_table import RESULTS, cell_value, flatten, read_table
 
 ESTIMATE, TRUTH = "summary.stiffness_estimate_n_per_m", "summary.stiffness_true_n_per_m"
+OUTCOME = "summary.avoidance_outcome"
 # The error a histogram shows: the first of these columns the table has, with its unit's scale.
 ERRORS = (
     ("derived.stiffness_relative_error", "stiffness estimate's relative error", "%", 100.0),
@@ -217,6 +218,10 @@ def _rate_table(what: str, rates: dict) -> list:
 def _markdown(rows, manifest, errors, rates, what, other_rates, figures) -> str:
     status = collections.Counter(r["status"] for r in rows)
     lines = [f"# Sweep report: {manifest.source}", "", f"{len(rows)} runs: " + ", ".join(f"{n} {s}" for s, n in sorted(status.items())) + "."]
+    outcomes = collections.Counter(r.get(OUTCOME) or "" for r in rows if r["status"] not in ("pending", "error"))
+    if any(outcomes):
+        # How each run that ran ended (a task that says so: the avoidance's outcome).
+        lines += ["", f"By outcome (`{OUTCOME}`): " + ", ".join(f"{n} {o or 'none'}" for o, n in sorted(outcomes.items())) + "."]
     if errors:
         lines += ["", "## Errors", "", "| figure | runs | mean | s.d. | median of size | 95th percentile of size | largest size |", "|---|---|---|---|---|---|---|"]
         for column, name, unit, values in errors:
