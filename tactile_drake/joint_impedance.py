@@ -48,3 +48,14 @@ def discrete_critically_damped_impedance(stiffness, inertia, period_s):
 def impedance_step(state, external_torque, A_d, B_d):
     """Eq. (12): [dtheta, d(dtheta)] at k + 1 from its value at k and tau_ext held over the step."""
     return A_d @ np.asarray(state, dtype=float) + B_d * external_torque
+
+
+# Against a dangerous object the arm softens (seed 000 IV: a compliant arm limits the force on
+# what it must not strike); against a safe one it keeps the nominal stiffness.
+DANGEROUS_STIFFNESS_RATIO = 0.3
+
+
+def stiffness_for_class(nominal_stiffness_nm_per_rad, dangerous: bool) -> np.ndarray:
+    """The joint stiffness to use once the contact's class is known."""
+    nominal = np.asarray(nominal_stiffness_nm_per_rad, dtype=float)
+    return nominal * (DANGEROUS_STIFFNESS_RATIO if dangerous else 1.0)

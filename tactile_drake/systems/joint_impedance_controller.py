@@ -6,19 +6,10 @@ import numpy as np
 
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.joint_impedance import discrete_critically_damped_impedance, impedance_step
+from tactile_drake.joint_impedance import stiffness_for_class  # noqa: F401 (imported from here)
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.arms.description import MotorLoopGains
 from tactile_drake.systems.press_controller import motor_pd_torque_nm, safe_hold_torque_nm
-
-# Against a dangerous object the arm softens (seed 000 IV: a compliant arm limits the force on
-# what it must not strike); against a safe one it keeps the nominal stiffness.
-DANGEROUS_STIFFNESS_RATIO = 0.3
-
-
-def stiffness_for_class(nominal_stiffness_nm_per_rad, dangerous: bool) -> np.ndarray:
-    """The joint stiffness to use once the contact's class is known."""
-    nominal = np.asarray(nominal_stiffness_nm_per_rad, dtype=float)
-    return nominal * (DANGEROUS_STIFFNESS_RATIO if dangerous else 1.0)
 
 
 def motor_reference_for_link(link_reference_rad, gravity_torque_nm, spring_stiffness):
