@@ -10,14 +10,15 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from tactile_drake.contact_localization import force_at_point, is_tip_contact, locate_on_link
+from tactile_drake.contact_localization import force_at_point, is_tip_contact, locate_on_link, torque_increment_nm
 from tactile_drake.stiffness import (
     angle_at_torque,
     arm_contact_stiffness_n_per_m,
+    compliance_relative_sigma,
     fit_contact_law,
     indentation_m,
     law_through_secant,
-    object_stiffness_n_per_m,
+    object_stiffness_or_bound,
     total_stiffness_n_per_m,
 )
 
@@ -36,6 +37,9 @@ ESTIMATE_FIELDS = (
     "delta_tau_nm",
     "contact_law_coefficient",  # c of F = c delta^n (N/m^n), 0 without a fit
     "contact_law_exponent",  # n
+    # 1 where the object's compliance is too small for the sensors and the arm model to resolve:
+    # object_stiffness_n_per_m is then a lower bound (stiffness.object_stiffness_or_bound)
+    "stiffness_lower_bound",
 )
 ESTIMATE = {name: i for i, name in enumerate(ESTIMATE_FIELDS)}
 
@@ -101,44 +105,61 @@ def samples_above_upper_level(count: int, distance_m, resisting_nm, lever_m, res
     return count + 1 if plausible and resisting_nm >= upper_force_n * lever_m else 0
 
 
-def estimate_after_samples(count: int, rows, distance_m, force_n, point_m, jacobian_at: Callable, params, half_thickness_m):
+def estimate_after_samples(count: int, rows, forearm, params, half_thickness_m, weights=None):
     """The ESTIMATE vector once `count` samples in a row have passed the upper level
     (SAMPLES_ABOVE_UPPER_LEVEL; `samples_above_upper_level`), else None; None too if a level is
     missed (`estimate_from_samples`).
 
-    P_C is the median of the samples' distances while the torque was inside the window (robust
-    against the impact's transient), this sample's `distance_m` without one; the measuring
-    joint's lever is its moment arm along this sample's force.
+    The contact's place and the force's direction come from the torques' increments over the
+    window between the two levels (`torque_increment_nm`, each joint's torque regressed on the
+    measuring joint's motor angle), located as any torques are (`locate_forearm_contact`). The
+    increments carry none of the estimate's offset, which the absolute torques do: the
+    non-linearity of a sensor that carries the arm's weight and the tare's error, 0.02-0.03 Nm at
+    the shoulder, which had put P_C 2-4 mm too far out, and k_i, as 1 / P_C^2, 4-9 % low. Where
+    the window holds too few samples, the last sample's torques stand in.
 
     Args:
-        rows: the probe's samples, (motor angle rad, resisting torque Nm, P_C m, lever m) each.
-        force_n, point_m: this sample's force on the arm (3-vector, N) and contact point.
-        jacobian_at: P_C (m) -> the translational Jacobian (3 x n) of the forearm's axis point
-            there, at the link angles.
+        rows: the probe's samples, (motor angle rad, resisting torque Nm, P_C m, lever m, then
+            every joint's external torque Nm) each.
+        forearm: (J0, J1, elbow, tip, length, radius) at this sample's link angles: the
+            translational Jacobians (3 x n) of the axis points 0 and 1 m from the elbow, the
+            axis's ends in the world and the forearm's size (see `locate_forearm_contact`).
         params: the estimator's StiffnessProbeParams.
         half_thickness_m: the forearm's radius, h of eqs. 2-3.
+        weights: per-joint weights of the localisation (1 / each sensor's full scale).
     """
     if count < SAMPLES_ABOVE_UPPER_LEVEL:
         return None
-    angles, resisting, distances, levers = np.asarray(rows).T
+    rows = np.asarray(rows)
+    angles, resisting, levers = rows[:, 0], rows[:, 1], rows[:, 3]
+    torques = rows[:, 4:]
     lo, hi = params.force_window_n
     window = (resisting >= lo * levers) & (resisting <= hi * levers)
-    d = float(np.median(distances[window])) if window.any() else distance_m
-    moment_arms = jacobian_at(d).T @ (force_n / max(np.linalg.norm(force_n), 1e-12))
-    result = estimate_from_samples(angles, resisting, d, moment_arms, params, half_thickness_m)
+    J0, J1, elbow, tip, length, radius = forearm
+    # Signed: the increments from the window's first sample to its last, the way the force grows.
+    span = float(angles[window][-1] - angles[window][0]) if window.any() else 0.0
+    increment = torque_increment_nm(torques[window], angles[window], span) if window.sum() >= 3 else None
+    contact = locate_forearm_contact(torques[-1] if increment is None else increment, J0, J1, elbow, tip, length, radius, weights)
+    direction = contact.force_n / max(np.linalg.norm(contact.force_n), 1e-12)
+    moment_arms = contact.jacobian.T @ direction
+    result = estimate_from_samples(angles, resisting, contact.distance_m, moment_arms, params, half_thickness_m, int(window.sum()))
     if result is None:
         return None
     estimate = np.zeros(len(ESTIMATE_FIELDS))
     for name, value in result.items():
         estimate[ESTIMATE[name]] = value
-    estimate[ESTIMATE["contact_point_x_m"] : ESTIMATE["contact_point_z_m"] + 1] = point_m
+    estimate[ESTIMATE["contact_point_x_m"] : ESTIMATE["contact_point_z_m"] + 1] = contact.point_m
     estimate[ESTIMATE["done"]] = 1.0
     return estimate
 
 
-def estimate_from_samples(motor_angle_rad, resisting_torque_nm, distance_m, moment_arms_m, params, half_thickness_m):
+def estimate_from_samples(motor_angle_rad, resisting_torque_nm, distance_m, moment_arms_m, params, half_thickness_m, window_samples=None):
     """Eqs. (2)-(6) on one rise of torque: d_theta and d_tau between the torque levels F * P_C,
-    k_i (eq. 4), k_r from the arm's model scaled by its aluminium calibration, k_o (eq. 6).
+    k_i (eq. 4), k_r from the arm's model (1 / k_r = sum_i arm_i^2 / k_i, times the params'
+    scale), k_o (eq. 6) or, where the object's compliance is too small to resolve, a lower bound
+    (`object_stiffness_or_bound`: the sensor's noise and quantisation over the window's samples,
+    `window_samples`, half of them near each level, and the arm model's stated uncertainty);
+    a lower bound is classed dangerous.
 
     The measuring joint's lever is its moment arm along the force, |J_j^T n|: P_C for a force
     normal to the link (the seed's case), less for an oblique force on the rounded tip, where
@@ -155,10 +176,13 @@ def estimate_from_samples(motor_angle_rad, resisting_torque_nm, distance_m, mome
     delta_theta, delta_tau = abs(theta_hi - theta_lo), hi - lo
     k_i = total_stiffness_n_per_m(delta_tau, delta_theta, lever, half_thickness_m)
     k_r = params.arm_stiffness_scale * arm_contact_stiffness_n_per_m(moment_arms_m, params.joint_stiffness_nm_per_rad)
-    k_o = float(object_stiffness_n_per_m(k_i, k_r))
+    # Each level's band spans 2 x the half-width fraction of d_tau: that share of the window's samples.
+    band_samples = (len(motor_angle_rad) if window_samples is None else window_samples) * 2.0 * params.level_half_width_fraction
+    measured_sigma = compliance_relative_sigma(delta_tau, params.torque_sigma_nm, band_samples)
+    k_o, lower_bound = object_stiffness_or_bound(k_i, k_r, measured_sigma, params.arm_stiffness_relative_sigma, params.max_relative_error)
     # The contact law's exponent from the whole rise, its coefficient through the secant k_o.
     law = fit_contact_law(motor_angle_rad, np.asarray(resisting_torque_nm) / lever, lever, k_r)
-    exponent = law[1] if law and np.isfinite(k_o) else 0.0
+    exponent = law[1] if law and not lower_bound else 0.0
     return {
         "contact_law_coefficient": law_through_secant(k_o, exponent, params.force_window_n) if exponent else 0.0,
         "contact_law_exponent": exponent,
@@ -166,7 +190,8 @@ def estimate_from_samples(motor_angle_rad, resisting_torque_nm, distance_m, mome
         "total_stiffness_n_per_m": k_i,
         "arm_stiffness_n_per_m": k_r,
         "object_stiffness_n_per_m": k_o,
-        "dangerous": float(k_o >= params.danger_threshold_n_per_m),
+        "dangerous": float(lower_bound or k_o >= params.danger_threshold_n_per_m),
+        "stiffness_lower_bound": float(lower_bound),
         "delta_theta_rad": delta_theta,
         "delta_tau_nm": delta_tau,
     }

@@ -112,14 +112,25 @@ class ContourTrackerParams:
     # against a stiff surface under a sliding tip. An outline turns the direction far slower.
     normal_time_constant_s: float = 0.1
     # Contact points are gathered while |F| is within this fraction of the set value (a point
-    # from two lines at different indentations is off along the line).
+    # from two lines at different indentations is off along the line) ...
     steady_force_fraction: float = 0.2
+    # ... or while the indentation at |F| is within this of the one at the set value, by the
+    # estimate's contact law: against a stiff object a force off its set value hardly moves the
+    # surface, and the pair of lines 2 degrees apart (PAIR_TURN_RAD) that makes a point moves by
+    # this over sin(2 deg), 2.9 mm.
+    steady_indentation_m: float = 1e-4
     # A contact flag held without a break for this long while backing off with the elbow, the
     # elbow's external torque under this share of the upper arm's joints' (both integrated over
     # that time), is on the upper arm: backing off relieves a forearm contact, and its flag
     # drops or flickers as the force fades (a forearm contact on sponge in the reach into a box,
     # flickering, had its elbow's integral cancel out).
     upper_arm_confirm_s: float = 0.3
+    # Backing off relieves the contact: an impact's force peaks within the lag's 0.1 s, while the
+    # elbow turns out by well under a degree. Where, once the elbow has turned out by this much,
+    # the force is over both its peak until then and `back_off_force_rise_n`, the elbow presses
+    # in instead (a first touch whose torques misled `press_sign`): its way turns round, once.
+    back_off_check_rad: float = np.radians(1.5)
+    back_off_force_rise_n: float = 1.0
     upper_arm_torque_ratio: float = 0.05
     safety_torque_nm: float = 2.5  # a larger external torque at any joint stops the arm (fault) ...
     safety_time_s: float = 0.02  # ... when it lasts this long (an impact's spike does not)
@@ -156,6 +167,9 @@ class TrackerState:
     distance_m: float = 0.0
     force_integral_n_s: float = 0.0  # follow: the force loop's integral of its error
     over_limit_s: float = 0.0  # how long the external torque has been over the safety limit
+    back_off_turned_rad: float = 0.0  # back_off: how far the elbow has turned out
+    back_off_peak_n: float = 0.0  # back_off: the largest |F| over its first back_off_check_rad
+    back_off_turns: float = 0.0  # back_off: how often its way has turned round (at most once)
     indentation_m: float = 0.0  # how far the surface is pressed in (0 before the estimate)
 
     @classmethod
@@ -293,7 +307,10 @@ def free_step(state: TrackerState, reading: TrackerReading, params: ContourTrack
     if reading.contact and not reading.known:
         g = side_normal_in_joint_space(*reading.forearm_line_m(), reading.forearm_jacobian)
         sign = press_sign(reading.external_torque_nm, g, p.probe_joint)
-        started = state.replace(since_s=-1.0, held_since_s=t, torque_integral_nm_s=np.zeros(len(state.desired_rad)), press_sign=sign)
+        started = state.replace(
+            since_s=-1.0, held_since_s=t, torque_integral_nm_s=np.zeros(len(state.desired_rad)), press_sign=sign,
+            back_off_turned_rad=0.0, back_off_peak_n=0.0, back_off_turns=0.0,
+        )
         return _result(BACK_OFF, started, reading)
     ease = np.clip((t - p.start_s) / p.start_ramp_s, 0.0, 1.0) if p.start_ramp_s > 0 else float(t >= p.start_s)
     speed = p.speed_rad_per_s if reading.known else p.approach_speed_rad_per_s
@@ -307,8 +324,18 @@ def back_off_step(state: TrackerState, reading: TrackerReading, params: ContourT
     again after a break starts them over): held `upper_arm_confirm_s` with the elbow's integral
     under `upper_arm_torque_ratio` of the upper arm's joints' (`on_upper_arm`), the contact is on
     the upper arm: to blocked. The flag down `back_off_clear_s`: to probe, the stiffness the
-    probe's."""
+    probe's. Once the elbow has turned out by `back_off_check_rad`, a force over both its peak
+    until then and `back_off_force_rise_n` says the elbow presses in: its way turns round, once
+    (`back_off_turns`)."""
     p, t = params, reading.time_s
+    turned = state.back_off_turned_rad + T * abs(state.rate_rad_per_s[p.probe_joint])
+    force = reading.force_n if reading.contact else 0.0
+    peak, turns, sign = state.back_off_peak_n, state.back_off_turns, state.press_sign
+    if turned < p.back_off_check_rad:
+        peak = max(peak, force)
+    elif turns == 0.0 and force > max(peak, p.back_off_force_rise_n):
+        sign, turns, turned, peak = -sign, 1.0, 0.0, force
+    state = state.replace(back_off_turned_rad=turned, back_off_peak_n=peak, back_off_turns=turns, press_sign=sign)
     wanted = -p.speed_rad_per_s * elbow_press_rate(state, p)
     held_since, integral = state.held_since_s, state.torque_integral_nm_s
     if reading.contact and state.since_s >= 0:  # the flag is up again after a break: start over
@@ -453,7 +480,9 @@ def finish_tick(stage_before: int, step: StepResult, reading: TrackerReading, pa
             stiffness = p.fault_stiffness_ratio * np.asarray(p.nominal_stiffness_nm_per_rad, dtype=float)
         rate, correction, force = np.zeros_like(rate), np.zeros_like(rate), 0.0
     indentation = indentation_from_estimate_m(force, reading.estimate) if reading.known else state.indentation_m
-    steady = abs(force - p.force_setpoint_n) <= p.steady_force_fraction * p.force_setpoint_n
+    steady = abs(force - p.force_setpoint_n) <= p.steady_force_fraction * p.force_setpoint_n or (
+        reading.known and force >= 0.5 * p.force_setpoint_n and abs(indentation - indentation_from_estimate_m(p.force_setpoint_n, reading.estimate)) <= p.steady_indentation_m
+    )
     after = state.replace(
         desired_rad=desired + T * (rate + correction),
         rate_rad_per_s=rate,

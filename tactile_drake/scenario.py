@@ -60,6 +60,11 @@ class SensorSpec:
     saturate: bool = True
     # Sample period of the torque sensors and encoders, seconds.
     period_s: float = 0.001
+    # Whether perception reads the torques through each sensor's bench calibration curve (the
+    # seed's weights on a lever, fitted as a curve: sensor_model.calibration_curve), which takes
+    # out the sensor's fixed non-linearity; false reads them on the best-fit line alone, the
+    # rated deviation left in.
+    calibration_curve: bool = True
 
 
 @dataclasses.dataclass
@@ -112,8 +117,8 @@ class ProbeSpec:
     )
     # External torque at any joint that stops the probe, newton-metres.
     safety_torque_nm: float = 2.5
-    # k_r = scale * the arm model's k_r; 0 calibrates it by the same probe on aluminium first.
-    arm_stiffness_scale: float = 0.0
+    # k_r = scale * the arm model's k_r at the contact (1: the model as it is).
+    arm_stiffness_scale: float = 1.0
     # constant_velocity (the probe) or sinusoid: start + amplitude sin(2 pi t / period).
     motion: str = "constant_velocity"
     # Amplitudes of the sinusoid (one per joint), degrees.
@@ -154,8 +159,7 @@ class AvoidanceSpec:
     # (about 0.3 about the shoulder, 0.05 about the elbow), or the inertial torques that the
     # gravity observer reads as external drive the arm into chatter on a rigid object.
     inertia_kg_m2: typing.List[float] = dataclasses.field(default_factory=lambda: [0.4, 0.4, 0.1, 0.1])
-    # k_r = scale * the arm model's k_r (the stiffness_probe task's aluminium calibration of
-    # this arm gives 1.00-1.01).
+    # k_r = scale * the arm model's k_r at the contact (1: the model as it is).
     arm_stiffness_scale: float = 1.0
     # The tip this near the target counts as reached, metres.
     target_tolerance_m: float = 0.01
@@ -441,8 +445,8 @@ def _validate_probe(scenario: Scenario, num_joints: int) -> None:
     if not 0 < probe.slide_force_n <= 10.0:
         raise ScenarioError(f"probe.slide_force_n: must be in (0, 10] N, got {probe.slide_force_n!r}")
     _check_positive(probe, "probe", ("period_s", "safety_torque_nm"))
-    if not probe.arm_stiffness_scale >= 0:
-        raise ScenarioError("probe.arm_stiffness_scale: must be 0 (calibrate) or positive")
+    if not probe.arm_stiffness_scale > 0:
+        raise ScenarioError("probe.arm_stiffness_scale: must be positive (1: the arm model's k_r)")
 
 
 def _validate_avoidance(scenario: Scenario, num_joints: int) -> None:

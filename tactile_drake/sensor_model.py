@@ -80,33 +80,53 @@ def calibrate_from_weights(load_nm, mean_reading_nm, full_scale_nm) -> Calibrati
     return Calibration(float(gain), float(offset), float(np.max(np.abs(residual)) / full_scale_nm))
 
 
-def weights_on_lever_calibration(
+def weights_on_lever_readings(
     model: TorqueSensorModel,
     joint: int,
     lever_m: float = 0.2,
     num_weights: int = 81,
     samples_per_weight: int = 200,
     seed: int = 0,
-) -> Calibration:
-    """The seed's calibration of one sensor: reference weights hung on a lever arm.
+) -> tuple:
+    """The seed's calibration of one sensor on the bench: reference weights hung on a lever arm.
 
-    Weights from -FS to +FS in `num_weights` steps (with fewer, the discrete best-fit line bends
-    toward the ends and the figure comes out lower: 2.14 % FS with 21 weights, 2.40 % with 81) (a negative weight hangs on the other side of
-    the lever) load the sensor with m g lever; the mean of `samples_per_weight` noisy readings is
-    fitted against the load.
-    """
+    Weights from -FS to +FS in `num_weights` steps (a negative weight hangs on the other side of
+    the lever) load the sensor with m g lever; each load's reading is the mean of
+    `samples_per_weight` noisy, quantised readings. Returns (loads, mean readings), N m."""
     g = 9.81
     fs = model.full_scale_nm[joint]
     masses_kg = np.linspace(-fs, fs, num_weights) / (g * lever_m)
     load = masses_kg * g * lever_m
     rng = np.random.default_rng(seed)
     n = len(model.full_scale_nm)
-    readings = []
-    for tau in load:
-        torque = np.zeros((samples_per_weight, n))
-        torque[:, joint] = tau
-        samples = np.array(
-            [sensor_reading_nm(model, t, rng.standard_normal(n)) for t in torque]
-        )
-        readings.append(samples[:, joint].mean())
-    return calibrate_from_weights(load, readings, fs)
+    # Every sample of every weight at once, the noise drawn in the same order as one at a time.
+    torque = np.zeros((num_weights * samples_per_weight, n))
+    torque[:, joint] = np.repeat(load, samples_per_weight)
+    samples = sensor_reading_nm(model, torque, rng.standard_normal(torque.shape))
+    return load, samples[:, joint].reshape(num_weights, samples_per_weight).mean(axis=1)
+
+
+def weights_on_lever_calibration(model: TorqueSensorModel, joint: int, **bench) -> Calibration:
+    """The seed's calibration of one sensor (`weights_on_lever_readings`): the best-fit line of
+    reading against load and the largest deviation from it. With fewer weights the discrete
+    best-fit line bends toward the ends and the figure comes out lower: 2.14 % FS with 21
+    weights, 2.40 % with 81."""
+    load, readings = weights_on_lever_readings(model, joint, **bench)
+    return calibrate_from_weights(load, readings, model.full_scale_nm[joint])
+
+
+# The calibration curve's degree: the deviation is smooth across the range (a spring member's),
+# and a degree-7 polynomial of load against reading follows it within 0.02 % of full scale
+# (tests/test_sensor_model.py), under the noise of one reading (0.05 %).
+CALIBRATION_CURVE_DEGREE = 7
+
+
+def calibration_curve(model: TorqueSensorModel, joint: int, degree: int = CALIBRATION_CURVE_DEGREE, **bench) -> np.ndarray:
+    """The load as a polynomial of the reading, least squares through the bench calibration's
+    points (`weights_on_lever_readings`): what the seed's calibration measures beside the line
+    it reports. Applied to a reading, it takes out the sensor's fixed non-linearity as the bench
+    saw it; the noise and quantisation of one reading stay. Coefficients highest power first
+    (numpy.polyval), in the reading scaled by full scale: load = FS p(reading / FS)."""
+    load, readings = weights_on_lever_readings(model, joint, **bench)
+    fs = float(model.full_scale_nm[joint])
+    return np.polyfit(readings / fs, load / fs, degree)

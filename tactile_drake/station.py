@@ -18,7 +18,8 @@ from tactile_drake.arms.elastic import ElasticArm, elastic_arm
 from tactile_drake.arms.parse import add_arm
 from tactile_drake.objects import add_object
 from tactile_drake.scenario import Scenario
-from tactile_drake.sensor_model import TorqueSensorModel
+from tactile_drake.sensor_model import TorqueSensorModel, calibration_curve
+from tactile_drake.stiffness import torque_sigma_nm
 from tactile_drake.systems.encoders import Encoders
 from tactile_drake.systems.fault_monitor import FaultMonitor, fault_detection_params
 from tactile_drake.systems.gravity_observer import GravityObserver
@@ -26,6 +27,7 @@ from tactile_drake.systems.line_contact_locator import MIN_TURN_RAD, PAIR_TURN_R
 from tactile_drake.systems.momentum_observer import MomentumObserver
 from tactile_drake.systems.motor_drive import MotorDrive
 from tactile_drake.systems.sensor_faults import SensorFaults
+from tactile_drake.systems.torque_linearizer import torque_linearizer
 from tactile_drake.systems.torque_sensor import TorqueSensor, spring_force_matrix
 from tactile_drake.truth import ContactTruth
 
@@ -177,8 +179,17 @@ def scale_resolution_hints(plant, scene_graph, instance, scale: float) -> None:
 
 
 def add_observers(builder, scenario: Scenario, parts: ArmParts):
-    """The gravity and momentum observers, on the encoders and torque sensors."""
+    """The gravity and momentum observers, on the encoders and the torque sensors' readings, the
+    latter through their bench calibration curve where the scenario says so
+    (`sensor.calibration_curve`; `torque_linearizer`)."""
     period, readings = scenario.sensor.period_s, parts.readings
+    torque = readings.measured_torque_nm
+    if scenario.sensor.calibration_curve:
+        model = parts.sensor_model
+        curves = [calibration_curve(model, joint) for joint in range(len(model.full_scale_nm))]
+        linearizer = builder.AddNamedSystem("torque_calibration", torque_linearizer(model.full_scale_nm, curves))
+        builder.Connect(torque, linearizer.get_input_port())
+        torque = linearizer.get_output_port()
     observers = []
     for name, system in (
         ("gravity_observer", GravityObserver(parts.model, period_s=period)),
@@ -186,7 +197,7 @@ def add_observers(builder, scenario: Scenario, parts: ArmParts):
     ):
         observer = builder.AddNamedSystem(name, system)
         builder.Connect(readings.motor_angles_rad, observer.GetInputPort("motor_angles_rad"))
-        builder.Connect(readings.measured_torque_nm, observer.GetInputPort("measured_torque_nm"))
+        builder.Connect(torque, observer.GetInputPort("measured_torque_nm"))
         observers.append(observer)
     return observers
 
@@ -285,3 +296,10 @@ def add_line_locator(builder, name: str, model: ArmModel, period_s: float, link_
     builder.Connect(contact, lines.GetInputPort("contact"))
     builder.Connect(push_direction, lines.GetInputPort("push_direction"))
     return lines
+
+
+def measuring_torque_sigma_nm(arm: ElasticArm, sensor) -> float:
+    """The pressing joint's torque reading's standard deviation under the scenario's sensors
+    (`sensor`, a SensorSpec): white noise and quantisation (stiffness.torque_sigma_nm)."""
+    full_scale = float(arm.params.sensor_full_scale_nm[arm.description.pressing_joint])
+    return torque_sigma_nm(full_scale, sensor.noise_fraction_of_full_scale, sensor.quantization_bits)

@@ -119,28 +119,75 @@ def test_the_stiffness_from_a_rise_of_known_series_stiffness():
     assert result["contact_law_coefficient"] == pytest.approx(10000.0 / 3.0, rel=1e-4)
 
 
-def test_the_estimate_is_made_after_enough_samples_past_the_upper_level():
+def _rise_rows(total_stiffness_n_per_m, shoulder_offset_nm=0.0, top_n=3.5, turn_sign=1.0):
+    """A probe's samples on the hand-built arm: the force along NORMAL at 0.12 m rising from 0 to
+    `top_n` in 1 mN steps, every joint's torque J(0.12)^T F n (-0.27 F, 0, 0, -0.12 F) with the
+    shoulder's read `shoulder_offset_nm` off (a sensor's non-linearity under the arm's weight),
+    the elbow turning d_theta = d_tau / (k_i P_C^2)."""
+    force = np.arange(0.0, top_n + 1e-9, 0.001)
+    torques = np.outer(force, jacobian(0.12).T @ NORMAL) + np.array([shoulder_offset_nm, 0.0, 0.0, 0.0])
+    resisting = 0.12 * force
+    angles = turn_sign * resisting / (total_stiffness_n_per_m * 0.12**2)
+    return np.column_stack([angles, resisting, np.full_like(force, 0.12), np.full_like(force, 0.12), torques])
+
+
+HAND_BUILT_FOREARM = (jacobian(0.0), jacobian(1.0), ELBOW, ELBOW + LENGTH_M * AXIS, LENGTH_M, RADIUS_M)
+# (900, -, -, 100) Nm/rad along NORMAL at 0.12 m: 1 / k_r = 0.27^2 / 900 + 0.12^2 / 100 = 2.25e-4,
+# k_r = 4444.4 N/m; a total stiffness of 2000 N/m leaves k_o = 1 / (5e-4 - 2.25e-4) = 3636.4 N/m.
+HAND_BUILT_PARAMS = StiffnessProbeParams(joint=3, joint_stiffness_nm_per_rad=np.array([900.0, 1.0, 1.0, 100.0]))
+WEIGHTS = 1.0 / np.array([12.5, 10.5, 4.5, 4.5])
+
+
+@pytest.mark.parametrize("turn_sign", [1.0, -1.0])
+def test_the_estimate_is_made_after_enough_samples_past_the_upper_level(turn_sign):
     """Under SAMPLES_ABOVE_UPPER_LEVEL (5) in a row, none; at 5, the ESTIMATE vector: done, P_C
-    the median of the samples' 0.1 m inside the window, k_o 3333.3 N/m, the contact point as
-    given."""
-    rows = np.column_stack([ANGLE_RAD, TORQUE_NM, np.full_like(TORQUE_NM, 0.1), np.full_like(TORQUE_NM, 0.1)])
-    point = np.array([0.2, 0.0, -0.4])
-    args = (rows, 0.1, np.array([0.0, 0.0, 3.5]), point, probe_jacobian, PARAMS, RADIUS_M)
+    0.12 m, k_r 4444.4 N/m, k_o 3636.4 N/m (its relative standard error 1.7 %: measured, not a
+    bound), the contact point the radius off the axis against the force, whichever way the
+    measuring joint turns as it presses in."""
+    rows = _rise_rows(2000.0, turn_sign=turn_sign)
+    args = (rows, HAND_BUILT_FOREARM, HAND_BUILT_PARAMS, RADIUS_M, WEIGHTS)
     assert SAMPLES_ABOVE_UPPER_LEVEL == 5
     assert estimate_after_samples(4, *args) is None
     estimate = estimate_after_samples(5, *args)
     assert estimate.shape == (len(ESTIMATE_FIELDS),)
     assert estimate[ESTIMATE["done"]] == 1.0
-    assert estimate[ESTIMATE["contact_distance_m"]] == 0.1
-    assert estimate[ESTIMATE["object_stiffness_n_per_m"]] == pytest.approx(10000.0 / 3.0, rel=1e-9)
-    np.testing.assert_array_equal(estimate[ESTIMATE["contact_point_x_m"] : ESTIMATE["contact_point_z_m"] + 1], point)
+    assert estimate[ESTIMATE["contact_distance_m"]] == pytest.approx(0.12, abs=1e-9)
+    assert estimate[ESTIMATE["arm_stiffness_n_per_m"]] == pytest.approx(40000.0 / 9.0, rel=1e-6)
+    assert estimate[ESTIMATE["object_stiffness_n_per_m"]] == pytest.approx(1.0 / 2.75e-4, rel=1e-6)
+    assert estimate[ESTIMATE["stiffness_lower_bound"]] == 0.0
+    point = ELBOW + 0.12 * AXIS - RADIUS_M * NORMAL
+    np.testing.assert_allclose(estimate[ESTIMATE["contact_point_x_m"] : ESTIMATE["contact_point_z_m"] + 1], point, atol=1e-9)
+
+
+def test_the_contact_is_placed_by_the_torques_increments_not_their_offsets():
+    """The shoulder's torque read 0.03 Nm off throughout: its absolute torques put the contact at
+    d = 0.3 cos(60) tau_4 / (tau_1 - tau_4) with tau_1 = -0.27 F - 0.03, at 3 N 0.15 x 0.36 /
+    0.48 = 0.1125 m (planar_contact_distance_m), 7.5 mm in, and k_i as 1 / P_C^2 14 % high; the
+    increments over the window have no offset, and the estimate keeps 0.12 m and k_o 3636.4 N/m."""
+    from tactile_drake.contact_localization import planar_contact_distance_m
+
+    assert planar_contact_distance_m(-0.27 * 3.0 - 0.03, -0.36, np.radians(60.0), 0.3) == pytest.approx(0.1125, abs=1e-12)
+    estimate = estimate_after_samples(5, _rise_rows(2000.0, shoulder_offset_nm=-0.03), HAND_BUILT_FOREARM, HAND_BUILT_PARAMS, RADIUS_M, WEIGHTS)
+    assert estimate[ESTIMATE["contact_distance_m"]] == pytest.approx(0.12, abs=1e-9)
+    assert estimate[ESTIMATE["object_stiffness_n_per_m"]] == pytest.approx(1.0 / 2.75e-4, rel=1e-6)
+
+
+def test_an_object_too_stiff_to_resolve_is_a_dangerous_lower_bound():
+    """A total stiffness of 4400 N/m against k_r = 4444.4: c_o = 1/4400 - 9/40000 = 2.27e-6 m/N,
+    under the arm model's own 2 % of 2.25e-4 (4.5e-6): a lower bound, 1 / (c_o + 2 sigma) with
+    sigma about 4.5e-6 m/N, so about 89 kN/m, below any truth the measurement allows; dangerous."""
+    estimate = estimate_after_samples(5, _rise_rows(4400.0), HAND_BUILT_FOREARM, HAND_BUILT_PARAMS, RADIUS_M, WEIGHTS)
+    assert estimate[ESTIMATE["stiffness_lower_bound"]] == 1.0
+    assert estimate[ESTIMATE["dangerous"]] == 1.0
+    c_o = 1.0 / 4400.0 - 9.0 / 40000.0
+    bound = estimate[ESTIMATE["object_stiffness_n_per_m"]]
+    assert 1.0 / (c_o + 2.2 * 4.5e-6) < bound < 1.0 / (c_o + 2.0 * 4.5e-6)
+    assert estimate[ESTIMATE["contact_law_exponent"]] == 0.0  # no law: the indentation is F / bound
 
 
 def test_an_estimate_needs_both_levels():
-    """A rise that stops at 0.25 Nm (2.5 N) never reaches the upper level, 0.3 Nm: no estimate."""
-    low = TORQUE_NM <= 0.25
-    rows = np.column_stack([ANGLE_RAD[low], TORQUE_NM[low], np.full(low.sum(), 0.1), np.full(low.sum(), 0.1)])
-    assert estimate_after_samples(5, rows, 0.1, np.array([0.0, 0.0, 2.5]), np.zeros(3), probe_jacobian, PARAMS, RADIUS_M) is None
+    """A rise that stops at 2.5 N never reaches the upper level, 3 N (0.36 Nm): no estimate."""
+    assert estimate_after_samples(5, _rise_rows(2000.0, top_n=2.5), HAND_BUILT_FOREARM, HAND_BUILT_PARAMS, RADIUS_M, WEIGHTS) is None
 
 
 class ThreeSampleEstimator(ContactEstimator):

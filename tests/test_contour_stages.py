@@ -327,3 +327,50 @@ def test_the_stages_import_no_pydrake():
     code = "import sys, tactile_drake.contour_stages, tactile_drake.contact_estimation; print(sorted(m for m in sys.modules if m.startswith('pydrake')))"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert result.stdout.strip() == "[]"
+
+
+def test_a_back_off_that_presses_in_turns_round_once():
+    """Backing off at 20 deg/s (its rate 0.349 rad/s at the elbow), the elbow turns out by
+    back_off_check_rad (1.5 deg, 0.02618 rad) in 75 ticks. Until then the force's peak is kept
+    (0.8 N); past it a force of 1.2 N is over both 0.8 N and the 1 N rise: the press sign turns
+    round, from -1 to +1, and the back-off rate with it; the turn counted and the turn's
+    measure restarted. A second rise after that turns nothing."""
+    rate = np.array([0.0, 0.0, 0.0, np.radians(20.0)])
+    state = start(since_s=-1.0, press_sign=-1.0, held_since_s=0.5, rate_rad_per_s=rate)
+    for k in range(75):
+        step = back_off_step(state, reading(t=1.0 + k * T, contact=True, force_n=0.8), PARAMS, T)
+        state = step.state
+    assert state.back_off_turned_rad == pytest.approx(75 * T * np.radians(20.0))
+    assert state.back_off_turned_rad < PARAMS.back_off_check_rad
+    assert (state.press_sign, state.back_off_peak_n) == (-1.0, 0.8)
+    step = back_off_step(state, reading(t=1.075, contact=True, force_n=1.2), PARAMS, T)
+    assert step.state.back_off_turned_rad == 0.0  # 0.0265 rad turned: past the check, turned round
+    assert (step.state.press_sign, step.state.back_off_turns, step.state.back_off_peak_n) == (1.0, 1.0, 1.2)
+    assert step.wanted_rad_per_s[3] == pytest.approx(-np.radians(20.0))
+    later = step.state.replace(back_off_turned_rad=0.1)
+    assert back_off_step(later, reading(t=2.0, contact=True, force_n=5.0), PARAMS, T).state.press_sign == 1.0
+
+
+def test_a_back_off_that_relieves_the_contact_keeps_its_way():
+    """An impact's force peaks early (3 N within the first 1.5 deg) and falls after: past the
+    check a force of 2 N is under the peak, the way is kept."""
+    rate = np.array([0.0, 0.0, 0.0, np.radians(20.0)])
+    state = start(since_s=-1.0, press_sign=-1.0, held_since_s=0.5, rate_rad_per_s=rate)
+    state = back_off_step(state, reading(t=1.0, contact=True, force_n=3.0), PARAMS, T).state
+    state = state.replace(back_off_turned_rad=0.03)
+    step = back_off_step(state, reading(t=1.2, contact=True, force_n=2.0), PARAMS, T)
+    assert (step.state.press_sign, step.state.back_off_turns) == (-1.0, 0.0)
+
+
+@pytest.mark.parametrize("force_n, stiffness_n_per_m, gathered", [
+    (2.3, 3000.0, True),  # within 20 % of the set 2 N
+    (1.4, 3000.0, False),  # 30 % under it, and 0.2 mm less indentation (0.6 N / 3000 N/m)
+    (1.4, 100000.0, True),  # 30 % under, but 0.006 mm less indentation: under 0.1 mm
+    (0.9, 100000.0, False),  # under half the set force: its direction is too uncertain
+])
+def test_points_are_gathered_where_the_indentation_is_near_the_set_forces(force_n, stiffness_n_per_m, gathered):
+    """Following in contact, the estimate's law linear (F / k_o): a line is gathered where |F| is
+    within 20 % of the set 2 N or, from half of it on, its indentation within 0.1 mm of 2 N's."""
+    step = StepResult(FOLLOW, start(), np.zeros(4), np.zeros(4), force_n)
+    tick = finish_tick(FOLLOW, step, reading(contact=True, force_n=force_n, estimate=known_estimate(object_stiffness_n_per_m=stiffness_n_per_m)), PARAMS, T)
+    assert tick.following == gathered

@@ -90,3 +90,32 @@ def test_spring_force_matrix_is_the_spring_torque_on_both_sides():
     q, v = x[: arm.num_positions], x[arm.num_positions :]
     elbow = 106.0 * (q[arm.motor_q[3]] - q[arm.link_q[3]]) + 0.05 * (v[arm.motor_v[3]] - v[arm.link_v[3]])
     assert force[arm.link_v[3]] == pytest.approx(elbow, rel=1e-12)
+
+
+@pytest.mark.parametrize("joint", [0, 3])
+def test_the_bench_calibration_curve_takes_out_the_non_linearity(joint):
+    """The seed's weights on a lever (81 loads, 200 noisy 12-bit readings each), fitted as a
+    degree-7 curve of load against reading: applied to noise-free readings across the range it
+    gives back the load within 0.02 % of full scale, where the reading alone deviates by up to
+    2.5 %; the C++ system that applies it gives the same numbers."""
+    from tactile_drake.sensor_model import calibration_curve
+    from tactile_drake.systems.torque_linearizer import torque_linearizer
+
+    model = TorqueSensorModel(full_scale_nm=np.array([12.5, 10.5, 4.5, 4.5]))
+    exact = TorqueSensorModel(full_scale_nm=model.full_scale_nm, noise_fraction=0.0, quantization_bits=0)
+    fs = model.full_scale_nm[joint]
+    loads = np.linspace(-fs, fs, 201)
+    torque = np.zeros((len(loads), 4))
+    torque[:, joint] = loads
+    readings = sensor_reading_nm(exact, torque, np.zeros(torque.shape))[:, joint]
+    assert np.max(np.abs(readings - loads)) == pytest.approx(0.025 * fs, rel=1e-6)
+    curve = calibration_curve(model, joint)
+    calibrated = fs * np.polyval(curve, readings / fs)
+    assert np.max(np.abs(calibrated - loads)) < 2e-4 * fs
+    curves = [calibration_curve(model, j) for j in range(4)]
+    system = torque_linearizer(model.full_scale_nm, curves)
+    context = system.CreateDefaultContext()
+    reading = np.zeros(4)
+    reading[joint] = readings[150]
+    system.get_input_port().FixValue(context, reading)
+    assert system.get_output_port().Eval(context)[joint] == pytest.approx(calibrated[150], abs=1e-12)

@@ -1,5 +1,5 @@
 """The stiffness probe end to end: the estimate, the class and the contact point against the truth
-for each material (seed 000 III-B), with k_r calibrated on aluminium by the same run."""
+for each material (seed 000 III-B), with k_r from the arm's model at the contact."""
 
 import numpy as np
 import pytest
@@ -24,11 +24,12 @@ def test_probe_estimates_against_truth(tmp_path, material):
     assert summary["classification"] == CLASS[material]
     assert summary["classification_true"] == CLASS[material]
     assert summary["contact_point_error_m"] <= 0.005
-    assert 0.95 < summary["arm_stiffness_scale"] < 1.05  # the arm model's k_r is nearly right
-    if material == "aluminium":
-        assert summary["object_rigid"] and summary["stiffness_estimate_n_per_m"] is None  # k_o = inf
+    if material == "aluminium":  # far stiffer than the arm: a lower bound, below the truth
+        assert summary["stiffness_lower_bound"]
+        assert summary["stiffness_estimate_n_per_m"] < summary["stiffness_true_n_per_m"]
     else:
-        assert summary["stiffness_estimate_n_per_m"] == pytest.approx(summary["stiffness_true_n_per_m"], rel=0.15)
+        assert not summary["stiffness_lower_bound"]
+        assert summary["stiffness_estimate_n_per_m"] == pytest.approx(summary["stiffness_true_n_per_m"], rel=0.05)
     # Detected after the true first contact: no false flag during the approach.
     assert summary["first_contact_time_s"] >= summary["first_contact_time_true_s"]
 
@@ -86,23 +87,3 @@ def test_slide_along_the_post_finds_the_contact_where_the_lines_meet(tmp_path, m
     assert len(summary["contact_points_lines_m"]) >= 4
     assert summary["contact_point_lines_error_max_m"] <= 0.005
     assert summary["max_contact_force_n"] < 10.0
-
-
-def test_calibration_is_keyed_on_what_changes_it():
-    """The aluminium calibration is shared by runs that differ only in the material, the
-    duration or the slide after the estimate; a moved post or another time step is its own."""
-    import copy
-
-    from tactile_drake.tasks.stiffness_probe import calibration_key
-
-    base = load_scenario(PROBE)
-    same = copy.deepcopy(base)
-    same.objects[0].material = "sponge"
-    same.duration_s = 10.0
-    same.probe.slide_velocity_deg_per_s = [1.5, 0.0, 0.0, 0.0]
-    assert calibration_key(same) == calibration_key(base)
-    moved = copy.deepcopy(base)
-    moved.objects[0].position_m = post_position_m(0.06).tolist()
-    finer = copy.deepcopy(base)
-    finer.time_step_s = 0.0005
-    assert len({calibration_key(base), calibration_key(moved), calibration_key(finer)}) == 3

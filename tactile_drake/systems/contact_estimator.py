@@ -29,8 +29,17 @@ class StiffnessProbeParams:
     joint_stiffness_nm_per_rad: np.ndarray  # per joint, see arm_contact_stiffness_n_per_m
     force_window_n: tuple = STIFFNESS_WINDOW_N  # the two force levels; torque levels are F * P_C
     level_half_width_fraction: float = 0.15  # fit window around each level, fraction of d_tau
-    arm_stiffness_scale: float = 1.0  # k_r = scale * model k_r; calibrated on aluminium
+    arm_stiffness_scale: float = 1.0  # k_r = scale * model k_r
     danger_threshold_n_per_m: float = DANGER_THRESHOLD_N_PER_M
+    # The measuring joint's torque reading's standard deviation (stiffness.torque_sigma_nm), Nm:
+    # the elbow's at the seed's rating (0.05 % of 4.5 Nm, 12 bits) unless the task says otherwise.
+    torque_sigma_nm: float = 0.00234
+    # The arm model's k_r against the arm's own, probed on aluminium across the forearm's middle
+    # with the true lever (0.06, 0.12, 0.18 m from the elbow: the model 3.5, 1.6, 0.7 % stiff):
+    # its relative standard uncertainty.
+    arm_stiffness_relative_sigma: float = 0.02
+    # k_o is reported where its relative standard error is at most this; a lower bound beyond.
+    max_relative_error: float = 0.05
 
 
 class ContactEstimator(LeafSystem):
@@ -65,7 +74,7 @@ class ContactEstimator(LeafSystem):
     def __init__(self, arm_model: ArmModel, params: StiffnessProbeParams, period_s: float = 0.001):
         super().__init__()
         arm = arm_model.arm
-        n = arm.num_joints
+        n = self._num_joints = arm.num_joints
         self._model = arm_model
         self._params = params
         self._length = arm.params.forearm_length_m
@@ -86,11 +95,11 @@ class ContactEstimator(LeafSystem):
     # Samples kept from the first contact flag on (at 1 kHz, 20 s of contact).
     CAPACITY = 20000
 
-    @classmethod
-    def _empty(cls):
+    def _empty(self):
         return ReplacedEntries(
-            # motor angle, resisting torque, P_C, the joint's lever; O(1) to copy (abstract_state.py)
-            samples=AppendOnlyRows(cls.CAPACITY, 4),
+            # motor angle, resisting torque, P_C, the joint's lever, every joint's external torque;
+            # O(1) to copy (abstract_state.py)
+            samples=AppendOnlyRows(self.CAPACITY, 4 + self._num_joints),
             above=0,
             estimate=np.zeros(len(ESTIMATE_FIELDS)),
             distance=0.0,
@@ -98,14 +107,19 @@ class ContactEstimator(LeafSystem):
             force_n=0.0,
         )
 
-    def locate(self, external_torque_nm, link_angles_rad) -> ForearmContact:
-        """The contact on the forearm from the external torques at these link angles
-        (`locate_forearm_contact`: P_C, force on the arm, contact point on the surface, J at P_C,
-        relative residual, whether on the rounded tip)."""
+    def forearm(self, link_angles_rad) -> tuple:
+        """(J0, J1, elbow, tip, length, radius) at these link angles: the translational Jacobians
+        of the forearm's axis points 0 and 1 m from the elbow, the axis's ends, its size."""
         _, J0 = self._model.forearm_point_jacobian(link_angles_rad, 0.0)
         _, J1 = self._model.forearm_point_jacobian(link_angles_rad, 1.0)
         elbow, tip = self._model.forearm_line_m(link_angles_rad)
-        return locate_forearm_contact(external_torque_nm, J0, J1, elbow, tip, self._length, self._radius, self._weights)
+        return J0, J1, elbow, tip, self._length, self._radius
+
+    def locate(self, external_torque_nm, link_angles_rad, forearm=None) -> ForearmContact:
+        """The contact on the forearm from the external torques at these link angles
+        (`locate_forearm_contact`: P_C, force on the arm, contact point on the surface, J at P_C,
+        relative residual, whether on the rounded tip)."""
+        return locate_forearm_contact(external_torque_nm, *(forearm or self.forearm(link_angles_rad)), self._weights)
 
     def _update(self, context, state):
         memory = ReplacedEntries(context.get_abstract_state(0).get_value())
@@ -117,7 +131,8 @@ class ContactEstimator(LeafSystem):
         j = self._params.joint
         external = self._external_port.Eval(context)
         link = self._link_port.Eval(context)
-        d, force, point, J, residual, on_tip = self.locate(external, link)
+        forearm = self.forearm(link)
+        d, force, point, J, residual, on_tip = self.locate(external, link, forearm)
         # The contact's distance and direction are tracked whenever the flag is up.
         memory["push"] = force / max(np.linalg.norm(force), 1e-12)
         memory["force_n"] = float(np.linalg.norm(force))
@@ -127,19 +142,10 @@ class ContactEstimator(LeafSystem):
             # The push on the measuring joint resists its motion: its size is |tau_ext,j|.
             lever = abs(float(J[:, j] @ memory["push"]))  # P_C for a force normal to the link
             resisting = abs(external[j])
-            memory["samples"] = memory["samples"].append((self._angles_port.Eval(context)[j], resisting, d, lever))
+            memory["samples"] = memory["samples"].append((self._angles_port.Eval(context)[j], resisting, d, lever, *external))
             upper_n = self._params.force_window_n[1]
             memory["above"] = samples_above_upper_level(memory["above"], d, resisting, lever, residual, on_tip, self._length, upper_n)
-            estimate = estimate_after_samples(
-                memory["above"],
-                memory["samples"].rows(),
-                d,
-                force,
-                point,
-                lambda distance_m: self._model.forearm_point_jacobian(link, distance_m)[1],
-                self._params,
-                self._radius,
-            )
+            estimate = estimate_after_samples(memory["above"], memory["samples"].rows(), forearm, self._params, self._radius, self._weights)
             if estimate is not None:
                 memory["estimate"] = estimate
         state.get_mutable_abstract_state(0).set_value(memory)

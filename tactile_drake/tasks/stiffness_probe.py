@@ -1,9 +1,9 @@
 """The `stiffness_probe` task (seed 000 section III-B, Fig. 3): joints 1 and 4 move at constant
-velocity into an object while the contact estimator locates the contact and measures k_o; k_r is
-calibrated first by the same probe on aluminium. After the estimate the forearm may slide along
-the object (III-C, method (a)). Its diagram, the calibration, its summary and its plots."""
+velocity into an object while the contact estimator locates the contact and measures k_o, with
+the arm's own stiffness k_r from its model at the contact (1 / k_r = n^T J K^-1 J^T n). After the
+estimate the forearm may slide along the object (III-C, method (a)). Its diagram, its summary and
+its plots."""
 
-import copy
 import functools
 from pathlib import Path
 
@@ -13,9 +13,8 @@ from pydrake.systems.framework import DiagramBuilder
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.arms.tsetserukou import TSETSERUKOU
 from tactile_drake.plotting import pyplot
-from tactile_drake.scenario import Scenario
+from tactile_drake.scenario import Scenario, SensorSpec
 from tactile_drake.scoring import at_first, common_contact_summary, fault_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
-from tactile_drake.simulation import collect_log, simulate
 from tactile_drake.station import (
     Station,
     add_elastic_arm_plant,
@@ -26,6 +25,7 @@ from tactile_drake.station import (
     entry_in,
     fault_logs,
     finish,
+    measuring_torque_sigma_nm,
     set_resting_start,
 )
 from tactile_drake.systems.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
@@ -41,24 +41,28 @@ from tactile_drake.truth import TRUTH
 SLIDE_TURN_RAD = np.radians(1.0)
 
 
-def probe_estimator_params(arm: ElasticArm, scale: float) -> StiffnessProbeParams:
+def probe_estimator_params(arm: ElasticArm, scale: float, sensor: SensorSpec) -> StiffnessProbeParams:
     """The estimator's model of the arm's stiffness: the elbow's spring (its motor angle is the
-    measurement) and, at the other joints, spring and motor position loop in series."""
+    measurement) and, at the other joints, spring and motor position loop in series; and the
+    measuring joint's torque reading's deviation from the scenario's sensors."""
     k_s = arm.params.spring_stiffness_nm_per_rad
     k_p = arm.description.default_gains.motor_stiffness_nm_per_rad
     joint = arm.description.pressing_joint
     joint_stiffness = 1.0 / (1.0 / k_s + 1.0 / k_p)
     joint_stiffness[joint] = k_s[joint]
-    return StiffnessProbeParams(joint=joint, joint_stiffness_nm_per_rad=joint_stiffness, arm_stiffness_scale=scale)
+    return StiffnessProbeParams(
+        joint=joint,
+        joint_stiffness_nm_per_rad=joint_stiffness,
+        arm_stiffness_scale=scale,
+        torque_sigma_nm=measuring_torque_sigma_nm(arm, sensor),
+    )
 
 
-def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale: float | None = None) -> Station:
+def build_stiffness_probe(scenario: Scenario, meshcat=None) -> Station:
     """The `stiffness_probe` task (seed 000 Fig. 3): the arm moves at constant joint velocity into
     an object; the contact estimator locates the contact and measures the object's stiffness.
-
-    Args:
-        arm_stiffness_scale: the k_r calibration; None takes the scenario's.
-    """
+    The arm's k_r is its model's at the contact, times `probe.arm_stiffness_scale`: nothing is
+    calibrated on the scene's objects, which a real arm does not know."""
     builder = DiagramBuilder()
     parts = add_elastic_arm_plant(builder, scenario)
     arm, readings = parts.arm, parts.readings
@@ -67,9 +71,9 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
     motor_start = set_resting_start(parts, link_start)
     gravity_observer, momentum_observer = add_observers(builder, scenario, parts)
     period = scenario.sensor.period_s
-    scale = probe.arm_stiffness_scale if arm_stiffness_scale is None else arm_stiffness_scale
+    scale = probe.arm_stiffness_scale
     estimator = builder.AddNamedSystem(
-        "contact_estimator", ContactEstimator(parts.model, probe_estimator_params(arm, scale or 1.0), period)
+        "contact_estimator", ContactEstimator(parts.model, probe_estimator_params(arm, scale, scenario.sensor), period)
     )
     reference = None
     if probe.motion == "sinusoid":
@@ -135,53 +139,6 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None, arm_stiffness_scale:
     return finish(builder, scenario, parts, observers, logs, meshcat, {"line_points": lines.GetOutputPort("points")}, finished)
 
 
-# The aluminium calibrations of this process, by what changes their result (see calibration_key).
-_CALIBRATIONS: dict = {}
-
-
-def calibration_key(scenario: Scenario) -> tuple:
-    """What the aluminium probe's k_i depends on: the arm, its pose and motion until the estimate,
-    the objects' geometry (not their material: the calibration makes them aluminium), the plant's
-    step, the sensors and their noise seed. Not the duration, nor the slide that follows the
-    estimate (the estimate is latched when done)."""
-    probe = scenario.probe
-    geometry = tuple((o.name, o.shape, tuple(o.size_m), tuple(o.position_m), tuple(o.rpy_deg)) for o in scenario.objects)
-    motion = (tuple(probe.start_angles_deg), tuple(probe.velocity_deg_per_s), probe.motion, tuple(probe.amplitude_deg), probe.period_s, probe.safety_torque_nm)
-    return (scenario.arm, geometry, motion, scenario.time_step_s, repr(scenario.sensor), scenario.seed)
-
-
-def arm_stiffness_scale(scenario: Scenario) -> float:
-    """k_r calibrated on aluminium by the same procedure (seed 000 III-B): the probe of
-    `scenario`'s pose and object shapes, made of aluminium (k_o ~ infinity), measures the arm's own
-    stiffness; the scale is that k_i over the arm model's k_r (on aluminium k_i = k_r). Cached
-    within the process by `calibration_key`."""
-    key = calibration_key(scenario)
-    if key not in _CALIBRATIONS:
-        aluminium = copy.deepcopy(scenario)
-        for obj in aluminium.objects:
-            obj.material = "aluminium"
-        aluminium.probe.arm_stiffness_scale = 1.0
-        aluminium.faults = []  # the calibration is the healthy arm's, made before the run
-        aluminium.probe.slide_velocity_deg_per_s = [0.0] * len(aluminium.probe.slide_velocity_deg_per_s)
-        station = build_stiffness_probe(aluminium)
-        status, _, context = simulate(station, aluminium.duration_s, aluminium.seed, progress=False, settle_s=0.0)
-        estimate = collect_log(station, context)["estimate"][-1]
-        if status != "ok" or not estimate[ESTIMATE["done"]]:
-            raise RuntimeError(
-                "the aluminium calibration probe did not finish: the arm never reached the upper torque level"
-            )
-        _CALIBRATIONS[key] = float(
-            estimate[ESTIMATE["total_stiffness_n_per_m"]] / estimate[ESTIMATE["arm_stiffness_n_per_m"]]
-        )
-    return _CALIBRATIONS[key]
-
-
-def calibrate(scenario: Scenario) -> dict:
-    """The run's options: the k_r scale of the scenario, or the aluminium calibration where it
-    gives 0."""
-    return {"arm_stiffness_scale": scenario.probe.arm_stiffness_scale or arm_stiffness_scale(scenario)}
-
-
 def summarize_stiffness_probe(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
     """The summary of a `stiffness_probe` run: the estimates beside the truth."""
     summary = common_contact_summary(scenario, station, log, status, rtf)
@@ -210,7 +167,7 @@ def summarize_stiffness_probe(scenario: Scenario, station: Station, log: dict, s
         contact_points_true_m=[true_point.tolist()],
         contact_point_error_m=float(np.linalg.norm(point - true_point)),
         contact_centre_of_pressure_m=centre_of_pressure.tolist(),
-        object_rigid=bool(not np.isfinite(k_o)),
+        stiffness_lower_bound=bool(e[ESTIMATE["stiffness_lower_bound"]]),
         contact_distance_m=e[ESTIMATE["contact_distance_m"]],
         total_stiffness_n_per_m=e[ESTIMATE["total_stiffness_n_per_m"]],
         arm_stiffness_n_per_m=e[ESTIMATE["arm_stiffness_n_per_m"]],
@@ -322,5 +279,4 @@ TASK = Task(
     plot=plot_stiffness_probe,
     arms=("tsetserukou",),
     shipped_scenario="stiffness_probe_wood.yaml",
-    prepare=calibrate,
 )

@@ -36,6 +36,7 @@ from tactile_drake.station import (
     entry_in,
     fault_logs,
     finish,
+    measuring_torque_sigma_nm,
     set_resting_start,
 )
 from tactile_drake.systems.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
@@ -105,7 +106,7 @@ def avoidance_outcome(stage, fault_detected: bool, target_reached: bool, noticed
     return "not_reached", None
 
 
-def avoidance_estimator_params(arm: ElasticArm, probe_stiffness_nm_per_rad: float, scale: float) -> StiffnessProbeParams:
+def avoidance_estimator_params(arm: ElasticArm, probe_stiffness_nm_per_rad: float, scale: float, sensor) -> StiffnessProbeParams:
     """The estimator's model of the arm's stiffness while it probes: the elbow's spring (its
     motor angle is the measurement) and, at the other joints, spring, motor position loop and the
     stiff probing impedance in series."""
@@ -114,7 +115,9 @@ def avoidance_estimator_params(arm: ElasticArm, probe_stiffness_nm_per_rad: floa
     joint = arm.description.pressing_joint
     joint_stiffness = 1.0 / (1.0 / k_s + 1.0 / k_p + 1.0 / probe_stiffness_nm_per_rad)
     joint_stiffness[joint] = k_s[joint]
-    return StiffnessProbeParams(joint=joint, joint_stiffness_nm_per_rad=joint_stiffness, arm_stiffness_scale=scale)
+    return StiffnessProbeParams(
+        joint=joint, joint_stiffness_nm_per_rad=joint_stiffness, arm_stiffness_scale=scale, torque_sigma_nm=measuring_torque_sigma_nm(arm, sensor)
+    )
 
 
 def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
@@ -149,7 +152,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         "contact_estimator",
         ContactEstimator(
             parts.model,
-            avoidance_estimator_params(arm, tracker_params.probe_stiffness_nm_per_rad, avoidance.arm_stiffness_scale),
+            avoidance_estimator_params(arm, tracker_params.probe_stiffness_nm_per_rad, avoidance.arm_stiffness_scale, scenario.sensor),
             period,
         ),
     )
@@ -225,6 +228,8 @@ def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict,
         k_o = float(estimate[ESTIMATE["object_stiffness_n_per_m"]])
         summary.update(
             stiffness_estimate_n_per_m=k_o,
+            stiffness_lower_bound=bool(estimate[ESTIMATE["stiffness_lower_bound"]]),
+            arm_stiffness_n_per_m=float(estimate[ESTIMATE["arm_stiffness_n_per_m"]]),
             stiffness_true_n_per_m=k_true,
             classification="dangerous" if estimate[ESTIMATE["dangerous"]] else "safe",
             classification_true=true_class(k_true),
