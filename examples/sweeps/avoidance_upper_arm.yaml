@@ -1,8 +1,9 @@
 # How tactile avoidance meets an obstacle under its upper arm (seed 000 section IV, the case of
 # avoid_upper_arm.yaml): in the arm's plane the shoulder alone carries the upper arm, so there is
 # no way round; the arm must tell the upper arm from the forearm by its torques, turn off the
-# object and hold, reporting the target blocked. 20 random draws of a log's place near the upper
-# arm's path (x 4-8 cm, z -19 to -14 cm from the shoulder), its radius (2-4 cm) and its stiffness
+# object and hold, reporting the target blocked. 20 random draws of a log's place on the upper
+# arm's path between the start and the target (x 8.5-12 cm, z -19 to -15.5 cm from the shoulder),
+# its radius (2-3 cm) and its stiffness
 # from softer than sponge to aluminium. A log in the arm at the start or at the target is refused
 # before the run and counted apart; one the upper arm passes clear of is met by the forearm, or
 # by nothing (avoidance_outcome says which).
@@ -16,9 +17,9 @@ random:
   count: 20
   seed: 24
   fields:
-    objects.0.position_m.0: {uniform: [0.04, 0.08]}
-    objects.0.position_m.2: {uniform: [-0.19, -0.14]}
-    objects.0.size_m.0: {uniform: [0.02, 0.04]}
+    objects.0.position_m.0: {uniform: [0.085, 0.12]}
+    objects.0.position_m.2: {uniform: [-0.19, -0.155]}
+    objects.0.size_m.0: {uniform: [0.02, 0.03]}
     objects.0.material.stiffness_n_per_m: {log_uniform: [250.0, 2000000.0]}
 success:
   avoidance_success: {equals: true}

@@ -34,10 +34,12 @@ class StiffnessProbeParams:
     # The measuring joint's torque reading's standard deviation (stiffness.torque_sigma_nm), Nm:
     # the elbow's at the seed's rating (0.05 % of 4.5 Nm, 12 bits) unless the task says otherwise.
     torque_sigma_nm: float = 0.00234
-    # The arm model's k_r against the arm's own, probed on aluminium across the forearm's middle
-    # with the true lever (0.06, 0.12, 0.18 m from the elbow: the model 3.5, 1.6, 0.7 % stiff):
-    # its relative standard uncertainty.
-    arm_stiffness_relative_sigma: float = 0.02
+    # The arm model's k_r, its relative standard uncertainty. Against the arm's own, probed on
+    # aluminium with the true lever: on the avoidance's log within 1 %; on the probe's 4 cm post
+    # 0.4-3.4 % stiff from 0.18 to 0.06 m, where the post's facets (5.3 mm, 7.6 degrees) tilt the
+    # force 2.15 degrees off the forearm's normal, and the axial part, which no joint in the
+    # plane tells apart, loads the shoulder.
+    arm_stiffness_relative_sigma: float = 0.015
     # k_o is reported where its relative standard error is at most this; a lower bound beyond.
     max_relative_error: float = 0.05
 
