@@ -170,6 +170,7 @@ class TrackerState:
     back_off_turned_rad: float = 0.0  # back_off: how far the elbow has turned out
     back_off_peak_n: float = 0.0  # back_off: the largest |F| over its first back_off_check_rad
     back_off_turns: float = 0.0  # back_off: how often its way has turned round (at most once)
+    holding: float = 0.0  # follow: 1 while the force loop holds |F| on the object (the target beyond it)
     indentation_m: float = 0.0  # how far the surface is pressed in (0 before the estimate)
 
     @classmethod
@@ -403,8 +404,8 @@ def along_outline(state: TrackerState, reading: TrackerReading, params: ContourT
     small for its direction to stand out of the sensors' errors), `force_integral_n_s` the force
     loop's integral of its error; `heading` (or None) is the motion along the outline so far.
 
-    Returns (the rate along the outline, the force loop's rate, |F| in N, those three fields'
-    new values as a dict)."""
+    Returns (the rate along the outline, the force loop's rate, |F| in N, those fields' new
+    values, and `holding`, as a dict)."""
     p = params
     force = reading.force_n
     distance = reading.contact_distance_m
@@ -430,7 +431,7 @@ def along_outline(state: TrackerState, reading: TrackerReading, params: ContourT
             integral = float(np.clip(integral + T * (force - p.force_setpoint_n), -bound, bound))
     else:
         integral = 0.0
-    kept = {"distance_m": float(distance), "push": np.array(push, dtype=float), "force_integral_n_s": integral}
+    kept = {"distance_m": float(distance), "push": np.array(push, dtype=float), "force_integral_n_s": integral, "holding": float(toward @ g <= 0.0)}
     return tangential_rate(toward, g, heading), correction, force, kept
 
 
@@ -490,6 +491,7 @@ def finish_tick(stage_before: int, step: StepResult, reading: TrackerReading, pa
         over_limit_s=over_limit,
         indentation_m=indentation,
         force_integral_n_s=state.force_integral_n_s if stage == FOLLOW else 0.0,
+        holding=state.holding if stage == FOLLOW and reading.contact else 0.0,
     )
     return TickResult(
         stage=stage,

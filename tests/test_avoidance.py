@@ -46,7 +46,9 @@ def check_reach_and_force(summary):
     assert summary["final_position_error_m"] <= 0.01
     assert summary["max_contact_force_n"] <= 10.0
     setpoint = summary["contact_force_setpoint_n"]
-    assert abs(summary["mean_contact_force_n"] - setpoint) <= 0.25 * setpoint
+    # held at the set force while the force loop holds it (the let-go as the target's way leaves
+    # the object counts in mean_contact_force_n, not here)
+    assert abs(summary["mean_holding_force_n"] - setpoint) <= 0.25 * setpoint
     assert summary["stages_reached"] == ["free", "back_off", "probe", "follow", "reached"]
 
 

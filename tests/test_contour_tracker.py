@@ -115,3 +115,17 @@ def test_the_safe_holds_command():
     from tactile_drake.systems.press_controller import safe_hold_torque_nm
 
     assert safe_hold_torque_nm(0.51, 0.50, 0.1, 3.0, 1.7, 0.9) == pytest.approx(0.03 - 0.17 + 0.9)
+
+
+def test_the_system_keeps_every_field_of_the_stage_machines_state():
+    """Each TrackerState field is a state block of the system, so that what a stage keeps (the
+    back-off's turn and peak, say) reaches the next tick."""
+    import dataclasses
+
+    from tactile_drake.contour_stages import TrackerState
+
+    tracker = ContourTracker(ArmModel("tsetserukou"), START, ContourTrackerParams(
+        target_rad=TARGET, moving_joints=np.array([1.0, 0.0, 0.0, 1.0]), speed_rad_per_s=0.3,
+        approach_speed_rad_per_s=0.1, force_setpoint_n=2.0, nominal_stiffness_nm_per_rad=np.array([60.0, 60.0, 30.0, 30.0]),
+    ))
+    assert {field.name for field in dataclasses.fields(TrackerState)} <= set(tracker._blocks)

@@ -1,6 +1,8 @@
 """The stage machine of tactile obstacle avoidance (seed 000 section IV, Figs. 8-9) as a system: the
 ports and the state around `tactile_drake.contour_stages`, whose functions are the stages."""
 
+import dataclasses
+
 from tactile_drake.arm_model import ArmModel
 from tactile_drake.contact_estimation import ESTIMATE_FIELDS
 from tactile_drake.contour_stages import FREE, ContourTrackerParams, TrackerReading, TrackerState, tracker_tick
@@ -10,17 +12,7 @@ from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 
 # The TrackerState fields held as vectors (the others are scalars), each a state block of its name.
 _VECTOR_FIELDS = ("desired_rad", "rate_rad_per_s", "stiffness_nm_per_rad", "push", "torque_integral_nm_s")
-_SCALAR_FIELDS = (
-    "since_s",
-    "press_sign",
-    "held_since_s",
-    "probe_end_s",
-    "follow_start_s",
-    "distance_m",
-    "force_integral_n_s",
-    "over_limit_s",
-    "indentation_m",
-)
+_SCALAR_FIELDS = tuple(field.name for field in dataclasses.fields(TrackerState) if field.name not in _VECTOR_FIELDS)
 
 
 class ContourTracker(DiscreteBlocksSystem):
@@ -56,6 +48,8 @@ class ContourTracker(DiscreteBlocksSystem):
             means its rounded tip. For the shape gatherer, so that both agree on the place.
         finished: 1 once the task is over: the target reached, a fault stop, or blocked and
             turned off the object (its flag down for `back_off_clear_s`).
+        holding: 1 while following with the force loop holding |F| on the object (the target
+            lies beyond it); 0 in the let-go, as the target's way leaves the object.
 
     While following, |F| is read from the elbow's torque at the estimator's torque-ratio contact
     distance: the shoulder's sensor carries the arm's weight, so its non-linearity shifts its
@@ -77,11 +71,9 @@ class ContourTracker(DiscreteBlocksSystem):
         self._force_port = self.DeclareVectorInputPort("contact_force_n", 1)
         self._fault_port = self.DeclareVectorInputPort("fault", 1)
         # TrackerState's fields, the stage, and the outputs that are not among them.
+        sizes = {"desired_rad": n, "rate_rad_per_s": n, "stiffness_nm_per_rad": n, "push": 3, "torque_integral_nm_s": n}
         self._declare_blocks(
-            {"desired_rad": n, "rate_rad_per_s": n, "stiffness_nm_per_rad": n, "stage": 1, "press_sign": 1, "since_s": 1,
-             "measure": 1, "following": 1, "indentation_m": 1, "force_n": 1, "distance_m": 1, "probe_end_s": 1,
-             "follow_start_s": 1, "force_integral_n_s": 1, "push": 3, "over_limit_s": 1, "held_since_s": 1,
-             "torque_integral_nm_s": n, "finished": 1},
+            {**sizes, **dict.fromkeys(_SCALAR_FIELDS, 1), "stage": 1, "measure": 1, "following": 1, "force_n": 1, "finished": 1},
             initial={"desired_rad": start_angles_rad, "stiffness_nm_per_rad": params.nominal_stiffness_nm_per_rad, "stage": FREE},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
@@ -95,6 +87,7 @@ class ContourTracker(DiscreteBlocksSystem):
             ("contact_force_n", "force_n"),
             ("contact_distance_m", "distance_m"),
             ("finished", "finished"),
+            ("holding", "holding"),
         ):
             self._declare_block_output(port, block)
 

@@ -199,6 +199,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         "contact_distance_m": estimator.GetOutputPort("contact_distance_m"),
         "contact_force_estimate_n": tracker.GetOutputPort("contact_force_n"),
         "stage": tracker.GetOutputPort("stage"),
+        "holding": tracker.GetOutputPort("holding"),
         "desired_angles_rad": tracker.GetOutputPort("desired_angles_rad"),
         "stiffness_nm_per_rad": tracker.GetOutputPort("stiffness_nm_per_rad"),
         "compliant_angles_rad": impedance.GetOutputPort("compliant_angles_rad"),
@@ -297,6 +298,7 @@ def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict,
     final_tip = model.forearm_line_m(log["plant_state"][-1][station.arm.link_q])[1]
     error = float(np.linalg.norm(final_tip - target_tip))
     following = (stage == FOLLOW) & (force > 0)
+    holding = following & (log["holding"][:, 0] > 0)
     reached = bool(error <= scenario.avoidance.target_tolerance_m)
     noticed = bool(np.isin(stage, (BACK_OFF, PROBE, FOLLOW, BLOCKED, FAULT)).any())
     outcome, blocked_by = avoidance_outcome(stage, summary["fault_detected"] is not None, reached, noticed)
@@ -310,6 +312,8 @@ def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict,
         target_tip_m=target_tip.tolist(),
         contact_force_setpoint_n=scenario.avoidance.force_setpoint_n,
         mean_contact_force_n=float(force[following].mean()) if following.any() else None,
+        # While the force loop holds it (the let-go, as the target's way leaves the object, apart).
+        mean_holding_force_n=float(force[holding].mean()) if holding.any() else None,
         final_contact_force_n=float(force[-1]),
         following_time_s=float(following.sum() * (t[1] - t[0])) if len(t) > 1 else 0.0,
         stages_reached=[STAGE_NAMES[s] for s in sorted(set(stage.tolist()))],
