@@ -89,9 +89,11 @@ def arm_contact_stiffness_n_per_m(moment_arms_m, joint_stiffness_nm_per_rad):
 # E d_y^2 / (sqrt(2) h), so F = (16/15) sqrt(R) E delta^2.5 / h (n = 2.5); a point into a corner,
 # n = 3. One rise from the flag on does not pin n: it trades off against theta_0, and the fit
 # ends on its bound for every object (measured with the bound at 3, from sponge to aluminium).
-# The bound is therefore a prior, and 2 is the forearm across a round object. At 3 the sponge
-# box's vertex came 10 mm nearer the truth (its forearm sinks 29.5 mm at 2 N, the law at n = 2
-# says 18.6 mm) but the sponge log's contour went 8 mm off, over the 5 mm allowed.
+# The bound is therefore a prior, the law of the forearm's commonest contact: across a round
+# object (a log, a post), n = 2 by the derivation above. A box's edge (n = 2.5) or a corner (3)
+# is pressed in further than the prior says at forces above the window's (the sponge box's
+# forearm sinks 29.5 mm at 2 N where the law says 18.6 mm): the summary's raw contact points
+# show that error (contact_points_error_max_m), which the prior does not hide.
 MAX_CONTACT_EXPONENT = 2.0
 
 

@@ -195,3 +195,19 @@ def test_first_contact_on_the_upper_arm_blocks_the_target(material, out_dir):
     assert summary["max_contact_force_n"] <= 10.0
     # it holds off the object: no more than the set force and 1 N at the end
     assert summary["final_contact_force_n"] <= summary["contact_force_setpoint_n"] + 1.0
+
+
+def test_a_long_reach_in_free_space_raises_no_phantom_contact(tmp_path):
+    """The example's reach (the shoulder 55 to 10 degrees, the elbow 0 to 100) with the log far
+    out of the way, for the first 12 s: no contact, so the tracker stays free. The shoulder's
+    sensor carries the arm's weight, and its non-linearity drifted the tared momentum residual by
+    0.025 Nm over this reach, which with its noise crossed the 0.04 Nm threshold at 11.5 s: a
+    phantom contact whose back-off pressed low obstacles in up to 9-12 N and a fault stop (the
+    robustness sweep's commonest failure). The calibration curve and the free-motion baseline
+    take the drift out."""
+    scenario = load_scenario(SCENARIOS / "avoid_cylinder.yaml")
+    scenario.objects[0].position_m = [1.5, 0.0, -0.37]
+    scenario.duration_s = 12.0
+    summary = run(scenario, tmp_path, progress=False, plots=False).summary
+    assert summary["stages_reached"] == ["free"]
+    assert summary["first_contact_time_s"] is None
