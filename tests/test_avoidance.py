@@ -40,6 +40,17 @@ def out_dir(tmp_path_factory):
     return str(tmp_path_factory.mktemp("avoidance"))
 
 
+def check_stiffness(summary):
+    """The in-task k_o against the truth at the contact: within 10 % where the sensors and the
+    arm model resolve it (the truth up to about 3.3 k_r), else a lower bound below the truth,
+    classed dangerous."""
+    estimate, truth = summary["stiffness_estimate_n_per_m"], summary["stiffness_true_n_per_m"]
+    if summary["stiffness_lower_bound"]:
+        assert estimate < truth and summary["classification"] == "dangerous"
+    else:
+        assert estimate == pytest.approx(truth, rel=0.10)
+
+
 def check_reach_and_force(summary):
     assert summary["status"] == "ok" and summary["avoidance_outcome"] == "reached"
     assert summary["target_reached"], f"tip {summary['final_position_error_m']:.4f} m from the target"
@@ -60,6 +71,7 @@ def test_round_obstacle(material, out_dir):
     """(a) A log across the forearm's path: reached, force held, outline traced within 5 mm."""
     summary = avoidance("cylinder", material, f"{out_dir}/cylinder_{material}")
     check_reach_and_force(summary)
+    check_stiffness(summary)
     assert len(summary["contact_points_estimated_m"]) >= 10
     assert summary["contour_error_max_m"] <= 0.005
     # the traced arc is a real part of the outline, not one spot, nor taken for a vertex
