@@ -1,5 +1,5 @@
 """Small pieces shared by the contact observers: link angles behind the springs, the sensors'
-tare, hysteresis flags, the free-motion baseline and a first-order filter."""
+tare, hysteresis flags and a first-order filter."""
 
 import numpy as np
 
@@ -35,22 +35,3 @@ def update_tare(tare, count, offset):
         return tare, count
     count += 1
     return tare + (np.asarray(offset) - tare) / count, count
-
-
-def free_motion_baseline(baseline, residual, flags, gain):
-    """The slow offset of an external-torque estimate in free motion, per joint: a first-order
-    lag (`gain`, see lowpass_gain) of the residual while its flag is down, held while it is up.
-
-    A torque sensor's non-linearity is a fixed function of its load (2.5 % of full scale at most,
-    `sensor_model.nonlinearity_nm`), so as the arm moves its gravity load, and with it the
-    reading's deviation, change: the residual tared at the start drifts. Measured on the
-    shoulder over a 28-degree reach, 0.025 Nm against a 0.04 Nm threshold, enough with the noise
-    to raise a flag where nothing touches. The drift follows the pose, slowly: the deviation's
-    slope is at most a few per cent of the load's change (4 % at a third of full scale), and the
-    shoulder's gravity torque changes by at most m g l omega = 1.3 Nm/s at 12 deg/s, so at most
-    0.05 Nm/s, which a lag of 0.5 s follows within 0.025 Nm. A contact rises far faster: the
-    softest object (250 N/m) met at the approach's 3 cm/s pushes the shoulder's torque up at about
-    2 Nm/s. The flag is taken on the residual less this baseline."""
-    baseline = np.asarray(baseline, dtype=float)
-    flags = np.asarray(flags, dtype=bool)
-    return np.where(flags, baseline, baseline + gain * (np.asarray(residual, dtype=float) - baseline))

@@ -171,6 +171,8 @@ class TrackerState:
     back_off_peak_n: float = 0.0  # back_off: the largest |F| over its first back_off_check_rad
     back_off_turns: float = 0.0  # back_off: how often its way has turned round (at most once)
     holding: float = 0.0  # follow: 1 while the force loop holds |F| on the object (the target beyond it)
+    # follow: |F| through the contact direction's lag (normal_time_constant_s), for the release
+    force_lagged_n: float = 0.0
     indentation_m: float = 0.0  # how far the surface is pressed in (0 before the estimate)
 
     @classmethod
@@ -304,7 +306,7 @@ def free_step(state: TrackerState, reading: TrackerReading, params: ContourTrack
     p, t = params, reading.time_s
     if touching(reading, p) and reading.known:
         stiffness = class_stiffness_nm_per_rad(p, reading.estimate, t - state.probe_end_s)
-        return _result(FOLLOW, state.replace(since_s=t, follow_start_s=t, stiffness_nm_per_rad=stiffness), reading)
+        return _result(FOLLOW, state.replace(since_s=t, follow_start_s=t, stiffness_nm_per_rad=stiffness, force_lagged_n=reading.force_n), reading)
     if reading.contact and not reading.known:
         g = side_normal_in_joint_space(*reading.forearm_line_m(), reading.forearm_jacobian)
         sign = press_sign(reading.external_torque_nm, g, p.probe_joint)
@@ -373,17 +375,36 @@ def probe_step(state: TrackerState, reading: TrackerReading, params: ContourTrac
     once the estimate is done, to follow (the probe's end and the following's start now)."""
     t = reading.time_s
     if reading.known:
-        return _result(FOLLOW, state.replace(since_s=t, probe_end_s=t, follow_start_s=t), reading)
+        return _result(FOLLOW, state.replace(since_s=t, probe_end_s=t, follow_start_s=t, force_lagged_n=reading.force_n), reading)
     return _result(PROBE, state, reading, params.probe_speed_rad_per_s * elbow_press_rate(state, params))
 
 
 def follow_step(state: TrackerState, reading: TrackerReading, params: ContourTrackerParams, T: float) -> StepResult:
     """follow: the stiffness the class's (blended from the probe's); while the flag is up and the
     arm touches, or touched less than `release_s` ago, along the outline (`along_outline`), the
-    heading kept after `heading_after_s`; not touched for `release_s`: to free."""
+    heading kept after `heading_after_s`; not touched for `release_s`: to free.
+
+    Touching is |F|, read off the elbow as the force loop reads it, through the same lag as the
+    contact's direction (`normal_time_constant_s`) over the release fraction: the torques carry
+    the arm's own ringing too (after a stiff edge
+    lets go, 8 Hz and 0.3 Nm at the shoulder), whose spikes of |F|, taken one sample at a time,
+    had held the following on in free space, and the force loop, pushing after a contact that
+    was gone, fed the ringing up to the safety limit."""
     p, t = params, reading.time_s
     stiffness = class_stiffness_nm_per_rad(p, reading.estimate, t - state.probe_end_s)
-    is_touching = touching(reading, p)
+    force = 0.0
+    if reading.contact:
+        # |F| as the force loop reads it, off the elbow at the contact kept so far: the
+        # estimator's |F| fits every joint, the shoulder's ringing too.
+        elbow_force = None
+        if state.distance_m > 0 and np.linalg.norm(state.push) > 0:
+            g = contact_normal_in_joint_space(reading.forearm_jacobian(state.distance_m), state.push) * p.moving_joints
+            elbow_force = force_from_joint_torque_n(reading.external_torque_nm, g, p.probe_joint)
+        force = reading.force_n if elbow_force is None else elbow_force
+    lag = min(1.0, T / p.normal_time_constant_s) if p.normal_time_constant_s > 0 else 1.0
+    lagged = state.force_lagged_n + lag * (force - state.force_lagged_n)
+    state = state.replace(force_lagged_n=lagged)
+    is_touching = reading.contact and lagged >= p.release_force_fraction * p.force_setpoint_n
     if reading.contact and (is_touching or t - state.since_s < p.release_s):
         since = t if is_touching else state.since_s
         heading = state.rate_rad_per_s if t - state.follow_start_s >= p.heading_after_s else None

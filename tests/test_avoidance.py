@@ -215,8 +215,7 @@ def test_a_long_reach_in_free_space_raises_no_phantom_contact(tmp_path):
     sensor carries the arm's weight, and its non-linearity drifted the tared momentum residual by
     0.025 Nm over this reach, which with its noise crossed the 0.04 Nm threshold at 11.5 s: a
     phantom contact whose back-off pressed low obstacles in up to 9-12 N and a fault stop (the
-    robustness sweep's commonest failure). The calibration curve and the free-motion baseline
-    take the drift out."""
+    robustness sweep's commonest failure). The sensors' calibration curve takes the drift out."""
     scenario = load_scenario(SCENARIOS / "avoid_cylinder.yaml")
     scenario.objects[0].position_m = [1.5, 0.0, -0.37]
     scenario.duration_s = 12.0

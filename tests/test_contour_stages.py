@@ -219,7 +219,7 @@ def test_following_reads_the_force_off_the_elbow():
     """Touching at 0.1 m with the push along the side normal: g = J(0.1)^T n = (-0.25, 0, 0, -0.1),
     and the elbow's -0.2 Nm reads |F| = -0.2 / -0.1 = 2 N (the estimator's 1.5 N is not used);
     the distance and direction are kept, the timer is now."""
-    following = start(since_s=2.0, follow_start_s=2.0, probe_end_s=2.0)
+    following = start(since_s=2.0, follow_start_s=2.0, probe_end_s=2.0, force_lagged_n=1.5)
     now = reading(t=2.2, contact=True, force_n=1.5, estimate=known_estimate(), external=(-0.5, 0.0, 0.0, -0.2), distance_m=0.1)
     step = follow_step(following, now, PARAMS, T)
     assert step.stage == FOLLOW
@@ -374,3 +374,17 @@ def test_points_are_gathered_where_the_indentation_is_near_the_set_forces(force_
     step = StepResult(FOLLOW, start(), np.zeros(4), np.zeros(4), force_n)
     tick = finish_tick(FOLLOW, step, reading(contact=True, force_n=force_n, estimate=known_estimate(object_stiffness_n_per_m=stiffness_n_per_m)), PARAMS, T)
     assert tick.following == gathered
+
+
+def test_spikes_of_force_in_free_space_do_not_hold_the_following():
+    """Last touched at 2.0 s, the lagged |F| down to 0.1 N: a single sample reading 5 N (the arm's
+    ringing, not a contact) moves the lag (0.1 s at 1 ms) by a hundredth, to 0.149 N, under the
+    release fraction's 0.4 N: no touch, and at 2.1 s the arm is free. A steady 2 N touch keeps
+    the lag at 2 N, and following."""
+    following = start(since_s=2.0, follow_start_s=1.0, probe_end_s=1.0, force_lagged_n=0.1)
+    step = follow_step(following, reading(t=2.1, contact=True, force_n=5.0, estimate=known_estimate()), PARAMS, T)
+    assert step.state.force_lagged_n == pytest.approx(0.1 + 0.01 * 4.9)
+    assert step.stage == FREE
+    steady = start(since_s=2.0, follow_start_s=1.0, probe_end_s=1.0, force_lagged_n=2.0)
+    step = follow_step(steady, reading(t=2.1, contact=True, force_n=2.0, estimate=known_estimate()), PARAMS, T)
+    assert step.stage == FOLLOW and step.state.since_s == 2.1

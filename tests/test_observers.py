@@ -4,7 +4,7 @@ tests/test_stiffness_probe.py."""
 import numpy as np
 import pytest
 
-from tactile_drake.contact_detection import free_motion_baseline, hysteresis_flags, link_angles_from_spring, lowpass_gain
+from tactile_drake.contact_detection import hysteresis_flags, link_angles_from_spring, lowpass_gain
 from tactile_drake.systems.gravity_observer import gravity_external_torque_nm
 from tactile_drake.systems.momentum_observer import momentum_residual_step
 
@@ -52,17 +52,3 @@ def test_probe_references_hand_worked():
     assert speed == pytest.approx(0.2, rel=1e-4)
     # The sinusoid after its first period: start + A sin(2 pi t / P).
     assert sinusoid_reference(12.5, 0.3, 0.1, 10.0) == pytest.approx(0.3 + 0.1)
-
-
-def test_free_motion_baseline_follows_a_drift_and_holds_through_a_contact():
-    """A residual drifting at 0.05 Nm/s (the most a shoulder's non-linearity gives at 12 deg/s)
-    through a 0.5 s lag at 1 kHz lags it by 0.05 * 0.5 = 0.025 Nm after a few time constants,
-    under the 0.04 Nm threshold; while the flag is up the baseline holds, so a contact's torque
-    is not absorbed."""
-    gain = lowpass_gain(0.001, 0.5)
-    baseline = np.zeros(1)
-    for k in range(1, 5001):
-        baseline = free_motion_baseline(baseline, [0.05 * k * 0.001], [False], gain)
-    assert 0.05 * 5.0 - baseline[0] == pytest.approx(0.025, abs=5e-4)
-    held = free_motion_baseline(baseline, [3.0], [True], gain)
-    assert held[0] == baseline[0]

@@ -19,9 +19,6 @@ class DetectionParams:
     # filtered derivative's noise (sigma / sqrt(T tau_f) with sigma = 0.05 % FS, T = 1 ms).
     impact_rate_nm_per_s: np.ndarray = None
     rate_time_constant_s: float = 0.01  # low-pass of the torque derivative (sensor noise)
-    # The flags are taken on the estimate less its free-motion baseline, a lag of this time
-    # constant held while a flag is up (contact_detection.free_motion_baseline); 0: none.
-    baseline_time_constant_s: float = 0.0
 
 
 # Above the observer's largest error in 10 s of free motion at the probe example's speed

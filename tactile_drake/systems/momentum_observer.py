@@ -3,19 +3,16 @@
 import numpy as np
 
 from tactile_drake.arm_model import ArmModel
-from tactile_drake.contact_detection import free_motion_baseline, hysteresis_flags, link_angles_from_spring, lowpass_gain, update_tare
+from tactile_drake.contact_detection import hysteresis_flags, link_angles_from_spring, lowpass_gain, update_tare
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.systems.gravity_observer import DetectionParams
 
 # Above the residual's largest error in 10 s of free motion at three times the probe example's
 # speed (0.032, 0.020, 0.005, 0.011 Nm; mostly noise, about K M sigma_v, the momentum's noise
-# through the observer gain, so it hardly grows with speed), taken on the residual less its
-# free-motion baseline: the sensors' non-linearity drifts it as the gravity load changes over
-# a long reach (free_motion_baseline says why 0.5 s).
+# through the observer gain, so it hardly grows with speed).
 TSETSERUKOU_MOMENTUM_DETECTION = DetectionParams(
     on_threshold_nm=np.array([0.04, 0.04, 0.015, 0.015]),
     impact_rate_nm_per_s=np.array([12.5, 10.5, 4.5, 4.5]),
-    baseline_time_constant_s=0.5,
 )
 
 
@@ -48,8 +45,7 @@ class MomentumObserver(DiscreteBlocksSystem):
         measured_torque_nm: the torque sensors.
     Output ports:
         external_torque_nm: the residual r, a lagged tau_ext (Nm), per joint.
-        contact_flags, contact: as the gravity observer's, on r less its free-motion baseline
-            (`DetectionParams.baseline_time_constant_s`).
+        contact_flags, contact: as the gravity observer's, on r.
     """
 
     def __init__(
@@ -68,7 +64,6 @@ class MomentumObserver(DiscreteBlocksSystem):
         self._detection = detection
         self._gain = gain_per_s
         self._velocity_gain = lowpass_gain(period_s, velocity_time_constant_s)
-        self._baseline_gain = lowpass_gain(period_s, detection.baseline_time_constant_s) if detection.baseline_time_constant_s > 0 else 0.0
         self._period_s = period_s
         self._angles_port = self.DeclareVectorInputPort("motor_angles_rad", n)
         self._torque_port = self.DeclareVectorInputPort("measured_torque_nm", n)
@@ -84,7 +79,6 @@ class MomentumObserver(DiscreteBlocksSystem):
                 "tare": n,
                 "tare_count": 1,
                 "started": 1,
-                "baseline": n,
             }
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
@@ -118,7 +112,6 @@ class MomentumObserver(DiscreteBlocksSystem):
             self._gain,
             T,
         )
-        baseline = free_motion_baseline(x["baseline"], residual, x["flags"], self._baseline_gain)
-        flags = hysteresis_flags(x["flags"], residual - baseline, d.on_threshold_nm, d.off_ratio * d.on_threshold_nm)
-        x.update(residual=residual, integral=integral, flags=flags, link=link, velocity=velocity, mass_matrix=M.ravel(), baseline=baseline)
+        flags = hysteresis_flags(x["flags"], residual, d.on_threshold_nm, d.off_ratio * d.on_threshold_nm)
+        x.update(residual=residual, integral=integral, flags=flags, link=link, velocity=velocity, mass_matrix=M.ravel())
         self._write_blocks(discrete_state, x)
