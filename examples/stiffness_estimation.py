@@ -50,8 +50,10 @@ def main():
         s = result.summary
         d_theta, d_tau, k_i_seed = SEED[material]
         k_o, k_true = s["stiffness_estimate_n_per_m"], s["stiffness_true_n_per_m"]
-        error = f"{100 * (k_o - k_true) / k_true:+5.1f}%" if k_o and k_true else "   -  "
-        k_o_text = f"{k_o:8.0f}" if k_o is not None else f"{'rigid':>8}"
+        bound = bool(s.get("stiffness_lower_bound"))
+        # A lower bound (an object too stiff for the sensors and the arm model to resolve) has no error.
+        error = f"{100 * (k_o - k_true) / k_true:+5.1f}%" if k_o and k_true and not bound else "   -  "
+        k_o_text = f">{k_o:7.0f}" if bound else f"{k_o:8.0f}"
         print(
             f"{material:14} {1e4 * (s['delta_theta_rad'] or 0):9.2f} {d_theta:10.2f} {1e2 * (s['delta_tau_nm'] or 0):8.2f} {d_tau:8.2f} "
             f"{s['total_stiffness_n_per_m'] or 0:8.1f} {k_i_seed:8.1f} {k_o_text} {k_true or 0:7.0f} {error} "

@@ -216,7 +216,8 @@ def plot_stiffness_probe(log: dict, summary: dict, out_dir, station: Station) ->
     ax.set_xlabel("elbow motor angle [deg]")
     ax.set_ylabel("elbow external torque [Nm]")
     k, k_true = summary.get("stiffness_estimate_n_per_m"), summary.get("stiffness_true_n_per_m")
-    ax.set_title(f"k_o estimate {k:.0f} N/m, truth {k_true:.0f} N/m" if k and k_true else "no estimate")
+    at_least = "at least " if summary.get("stiffness_lower_bound") else ""
+    ax.set_title(f"k_o estimate {at_least}{k:.0f} N/m, truth {k_true:.0f} N/m" if k and k_true else "no estimate")
     ax = axes[1]
     ax.plot(t, true_force_n(log), "C3", label="contact force (truth)")
     ax.set_xlabel("time [s]")
@@ -241,7 +242,7 @@ def plot_stiffness_study(logs: dict, summaries: dict, out_dir, j: int = TSETSERU
         ax.plot(angle - angle[0] if len(angle) else angle, np.abs(log["external_torque_nm"][contact, j]), "C1")
         s = summaries[material]
         k_o = s["stiffness_estimate_n_per_m"]
-        k_o_text = f"{k_o:.0f}" if k_o is not None else "rigid"
+        k_o_text = "none" if k_o is None else (f"at least {k_o:.0f}" if s.get("stiffness_lower_bound") else f"{k_o:.0f}")
         ax.set_title(f"{material}: k_o {k_o_text} (truth {s['stiffness_true_n_per_m'] or 0:.0f}) N/m", fontsize=9)
         ax.set_xlabel("elbow angle from contact [deg]")
         ax.set_ylabel("torque [Nm]")
