@@ -174,14 +174,18 @@ def test_the_contact_is_placed_by_the_torques_increments_not_their_offsets():
 
 def test_an_object_too_stiff_to_resolve_is_a_dangerous_lower_bound():
     """A total stiffness of 4400 N/m against k_r = 4444.4: c_o = 1/4400 - 9/40000 = 2.27e-6 m/N,
-    under the arm model's own 2 % of 2.25e-4 (4.5e-6): a lower bound, 1 / (c_o + 2 sigma) with
-    sigma about 4.5e-6 m/N, so about 89 kN/m, below any truth the measurement allows; dangerous."""
+    under the arm model's own uncertainty (1.5 % of 2.25e-4 m/N, 3.4e-6): a lower bound,
+    1 / (c_o + 2 sigma), sigma that and the measurement's small part in quadrature, so about
+    110 kN/m, below any truth the measurement allows; dangerous."""
     estimate = estimate_after_samples(5, _rise_rows(4400.0), HAND_BUILT_FOREARM, HAND_BUILT_PARAMS, RADIUS_M, WEIGHTS)
     assert estimate[ESTIMATE["stiffness_lower_bound"]] == 1.0
     assert estimate[ESTIMATE["dangerous"]] == 1.0
     c_o = 1.0 / 4400.0 - 9.0 / 40000.0
+    arm_sigma = HAND_BUILT_PARAMS.arm_stiffness_relative_sigma * 9.0 / 40000.0
+    assert arm_sigma == pytest.approx(3.375e-6)
     bound = estimate[ESTIMATE["object_stiffness_n_per_m"]]
-    assert 1.0 / (c_o + 2.2 * 4.5e-6) < bound < 1.0 / (c_o + 2.0 * 4.5e-6)
+    # the measurement's part is at most 1 % of 1/k_i: between the arm's sigma alone and both
+    assert 1.0 / (c_o + 2.0 * np.hypot(arm_sigma, 0.01 / 4400.0)) < bound < 1.0 / (c_o + 2.0 * arm_sigma)
     assert estimate[ESTIMATE["contact_law_exponent"]] == 0.0  # no law: the indentation is F / bound
 
 
