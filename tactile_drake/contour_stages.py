@@ -246,6 +246,12 @@ class TickResult:
     finished: bool  # the task is over (`task_finished`)
 
 
+def lag_fraction(period_s: float, time_constant_s: float) -> float:
+    """How far one step of a first-order lag moves toward its input: the period over the time
+    constant, at most 1; 1 (no lag) for a time constant of 0."""
+    return min(1.0, period_s / time_constant_s) if time_constant_s > 0 else 1.0
+
+
 def touching(reading: TrackerReading, params: ContourTrackerParams) -> bool:
     """The flag up, with |F| over the release fraction of the set value."""
     return reading.contact and reading.force_n >= params.release_force_fraction * params.force_setpoint_n
@@ -386,10 +392,9 @@ def follow_step(state: TrackerState, reading: TrackerReading, params: ContourTra
 
     Touching is |F|, read off the elbow as the force loop reads it, through the same lag as the
     contact's direction (`normal_time_constant_s`) over the release fraction: the torques carry
-    the arm's own ringing too (after a stiff edge
-    lets go, 8 Hz and 0.3 Nm at the shoulder), whose spikes of |F|, taken one sample at a time,
-    had held the following on in free space, and the force loop, pushing after a contact that
-    was gone, fed the ringing up to the safety limit."""
+    the arm's own ringing too (after a stiff edge lets go, 8 Hz and 0.3 Nm at the shoulder), whose
+    spikes of |F|, taken one sample at a time, had held the following on in free space, and the
+    force loop, pushing after a contact that was gone, fed the ringing up to the safety limit."""
     p, t = params, reading.time_s
     stiffness = class_stiffness_nm_per_rad(p, reading.estimate, t - state.probe_end_s)
     force = 0.0
@@ -401,8 +406,7 @@ def follow_step(state: TrackerState, reading: TrackerReading, params: ContourTra
             g = contact_normal_in_joint_space(reading.forearm_jacobian(state.distance_m), state.push) * p.moving_joints
             elbow_force = force_from_joint_torque_n(reading.external_torque_nm, g, p.probe_joint)
         force = reading.force_n if elbow_force is None else elbow_force
-    lag = min(1.0, T / p.normal_time_constant_s) if p.normal_time_constant_s > 0 else 1.0
-    lagged = state.force_lagged_n + lag * (force - state.force_lagged_n)
+    lagged = state.force_lagged_n + lag_fraction(T, p.normal_time_constant_s) * (force - state.force_lagged_n)
     state = state.replace(force_lagged_n=lagged)
     is_touching = reading.contact and lagged >= p.release_force_fraction * p.force_setpoint_n
     if reading.contact and (is_touching or t - state.since_s < p.release_s):
@@ -488,8 +492,7 @@ def finish_tick(stage_before: int, step: StepResult, reading: TrackerReading, pa
         np.abs(reading.link_rad - p.target_rad) < p.target_tolerance_rad
     ):
         stage = REACHED
-    lag = min(1.0, T / p.rate_time_constant_s) if p.rate_time_constant_s > 0 else 1.0
-    rate = state.rate_rad_per_s + lag * (step.wanted_rad_per_s - state.rate_rad_per_s)
+    rate = state.rate_rad_per_s + lag_fraction(T, p.rate_time_constant_s) * (step.wanted_rad_per_s - state.rate_rad_per_s)
     force = step.force_n if reading.contact and stage in (PROBE, FOLLOW) else 0.0
     over_limit = 0.0
     if np.max(np.abs(reading.external_torque_nm)) > p.safety_torque_nm:

@@ -186,5 +186,5 @@ def object_stiffness_or_bound(total_stiffness, arm_stiffness, total_relative_sig
     sigma = float(np.hypot(total_relative_sigma * c_i, arm_relative_sigma * c_r))
     c_o = c_i - c_r
     if c_o > 0.0 and sigma <= max_relative_error * c_o:
-        return 1.0 / c_o, False
+        return float(object_stiffness_n_per_m(total_stiffness, arm_stiffness)), False
     return 1.0 / (max(c_o, 0.0) + 2.0 * sigma), True
