@@ -1,4 +1,4 @@
-"""The typed YAML scenario (the schema of DESIGN.md) and its validation.
+"""The typed YAML scenario (its schema: the dataclasses below) and its validation.
 
 Loading goes through `pydrake.common.yaml.yaml_load_typed`; before that, `check_schema` walks the
 raw YAML against the dataclasses so that a bad key or value is reported by its path

@@ -13,7 +13,7 @@ from tactile_drake.sensor_faults import fault_name
 from tactile_drake.station import Station
 from tactile_drake.truth import TRUTH, probe_true_stiffness_n_per_m
 
-# Every summary.json has these keys (DESIGN.md); null where the task has no such figure.
+# Every summary.json has these keys; null where the task has no such figure.
 SUMMARY_KEYS = (
     "task",
     "arm",

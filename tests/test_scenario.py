@@ -48,7 +48,7 @@ def test_bad_input_names_the_key(tmp_path, text, key):
 
 
 def test_press_on_custom_material_from_the_schema_alone(tmp_path):
-    """A press scenario written from DESIGN.md's schema runs and writes every summary key."""
+    """A press scenario written from the scenario's schema runs and writes every summary key."""
     path = tmp_path / "press.yaml"
     path.write_text(
         "arm: tsetserukou\ntask: press\nduration_s: 2.5\nseed: 4\nobjects:\n"

@@ -198,7 +198,7 @@ def coupling_jump_prediction(station: Station, log: dict, spec: ExtendedImpedanc
 
 
 def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
-    """The summary: the DESIGN.md keys and the seed's figures (see the example's --json)."""
+    """The summary: the summary keys (scoring.SUMMARY_KEYS) and the seed's figures (see the example's --json)."""
     spec = scenario.extended_impedance
     t = log["time_s"]
     diag = log["diagnostics"]

@@ -60,7 +60,7 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
 
 
 def summarize_press(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
-    """The summary of a `press` run, in the DESIGN.md keys: contact is detected when the
+    """The summary of a `press` run, in the summary keys (scoring.SUMMARY_KEYS): contact is detected when the
     controller switches to pressing; the force figures are those of the hold."""
     summary = common_contact_summary(scenario, station, log, status, rtf)
     t = log["time_s"]

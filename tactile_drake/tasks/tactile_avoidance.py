@@ -214,7 +214,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
 
 
 def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
-    """The DESIGN.md keys of an avoidance run, and the figures behind them; the contour's control
+    """The summary keys (scoring.SUMMARY_KEYS) of an avoidance run, and the figures behind them; the contour's control
     points and its linear, arc and B-spline curves (for the plot) too."""
     summary = common_contact_summary(scenario, station, log, status, rtf)
     t = log["time_s"]
