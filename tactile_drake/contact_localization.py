@@ -195,6 +195,27 @@ def line_intersection(p1, u1, p2, u2):
     return (q1 + q2) / 2.0, float(np.linalg.norm(q1 - q2))
 
 
+def meeting_point_of_lines(origins, axes):
+    """The point nearest to several lines p_i + s u_i in the least-squares sense, and the root
+    mean square of its distances to them: with P_i = I - u_i u_i^T the projection across line i,
+    (sum P_i) x = sum P_i p_i. Lines that meet give their meeting point and 0. None where the
+    lines are (nearly) parallel, so that sum P_i cannot pin the point along them.
+
+    Where each line's offset carries a jitter sigma, two lines a turn phi apart meet sigma sqrt(2)
+    / sin(phi) off along them; K lines spread evenly over a turn Phi meet about sigma sqrt(12 / K)
+    / Phi off: 16 lines over 8 degrees, 6 sigma, against 41 sigma for a pair 2 degrees apart."""
+    u = np.asarray(axes, dtype=float)
+    u = u / np.linalg.norm(u, axis=1, keepdims=True)
+    p = np.asarray(origins, dtype=float)
+    projections = np.eye(3)[None] - u[:, :, None] * u[:, None, :]
+    A = projections.sum(axis=0)
+    if np.linalg.cond(A) > 1e8:
+        return None
+    x = np.linalg.solve(A, np.einsum("kij,kj->i", projections, p))
+    gaps = np.einsum("kij,kj->ki", projections, x[None] - p)
+    return x, float(np.sqrt(np.mean(np.sum(gaps**2, axis=1))))
+
+
 def torque_increment_nm(external_torques_nm, regressor, span):
     """The change of every joint's external torque over a rise of contact force, free of the
     torques' offsets: each joint's torque regressed on a common, noise-free `regressor` (the

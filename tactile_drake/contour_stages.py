@@ -56,6 +56,7 @@ from tactile_drake.contour_following import (
     contact_normal_in_joint_space,
     force_correction_rate,
     force_from_joint_torque_n,
+    force_paced_rate,
     low_pass_direction,
     on_upper_arm,
     press_sign,
@@ -397,37 +398,33 @@ def follow_step(state: TrackerState, reading: TrackerReading, params: ContourTra
     force loop, pushing after a contact that was gone, fed the ringing up to the safety limit."""
     p, t = params, reading.time_s
     stiffness = class_stiffness_nm_per_rad(p, reading.estimate, t - state.probe_end_s)
-    force = 0.0
-    if reading.contact:
-        # |F| as the force loop reads it, off the elbow at the contact kept so far: the
-        # estimator's |F| fits every joint, the shoulder's ringing too.
-        elbow_force = None
-        if state.distance_m > 0 and np.linalg.norm(state.push) > 0:
-            g = contact_normal_in_joint_space(reading.forearm_jacobian(state.distance_m), state.push) * p.moving_joints
-            elbow_force = force_from_joint_torque_n(reading.external_torque_nm, g, p.probe_joint)
-        force = reading.force_n if elbow_force is None else elbow_force
+    # |F| as the force loop reads it, off the elbow at the contact kept so far: the estimator's
+    # |F| fits every joint, the shoulder's ringing too.
+    force = kept_place_force_n(state, reading, p) if reading.contact else 0.0
     lagged = state.force_lagged_n + lag_fraction(T, p.normal_time_constant_s) * (force - state.force_lagged_n)
     state = state.replace(force_lagged_n=lagged)
     is_touching = reading.contact and lagged >= p.release_force_fraction * p.force_setpoint_n
     if reading.contact and (is_touching or t - state.since_s < p.release_s):
         since = t if is_touching else state.since_s
         heading = state.rate_rad_per_s if t - state.follow_start_s >= p.heading_after_s else None
-        wanted, correction, force, kept = along_outline(state, reading, params, T, stiffness, heading)
+        wanted, correction, force, kept = along_outline(state, reading, params, T, stiffness, heading, force)
         return StepResult(FOLLOW, state.replace(since_s=since, stiffness_nm_per_rad=stiffness, **kept), wanted, correction, force)
     stage = FREE if t - state.since_s >= p.release_s else FOLLOW
     return _result(stage, state.replace(stiffness_nm_per_rad=stiffness), reading)
 
 
-def along_outline(state: TrackerState, reading: TrackerReading, params: ContourTrackerParams, T: float, stiffness_nm_per_rad, heading=None):
+def along_outline(state: TrackerState, reading: TrackerReading, params: ContourTrackerParams, T: float, stiffness_nm_per_rad, heading=None, kept_place_force=None):
     """One step of following the outline (seed 000 IV; tactile_drake.contour_following): the
     target's rate with its part into the object removed, and the force loop's rate along the
     contact's joint-space normal g = J_c^T n while the target lies beyond the object, from |F| read
     off the elbow's torque at the contact distance (the estimator's |F| where its lever is too
     short), against the object's stiffness in series with the joint stiffness
     `stiffness_nm_per_rad`. The state's `distance_m` and `push` keep the contact's place and
-    direction where the torques cannot tell them (the torque ratio near square, or a force too
-    small for its direction to stand out of the sensors' errors), `force_integral_n_s` the force
-    loop's integral of its error; `heading` (or None) is the motion along the outline so far.
+    direction where the torques cannot tell them (the torque ratio near square, or |F| read at
+    the kept place, `kept_place_force` when the caller has it, too small for the place to stand
+    out of the sensors' errors), `force_integral_n_s` the force loop's integral of its error;
+    `heading` (or None) is the motion along the outline so far. While holding, the motion along
+    the outline is paced by |F| (`force_paced_rate`).
 
     Returns (the rate along the outline, the force loop's rate, |F| in N, those fields' new
     values, and `holding`, as a dict)."""
@@ -440,7 +437,9 @@ def along_outline(state: TrackerState, reading: TrackerReading, params: ContourT
     known_place = state.distance_m > 0
     if known_place and abs(np.cos(reading.link_rad[p.probe_joint])) < p.min_localization_cos:
         distance = state.distance_m
-    if known_place and force < p.release_force_fraction * p.force_setpoint_n:
+    if kept_place_force is None:
+        kept_place_force = kept_place_force_n(state, reading, p)
+    if known_place and kept_place_force < p.release_force_fraction * p.force_setpoint_n:
         distance, push = state.distance_m, state.push
     g = contact_normal_in_joint_space(reading.forearm_jacobian(distance), push) * p.moving_joints
     elbow_force = force_from_joint_torque_n(reading.external_torque_nm, g, p.probe_joint)
@@ -456,8 +455,24 @@ def along_outline(state: TrackerState, reading: TrackerReading, params: ContourT
             integral = float(np.clip(integral + T * (force - p.force_setpoint_n), -bound, bound))
     else:
         integral = 0.0
-    kept = {"distance_m": float(distance), "push": np.array(push, dtype=float), "force_integral_n_s": integral, "holding": float(toward @ g <= 0.0)}
-    return tangential_rate(toward, g, heading), correction, force, kept
+    holding = toward @ g <= 0.0
+    kept = {"distance_m": float(distance), "push": np.array(push, dtype=float), "force_integral_n_s": integral, "holding": float(holding)}
+    along = tangential_rate(toward, g, heading)
+    return (force_paced_rate(along, force, p.force_setpoint_n) if holding else along), correction, force, kept
+
+
+def kept_place_force_n(state: TrackerState, reading: TrackerReading, params: ContourTrackerParams) -> float:
+    """|F| read off the elbow's torque at the contact's place and direction kept so far (the
+    force loop's reading, `force_from_joint_torque_n`), or the estimator's |F| where none is kept
+    or the lever is too short. Whether the torques are too small to place the contact anew is
+    judged by it, not by the estimator's |F|: that one comes with its own place, and from torques
+    a few times their noise the torque ratio puts the place anywhere along the forearm (0.03 to
+    0.24 m within 0.2 s, at 0.25 N on a log), and |F| = tau_4 / lever with it, 0.8-1.6 N."""
+    if state.distance_m <= 0 or np.linalg.norm(state.push) == 0:
+        return reading.force_n
+    g = contact_normal_in_joint_space(reading.forearm_jacobian(state.distance_m), state.push) * params.moving_joints
+    force = force_from_joint_torque_n(reading.external_torque_nm, g, params.probe_joint)
+    return reading.force_n if force is None else force
 
 
 # The stages that step (reached and fault hold).

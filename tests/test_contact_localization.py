@@ -217,25 +217,73 @@ def test_locator_keeps_the_first_touch_and_the_release_after_sliding(model):
 
 
 def test_offset_noise_over_the_turn_between_paired_lines():
-    """Why lines are paired 2 degrees apart: two lines through a vertex, the second moved 0.5 mm
-    along its normal (the indentation's jitter), meet 0.5 mm / sin(turn) along the first from the
-    vertex: 57.3 mm for 0.5 degrees, 14.3 mm for 2. `partner_line` picks, for an axis at 3
-    degrees, the latest stored line at least 2 degrees from it: the one at 1 degree."""
-    from tactile_drake.systems.line_contact_locator import partner_line, surface_point_from_lines
-
-    vertex = np.array([0.25, 0.0, -0.28])
-
-    def line(angle_deg, offset_m=0.0):
-        a = np.radians(angle_deg)
-        u, n = np.array([np.cos(a), 0.0, np.sin(a)]), np.array([-np.sin(a), 0.0, np.cos(a)])
-        return vertex - 0.1 * u + offset_m * n, u
+    """Why points come from the lines of a window of turn: two lines through a vertex, the second
+    moved 0.5 mm along its normal (the indentation's jitter), meet 0.5 mm / sin(turn) along the
+    first from the vertex: 57.3 mm for 0.5 degrees, 14.3 mm for 2."""
+    from tactile_drake.systems.line_contact_locator import surface_point_from_lines
 
     for turn_deg, along_mm in ((0.5, 57.3), (2.0, 14.33)):
-        point = surface_point_from_lines(line(0.0), line(turn_deg, 0.0005), length_m=0.241)
-        assert np.linalg.norm(point - vertex) * 1e3 == pytest.approx(along_mm, rel=2e-3)
-    stored = [line(a) for a in (0.0, 0.5, 1.0, 1.5, 2.0, 2.5)]
-    assert partner_line(stored, line(3.0)[1], np.radians(2.0)) is stored[2]
-    assert partner_line(stored[3:], line(3.0)[1], np.radians(2.0)) is None
+        point = surface_point_from_lines(_line_through(VERTEX, 0.0), _line_through(VERTEX, turn_deg, 0.0005), length_m=0.241)
+        assert np.linalg.norm(point - VERTEX) * 1e3 == pytest.approx(along_mm, rel=2e-3)
+
+
+VERTEX = np.array([0.25, 0.0, -0.28])
+
+
+def _line_through(point, angle_deg, offset_m=0.0):
+    """A line in the x-z plane at `angle_deg`, through `point` moved `offset_m` along its normal,
+    starting 0.1 m before it (a surface line: origin, axis)."""
+    a = np.radians(angle_deg)
+    u, n = np.array([np.cos(a), 0.0, np.sin(a)]), np.array([-np.sin(a), 0.0, np.cos(a)])
+    return point - 0.1 * u + offset_m * n, u
+
+
+def test_meeting_point_of_lines():
+    """Lines that meet give their point and no gap; three tangents of a circle of radius 0.1
+    (the lines n . x = 0.1 at -4, 0 and 4 degrees) meet 0.1 (1 + <phi^2> / 2) from the centre on
+    the middle one's normal, by hand 0.1 (1 + 0.0032487 / 2); parallel lines give None."""
+    from tactile_drake.contact_localization import meeting_point_of_lines
+
+    lines = [_line_through(VERTEX, a) for a in (0.0, 3.0, 7.0)]
+    point, gap = meeting_point_of_lines([p for p, _ in lines], [u for _, u in lines])
+    np.testing.assert_allclose(point, VERTEX, atol=1e-12)
+    assert gap == pytest.approx(0.0, abs=1e-12)
+    origins, axes = [], []
+    for phi in np.radians([-4.0, 0.0, 4.0]):
+        normal, tangent = np.array([np.sin(phi), 0.0, np.cos(phi)]), np.array([np.cos(phi), 0.0, -np.sin(phi)])
+        origins.append(0.1 * normal - 0.05 * tangent)
+        axes.append(tangent)
+    point, _ = meeting_point_of_lines(origins, axes)
+    mean_square = 2 * np.radians(4.0) ** 2 / 3  # of -4, 0, 4 degrees
+    # n . x = 0.1 for each: z cos(phi) = 0.1, least squares z = 0.1 sum cos / sum cos^2
+    cosines = np.cos(np.radians([-4.0, 0.0, 4.0]))
+    assert point[2] == pytest.approx(0.1 * cosines.sum() / (cosines**2).sum(), rel=1e-12)
+    assert point[2] == pytest.approx(0.1 * (1 + mean_square / 2), rel=1e-5)
+    assert point[0] == pytest.approx(0.0, abs=1e-12)
+    assert meeting_point_of_lines([[0, 0, 0], [0, 0, 1]], [[1, 0, 0], [1, 0, 0]]) is None
+
+
+def test_window_of_lines_over_a_vertex_averages_the_jitter():
+    """Over a vertex, lines every 0.5 degrees with a 0.5 mm jitter of their offsets: the window's
+    point (16 lines over 8 degrees) lies within a few millimetres of the vertex, where pairs 2
+    degrees apart scatter by about 20 mm (41 sigma); lines spanning less than the pair's turn give
+    no point, and lines that turn about the elbow (a press) meet at the joint: none."""
+    from tactile_drake.systems.line_contact_locator import surface_point_from_lines, surface_point_from_window
+
+    rng = np.random.default_rng(3)
+    window_errors, pair_errors = [], []
+    for _ in range(200):
+        lines = [_line_through(VERTEX, a, rng.normal(0.0, 0.0005)) for a in np.arange(0.0, 8.01, 0.5)]
+        window_errors.append(np.linalg.norm(surface_point_from_window(lines, 0.241) - VERTEX))
+        pair = surface_point_from_lines(lines[-5], lines[-1], 0.241)
+        if pair is not None:
+            pair_errors.append(np.linalg.norm(pair - VERTEX))
+    assert np.sqrt(np.mean(np.square(window_errors))) < 0.005
+    assert np.sqrt(np.mean(np.square(pair_errors))) > 3 * np.sqrt(np.mean(np.square(window_errors)))
+    assert surface_point_from_window([_line_through(VERTEX, a) for a in (0.0, 1.0, 2.0, 3.0)], 0.241) is None
+    elbow = np.zeros(3)
+    swing = [(elbow, np.array([np.cos(a), 0.0, np.sin(a)])) for a in np.radians(np.arange(0.0, 8.01, 0.5))]
+    assert surface_point_from_window(swing, 0.241) is None
 
 
 @pytest.mark.parametrize("d_true", [-0.03, 0.0, 0.013, 0.05, 0.12, 0.19, 0.241, 0.27])

@@ -7,16 +7,22 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from tactile_drake.arm_model import ArmModel
-from tactile_drake.contact_localization import line_intersection
+from tactile_drake.contact_localization import line_intersection, meeting_point_of_lines
 from tactile_drake.systems.abstract_state import AppendOnlyRows, ReplacedEntries
 
 # A point every this much of the forearm's turn.
 MIN_TURN_RAD = np.radians(0.5)
-# Each point is where a line meets the latest earlier one at least this far turned from it: the
-# error along the line is the lines' offset noise over this angle (the indentation from the
-# estimator's force jitters by ~0.5 mm, which over 0.5 deg is 57 mm along the forearm).
-PAIR_TURN_RAD = np.radians(2.0)
-# Lines kept to pair with (the last is the latest stored).
+# Each point is where the lines of the last WINDOW_TURN_RAD of the forearm's turn meet best
+# (`meeting_point_of_lines`), once they span at least PAIR_TURN_RAD: the error along the line is
+# the lines' offset noise over their turn (the indentation from the estimator's force jitters by
+# ~0.5 mm, which between two lines 0.5 deg apart is 57 mm along the forearm, 2 deg apart 14 mm;
+# 16 lines over 8 deg, 3 mm). Over a vertex every line passes through it and that error is the
+# point's distance from the outline (the 45-degree faces of a box on its edge: 0.7 of it). On a
+# round outline of radius R the lines' meeting lies outside it by about R Phi^2 / 24 for a
+# window Phi: 0.08 mm at R = 0.1 m and 8 deg.
+PAIR_TURN_RAD = np.radians(4.0)
+WINDOW_TURN_RAD = np.radians(8.0)
+# Lines kept to meet (the last is the latest stored).
 LINE_HISTORY = 32
 # Intersections nearer the elbow than this are the joint itself, not a contact.
 MIN_DISTANCE_FROM_JOINT_M = 0.02
@@ -58,6 +64,26 @@ def tip_surface_point(tip_centre, push_direction, radius_m, indentation_m=0.0):
     return np.asarray(tip_centre, dtype=float) - (radius_m - indentation_m) * push / np.linalg.norm(push)
 
 
+def surface_point_from_window(lines: list, length_m, pair_turn_rad: float = PAIR_TURN_RAD, window_turn_rad: float = WINDOW_TURN_RAD, max_gap_m=0.005):
+    """Seed 000 III-C, over a window: the point where the `surface_line`s (oldest first, the last
+    the newest) within `window_turn_rad` of the newest one's axis meet best
+    (`meeting_point_of_lines`), if they span at least `pair_turn_rad` of turn. None for lines
+    that meet no better than `max_gap_m` (their root mean square distance from the point), or
+    meet off the newest line's forearm (nearer the elbow than MIN_DISTANCE_FROM_JOINT_M: lines
+    that turn about the elbow, a swing or a press, meet at the joint)."""
+    origin, axis = lines[-1]
+    window = [line for line in lines if turn_rad(line[1], axis) <= window_turn_rad]
+    if max(turn_rad(line[1], axis) for line in window) < pair_turn_rad:
+        return None
+    met = meeting_point_of_lines([line[0] for line in window], [line[1] for line in window])
+    if met is None or met[1] > max_gap_m:
+        return None
+    point, _ = met
+    if not MIN_DISTANCE_FROM_JOINT_M <= (point - origin) @ axis <= length_m:
+        return None
+    return point
+
+
 def surface_point_from_lines(line_a, line_b, length_m, max_gap_m=0.005):
     """Seed 000 III-C: while the forearm moves along an object, its successive lines meet at the
     contact (the forearm rolls round it). `line_a` and `line_b` are `surface_line`s, each starting
@@ -82,20 +108,11 @@ def turn_rad(axis_a, axis_b) -> float:
     return float(np.arccos(np.clip(axis_a @ axis_b, -1.0, 1.0)))
 
 
-def partner_line(lines: list, axis, pair_turn_rad: float):
-    """The latest of `lines` (surface lines, oldest first) whose axis is turned at least
-    `pair_turn_rad` from `axis`, or None."""
-    for line in reversed(lines):
-        if turn_rad(line[1], axis) >= pair_turn_rad:
-            return line
-    return None
-
-
 class LineContactLocator(LeafSystem):
     """Collects contact points while the arm moves along an object: every time the forearm has
-    turned by `min_turn_rad` (MIN_TURN_RAD unless given) since the last stored line, the new line
-    meets the latest stored one at least `pair_turn_rad` (PAIR_TURN_RAD) from it, and where they
-    meet is a point (`surface_point_from_lines` of the two `surface_line`s). The lines come from
+    turned by `min_turn_rad` (MIN_TURN_RAD unless given) since the last stored line, the stored
+    `surface_line`s within `window_turn_rad` (WINDOW_TURN_RAD) of the new one, once they span
+    `pair_turn_rad` (PAIR_TURN_RAD), meet at a point (`surface_point_from_window`). The lines come from
     the model's kinematics at the observer's link angles (seed 000 eqs. 7-8). Sees
     encoder-derived angles only.
 
@@ -121,10 +138,11 @@ class LineContactLocator(LeafSystem):
             Zeros until found.
     """
 
-    def __init__(self, arm_model: ArmModel, period_s: float = 0.001, min_turn_rad: float = MIN_TURN_RAD, pair_turn_rad: float = PAIR_TURN_RAD):
+    def __init__(self, arm_model: ArmModel, period_s: float = 0.001, min_turn_rad: float = MIN_TURN_RAD, pair_turn_rad: float = PAIR_TURN_RAD, window_turn_rad: float = WINDOW_TURN_RAD):
         super().__init__()
         self._min_turn_rad = min_turn_rad
         self._pair_turn_rad = max(pair_turn_rad, min_turn_rad)
+        self._window_turn_rad = max(window_turn_rad, self._pair_turn_rad)
         n = arm_model.arm.num_joints
         self._model = arm_model
         self._radius = arm_model.arm.params.forearm_radius_m
@@ -171,10 +189,10 @@ class LineContactLocator(LeafSystem):
         if not memory["lines"]:
             memory["lines"] = [line]
         elif turn_rad(memory["lines"][-1][1], axis) >= self._min_turn_rad:
-            point = surface_point_from_lines(partner_line(memory["lines"], axis, self._pair_turn_rad), line, self._length)
+            memory["lines"] = (memory["lines"] + [line])[-LINE_HISTORY:]
+            point = surface_point_from_window(memory["lines"], self._length, self._pair_turn_rad, self._window_turn_rad)
             if point is not None and not memory["points"].full:
                 memory["points"] = memory["points"].append((context.get_time(), *point))
-            memory["lines"] = (memory["lines"] + [line])[-LINE_HISTORY:]
         state.get_mutable_abstract_state(0).set_value(memory)
 
     def _add_tip_point(self, context, memory, tip, push, indentation):

@@ -42,7 +42,7 @@ from tactile_drake.station import (
 from tactile_drake.systems.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
 from tactile_drake.systems.contour_tracker import BACK_OFF, BLOCKED, FAULT, FOLLOW, PROBE, REACHED, STAGE_NAMES, ContourTracker, ContourTrackerParams
 from tactile_drake.systems.joint_impedance_controller import JointImpedanceController
-from tactile_drake.systems.line_contact_locator import POINT
+from tactile_drake.systems.line_contact_locator import PAIR_TURN_RAD, POINT
 from tactile_drake.tasks import Task
 
 
@@ -69,16 +69,38 @@ def avoidance_success(summary: dict):
     """Whether an avoidance did its job, from its summary: reached after touching, with the
     fitted contour and the raw points within SURFACE_TOLERANCE_M of the surface; or blocked by
     its upper arm and holding off with no more than the set force and BLOCKED_HOLD_MARGIN_N.
-    None where the arm never touched anything (nothing was avoided); False otherwise."""
+    None where the arm never touched anything (nothing was avoided); False otherwise.
+
+    A reach that only brushed past the object (`avoidance_outcome`) has no outline to score: it
+    succeeds by reaching; the sweep report counts such runs apart, by their outcome."""
     outcome = summary["avoidance_outcome"]
     if outcome == "untouched":
         return None
+    if outcome == "brushed_past":
+        return True
     if outcome == "reached":
         errors = (summary.get("contour_error_max_m"), summary.get("contour_raw_error_max_m"), summary.get("contact_points_error_max_m"))
         return all(e is not None and e <= SURFACE_TOLERANCE_M for e in errors)
     if outcome == "blocked" and summary["target_blocked_by"] == "upper_arm":
         return summary["final_contact_force_n"] <= summary["contact_force_setpoint_n"] + BLOCKED_HOLD_MARGIN_N
     return False
+
+
+def holding_turn_deg(model: ArmModel, link_angles_rad, holding) -> float:
+    """How far the forearm turned, in degrees, over the samples where `holding` (the force loop
+    holding the object): the angles between the forearm's axes at successive such samples."""
+    index = np.flatnonzero(holding)
+    if len(index) < 2:
+        return 0.0
+    index = index[:: max(1, len(index) // 500)]  # every few ms is enough for a turn of degrees
+    axes = []
+    for i in index:
+        elbow, tip = model.forearm_line_m(link_angles_rad[i])
+        axes.append((tip - elbow) / np.linalg.norm(tip - elbow))
+    axes = np.asarray(axes)
+    consecutive = np.diff(index) == np.diff(index).min()  # across a gap in the holding, no turn
+    cosines = np.clip(np.sum(axes[1:] * axes[:-1], axis=1), -1.0, 1.0)
+    return float(np.degrees(np.arccos(cosines[consecutive]).sum()))
 
 
 def avoidance_outcome(stage, fault_detected: bool, target_reached: bool, noticed: bool) -> tuple:
@@ -91,6 +113,10 @@ def avoidance_outcome(stage, fault_detected: bool, target_reached: bool, noticed
                  every sensor healthy (`force_limit`: the arm stops rather than press on);
     reached      the target reached after the arm met the obstacle (`noticed`: its contact
                  flag took the tracker out of free motion);
+    brushed_past reached so, but the force loop held the object over less of the forearm's turn
+                 than the lines of one contact point span (PAIR_TURN_RAD) and no point was made:
+                 the target's way left the object at once, and there is no outline to trace
+                 (the summary sets it from `reached`, `holding_turn_deg` and the points);
     untouched    the target reached without the arm noticing a contact: the obstacle was not in
                  the way, or grazed under the detection threshold (`max_contact_force_n` says);
     not_reached  none of these: the run ended, or timed out, short of the target.
@@ -299,9 +325,12 @@ def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict,
     error = float(np.linalg.norm(final_tip - target_tip))
     following = (stage == FOLLOW) & (force > 0)
     holding = following & (log["holding"][:, 0] > 0)
+    summary["holding_turn_deg"] = holding_turn_deg(model, log["plant_state"][:, station.arm.link_q], holding)
     reached = bool(error <= scenario.avoidance.target_tolerance_m)
     noticed = bool(np.isin(stage, (BACK_OFF, PROBE, FOLLOW, BLOCKED, FAULT)).any())
     outcome, blocked_by = avoidance_outcome(stage, summary["fault_detected"] is not None, reached, noticed)
+    if outcome == "reached" and not len(points) and summary["holding_turn_deg"] < np.degrees(PAIR_TURN_RAD):
+        outcome = "brushed_past"
     if status == "ok" and outcome in ("fault_stop", "blocked"):
         summary["status"] = outcome
     summary.update(
