@@ -9,7 +9,7 @@ and the comparison figure; with --images, also the README's figures under exampl
 
     python examples/extended_impedance.py [--json] [--meshcat] [--hydroelastic] [--images]
 
---json prints only the issue's figures as one JSON object.
+--json prints only the task's figures as one JSON object.
 """
 
 import argparse
@@ -93,7 +93,7 @@ def comparison_figure(results: dict, path: Path) -> Path:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--json", action="store_true", help="print the issue's figures as one JSON object")
+    parser.add_argument("--json", action="store_true", help="print the task's figures as one JSON object")
     parser.add_argument("--meshcat", action="store_true", help="show the IDIC run live in Meshcat (the URL is printed)")
     parser.add_argument("--hydroelastic", action="store_true", help="also run the hydroelastic wall")
     parser.add_argument("--images", action="store_true", help="copy the figures to examples/images/")
@@ -116,7 +116,7 @@ def main(argv=None) -> int:
 
 
 def report(results: dict, out: Path, images: bool, as_json: bool) -> int:
-    """The issue's figures, comparison.json, the comparison figure and (with `images`) the
+    """The task's figures, comparison.json, the comparison figure and (with `images`) the
     README's figures, from the runs' results (each with .summary and .log)."""
     h, i = results["idic"].summary, results["w_identity"].summary
     figures = {

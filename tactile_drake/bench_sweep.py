@@ -1,6 +1,6 @@
 """`tactile-drake bench sweep`: the same sweep of independent runs (the press, one run per noise
 seed) on a pool of 1 and of 2 workers, side by side in one call: the wall times, their ratio
-(the issue's goal: at most 0.6 on two cores), whether the two tables are the same bytes, and the
+(the goal: at most 0.6 on two cores), whether the two tables are the same bytes, and the
 runs' CPU time over their wall time (`cpu_share`: near 1 when each worker had its core). Each
 wall time counts everything a user waits for: the workers' start, every run, the table after each.
 Nothing here is a timed test."""

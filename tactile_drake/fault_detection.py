@@ -1,4 +1,4 @@
-"""How a controller notices a failing sensor from what it has (issue 17, item 2), as plain
+"""How a controller notices a failing sensor from what it has, as plain
 functions: its encoder angles, its measured torques and its own motor commands. Nothing here
 knows which fault was injected, nor the plant's state or contacts.
 

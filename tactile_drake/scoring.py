@@ -39,7 +39,7 @@ SUMMARY_KEYS = (
     "contact_force_setpoint_n",
     "rms_tracking_error_m",
     "status",
-    # The fault monitor's (issue 17): the kind it saw and when, null where it saw none or the
+    # The fault monitor's: the kind it saw and when, null where it saw none or the
     # task has no monitor.
     "fault_detected",
     "fault_detected_time_s",

@@ -1,4 +1,4 @@
-"""What a sensor fault does to a reading (issue 17, item 2), as plain functions of one sample.
+"""What a sensor fault does to a reading, as plain functions of one sample.
 
 Each fault acts from its start time `start_s` to the end of the run on one joint's channel: the
 torque sensor's reading, or (encoder_stop) the motor encoder's angle. `held` is the faulty

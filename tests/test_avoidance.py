@@ -1,9 +1,9 @@
 """Tactile obstacle avoidance end to end (seed 000 section IV), against the truth.
 
-Tolerances are those of issue 4 for (a) and (b): the tip within 1 cm of the target, the contact
+Tolerances for (a) and (b): the tip within 1 cm of the target, the contact
 force never over 10 N and its mean while following within 25 % of the set value, the B-spline
 contour of the traced arc within 5 mm of the true surface, a box's vertex within 1 cm. The same
-hold for (c), the table top, and (d), the reach into a box, where the issue sets none.
+hold for (c), the table top, and (d), the reach into a box, alike.
 """
 
 import functools
@@ -14,7 +14,7 @@ import pytest
 
 from tactile_drake.runner import run
 from tactile_drake.scoring import SUMMARY_KEYS
-from tactile_drake.scenario import load_scenario
+from tactile_drake.scenario import CustomMaterial, load_scenario
 
 from conftest import ROOT, full_tier_except
 
@@ -130,7 +130,7 @@ ROBUSTNESS = [("cylinder", m) for m in ("sponge", "wood", "aluminium")] + [("box
 @pytest.mark.parametrize("variation", sorted(VARIATIONS))
 @pytest.mark.parametrize("shape, material", ROBUSTNESS)
 def test_moved_and_resized_obstacle(shape, material, variation, out_dir):
-    """The issue's +-30 % in position and size, with no retuning: reached, force held, the
+    """+-30 % in position and size, with no retuning: reached, force held, the
     outline traced within 5 mm, the box's vertex within 1 cm where the touch lines meet."""
     (fx, fz), scale = VARIATIONS[variation]
     half = HALF_SIZE_M[shape]
@@ -193,7 +193,7 @@ def test_table_top(material, out_dir):
 # and 4.2 N on aluminium (the impact of the approach at 6 deg/s).
 @pytest.mark.parametrize("material", full_tier_except(("sponge", "wood", "aluminium"), "wood"))
 def test_first_contact_on_the_upper_arm_blocks_the_target(material, out_dir):
-    """Issue 4: a thin log under the upper arm. The shoulder feels it and the elbow does not:
+    """A thin log under the upper arm. The shoulder feels it and the elbow does not:
     the tracker recognises the upper arm, turns the shoulder off the log and holds, the force
     kept small, and reports the target blocked rather than pushing on or faulting."""
     scenario = load_scenario(SCENARIOS / "avoid_upper_arm.yaml")
@@ -222,3 +222,23 @@ def test_a_long_reach_in_free_space_raises_no_phantom_contact(tmp_path):
     summary = run(scenario, tmp_path, progress=False, plots=False).summary
     assert summary["stages_reached"] == ["free"]
     assert summary["first_contact_time_s"] is None
+
+
+def test_a_log_the_target_leaves_at_once_is_brushed_past(tmp_path):
+    """A log (radius 80 mm, 8.7 kN/m, 1.6 k_r at the contact) placed where the target's way leaves
+    it within 3 degrees of the forearm's turn after the probe (a draw of the robustness study).
+    The force loop holds it at the set force while it is in the way: the motion along it was not
+    paced by the force, |F| fell from 2.9 to 0.2 N within 0.5 s (mean 0.8 N), and the torque
+    ratio of so faint a contact put it anywhere on the forearm. Then the target: brushed past,
+    no outline to trace, a success."""
+    scenario = load_scenario(SCENARIOS / "avoid_cylinder.yaml")
+    log = scenario.objects[0]
+    log.size_m = [0.0795, log.size_m[1]]
+    log.position_m = [0.2413, 0.0, -0.3844]
+    log.material = CustomMaterial(8682.9)
+    summary = run(scenario, tmp_path, progress=False, plots=False).summary
+    assert summary["avoidance_outcome"] == "brushed_past" and summary["avoidance_success"] is True
+    assert summary["final_position_error_m"] <= 0.01 and summary["max_contact_force_n"] <= 10.0
+    assert summary["holding_turn_deg"] < 4.0 and not summary["contact_points_estimated_m"]
+    setpoint = summary["contact_force_setpoint_n"]
+    assert abs(summary["mean_holding_force_n"] - setpoint) <= 0.25 * setpoint

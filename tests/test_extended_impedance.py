@@ -1,6 +1,6 @@
 """Seed 002's systems inside small diagrams, and the task end to end against the truth.
 
-Tolerances (the issue's Done-when): free-motion tip RMS error <= 0.2 mm; the dwell's measured
+Tolerances: free-motion tip RMS error <= 0.2 mm; the dwell's measured
 force within 3 % of K_d K_e (x_d - x_wall) / (K_d + alpha K_e); halving the plant step changes
 the steady force by <= 1 % (full tier); the W = I null-motion jump at impact several times W = H's,
 W = H's own jump shrinking with the control period as a sample-and-hold's does (full tier).

@@ -1,4 +1,4 @@
-"""Each sensor fault of issue 17 (item 2) on the tactile avoidance task, end to end: the shipped
+"""Each sensor fault on the tactile avoidance task, end to end: the shipped
 wooden log (examples/scenarios/avoid_cylinder.yaml), the fault injected on the elbow at 7.5 s,
 while the probe presses the forearm into the log at 3 deg/s with its stiff impedance (the force
 at 0.8 N and rising to 3 N). The fault monitor must name the fault after it begins, the

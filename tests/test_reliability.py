@@ -1,4 +1,4 @@
-"""Reliability (issue 17, first part): files that are not scenarios end in one line and exit 2;
+"""Reliability: files that are not scenarios end in one line and exit 2;
 SIGINT and SIGTERM end a run with its summary (status interrupted) and its log; results are
 written atomically; the same seed gives the same summary in two processes, another seed not."""
 

@@ -1,4 +1,4 @@
-"""Sensor faults (issue 17, item 2), piece by piece: what each fault does to a reading and what
+"""Sensor faults, piece by piece: what each fault does to a reading and what
 the monitor's formulas give, against hand-worked numbers; the injection block and the monitor
 each in a small diagram; the scenario's `faults:` section and its errors. The faults end to end,
 on the avoidance task, are in test_fault_stop.py."""

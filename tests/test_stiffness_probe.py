@@ -75,13 +75,13 @@ def test_probe_along_the_forearm_and_custom_stiffness(tmp_path, distance_m, mate
 
 # Not sponge: its post wraps round the forearm by a centimetre at 2 N, and the slow settling of
 # that push moves the lines' meeting by its change over a 1 degree turn: 19 mm at first, then
-# 4.6-7 mm (issue 3 stays open on it).
+# 4.6-7 mm (left as it is: the rubber sponge is the softest post tested here).
 @pytest.mark.parametrize("material", full_tier_except(["rubber_sponge", "wood", "aluminium"], "wood"))
 def test_slide_along_the_post_finds_the_contact_where_the_lines_meet(tmp_path, material):
     """After the estimate the shoulder moves on at 1.5 deg/s, less the part that would press the
     post in or lift off it (the elbow turns with it), while the elbow trims the push to 2 N: the
     forearm rolls over the post and successive forearm lines meet at the contact (seed 000
-    III-C, method (a)). Each point against the true contact then, within the issue's 5 mm
+    III-C, method (a)). Each point against the true contact then, within 5 mm
     (measured: 0.5-0.8 mm on the stiff posts, 3.7 mm on rubber sponge)."""
     scenario = load_scenario(PROBE)
     scenario.objects[0].material = material

@@ -1,4 +1,4 @@
-"""Sweeps (issue 18): the sweep file's expansion against hand-written runs; bad files end in one
+"""Sweeps: the sweep file's expansion against hand-written runs; bad files end in one
 line and exit 2; the same small sweep gives the same table bytes on a process pool and on a Dask
 LocalCluster; a failed run is recorded and the sweep goes on; an interrupted sweep's rerun runs
 only the missing runs; the report draws what the table has."""

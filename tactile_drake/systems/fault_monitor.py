@@ -45,7 +45,7 @@ def fault_detection_params(arm_model: ArmModel, sensor: TorqueSensorModel, perio
 
 
 class FaultMonitor(DiscreteBlocksSystem):
-    """The sensor fault monitor of an elastic-joint arm (issue 17): every sample it checks each
+    """The sensor fault monitor of an elastic-joint arm: every sample it checks each
     joint's torque reading and motor encoder for the signatures of a broken channel and against
     the motor's own dynamics under its command (`tactile_drake/fault_detection.py`), and latches
     the first fault it sees: its kind, its joint and when. It sees only what a real controller

@@ -196,7 +196,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         builder.Connect(external, system.GetInputPort("external_torque_nm"))
         builder.Connect(link_angles, system.GetInputPort("link_angles_rad"))
     # The arm moves at several degrees per second: the momentum observer's flag does not mistake
-    # its accelerations for contact, where the gravity observer's does (issue 3's benchmark). Its
+    # its accelerations for contact, where the gravity observer's does (`tactile-drake bench`). Its
     # torque estimate lags by 1/K = 40 ms, which the force loop and the impedance cannot take.
     builder.Connect(momentum_observer.GetOutputPort("contact"), tracker.GetInputPort("contact"))
     builder.Connect(tracker.GetOutputPort("measure"), estimator.GetInputPort("measure"))
