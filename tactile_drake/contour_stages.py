@@ -67,9 +67,10 @@ from tactile_drake.contour_following import (
 from tactile_drake.joint_impedance import stiffness_for_class
 from tactile_drake.vector3 import cross
 
-# The stages, in the order a run passes them (blocked: the upper arm met the object).
-FREE, BACK_OFF, PROBE, FOLLOW, REACHED, FAULT, BLOCKED = range(7)
-STAGE_NAMES = ("free", "back_off", "probe", "follow", "reached", "fault", "blocked")
+# The stages, in the order a run passes them (blocked: the upper arm met the object; led_away:
+# the outline led the arm away from its target).
+FREE, BACK_OFF, PROBE, FOLLOW, REACHED, FAULT, BLOCKED, LED_AWAY = range(8)
+STAGE_NAMES = ("free", "back_off", "probe", "follow", "reached", "fault", "blocked", "led_away")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -139,12 +140,16 @@ class ContourTrackerParams:
     # with this share of the nominal joint stiffness: it gives way, and pushes nothing further.
     fault_stiffness_ratio: float = 0.1
     target_tolerance_rad: float = 0.01  # desired and measured angles this near the target: reached
+    # Following ends in led_away where the desired angles have come this much further from the
+    # target (joint-space norm) than the nearest they came while following: the outline leads
+    # away from the target, which a bug algorithm's kept heading would follow round for ever.
+    lead_away_rad: float = np.radians(20.0)
 
 
 def task_finished(stage: int, since_s: float, time_s: float, clear_s: float) -> bool:
-    """Whether the avoidance is over: reached, fault-stopped, or blocked with the flag down for
-    `clear_s` (since `since_s`, -1 while it is up), the upper arm turned off the object."""
-    return stage in (REACHED, FAULT) or (stage == BLOCKED and since_s >= 0 and time_s - since_s >= clear_s)
+    """Whether the avoidance is over: reached, fault-stopped, led away, or blocked with the flag
+    down for `clear_s` (since `since_s`, -1 while it is up), the upper arm turned off the object."""
+    return stage in (REACHED, FAULT, LED_AWAY) or (stage == BLOCKED and since_s >= 0 and time_s - since_s >= clear_s)
 
 
 @dataclasses.dataclass
@@ -175,6 +180,8 @@ class TrackerState:
     # follow: |F| through the contact direction's lag (normal_time_constant_s), for the release
     force_lagged_n: float = 0.0
     indentation_m: float = 0.0  # how far the surface is pressed in (0 before the estimate)
+    # follow: the nearest the desired angles came to the target while following (0: not yet)
+    closest_to_target_rad: float = 0.0
 
     @classmethod
     def at_start(cls, start_angles_rad, nominal_stiffness_nm_per_rad) -> "TrackerState":
@@ -389,7 +396,9 @@ def probe_step(state: TrackerState, reading: TrackerReading, params: ContourTrac
 def follow_step(state: TrackerState, reading: TrackerReading, params: ContourTrackerParams, T: float) -> StepResult:
     """follow: the stiffness the class's (blended from the probe's); while the flag is up and the
     arm touches, or touched less than `release_s` ago, along the outline (`along_outline`), the
-    heading kept after `heading_after_s`; not touched for `release_s`: to free.
+    heading kept after `heading_after_s`; not touched for `release_s`: to free. Where the desired
+    angles have come `lead_away_rad` further from the target than the nearest they came while
+    following: to led_away, which holds where it is (the target is blocked).
 
     Touching is |F|, read off the elbow as the force loop reads it, through the same lag as the
     contact's direction (`normal_time_constant_s`) over the release fraction: the torques carry
@@ -406,9 +415,13 @@ def follow_step(state: TrackerState, reading: TrackerReading, params: ContourTra
     is_touching = reading.contact and lagged >= p.release_force_fraction * p.force_setpoint_n
     if reading.contact and (is_touching or t - state.since_s < p.release_s):
         since = t if is_touching else state.since_s
+        distance = float(np.linalg.norm(state.desired_rad - p.target_rad))
+        closest = distance if state.closest_to_target_rad <= 0.0 else min(state.closest_to_target_rad, distance)
+        if distance > closest + p.lead_away_rad:  # the outline leads away: hold here
+            return _result(LED_AWAY, state.replace(since_s=since, stiffness_nm_per_rad=stiffness), reading)
         heading = state.rate_rad_per_s if t - state.follow_start_s >= p.heading_after_s else None
         wanted, correction, force, kept = along_outline(state, reading, params, T, stiffness, heading, force)
-        return StepResult(FOLLOW, state.replace(since_s=since, stiffness_nm_per_rad=stiffness, **kept), wanted, correction, force)
+        return StepResult(FOLLOW, state.replace(since_s=since, stiffness_nm_per_rad=stiffness, closest_to_target_rad=closest, **kept), wanted, correction, force)
     stage = FREE if t - state.since_s >= p.release_s else FOLLOW
     return _result(stage, state.replace(stiffness_nm_per_rad=stiffness), reading)
 

@@ -90,6 +90,12 @@ def test_box_vertex(material, out_dir):
     assert summary["vertex_error_m"] <= 0.01
     if material == "sponge":  # its points trace no arc between the touch lines: a pivot
         assert summary["contour_pivot_time_s"] is not None
+        # The raw points, each where the lines of 8 degrees of turn meet best: within the error
+        # of the contact law's prior at a vertex, n = 2 where a vertex's is 3 (measured from
+        # the true depth), which through the same secant k_o (210 N/m) at the set 2 N puts the
+        # surface 27 - 18 = 9 mm short. Pairs of lines 2 degrees apart had scattered them along
+        # the forearm, 25.6 mm off.
+        assert summary["contact_points_error_max_m"] <= 0.010
 
 
 @pytest.mark.xdist_group("cylinder_wood")

@@ -406,3 +406,22 @@ def test_a_faint_contact_keeps_its_place_and_slows_the_motion_along_the_outline(
     assert step.force_n == pytest.approx(0.2, rel=1e-12)
     assert step.state.holding == 1.0
     assert np.linalg.norm(step.wanted_rad_per_s) == pytest.approx(0.1 * PARAMS.speed_rad_per_s, rel=1e-9)
+
+
+def test_an_outline_that_leads_away_from_the_target_ends_led_away():
+    """Following in touch, the nearest the desired angles came to the target 0.1 rad: with them
+    now 0.1 + 0.3 rad from it (under 0.1 + 20 degrees), still following, the nearest kept; at
+    0.1 + 0.4 rad (over), led_away, which holds (no rate) and ends the task."""
+    from tactile_drake.contour_stages import LED_AWAY, task_finished
+
+    away = TARGET + np.array([0.0, 0.0, 0.0, 1.0])
+    for distance_rad, stage in ((0.4, FOLLOW), (0.5, LED_AWAY)):
+        following = start(since_s=2.0, follow_start_s=1.0, probe_end_s=1.0, force_lagged_n=2.0, closest_to_target_rad=0.1)
+        following = following.replace(desired_rad=TARGET + distance_rad * (away - TARGET))
+        step = follow_step(following, reading(t=2.01, contact=True, force_n=2.0, estimate=known_estimate(), external=(-0.5, 0.0, 0.0, -0.2)), PARAMS, T)
+        assert step.stage == stage
+        if stage == FOLLOW:
+            assert step.state.closest_to_target_rad == pytest.approx(0.1)
+    assert np.all(step.wanted_rad_per_s == 0.0)
+    tick = tracker_tick(LED_AWAY, step.state, reading(t=2.02, contact=True, force_n=2.0, estimate=known_estimate()), PARAMS, T)
+    assert tick.stage == LED_AWAY and tick.finished and task_finished(LED_AWAY, 2.0, 2.02, PARAMS.back_off_clear_s)

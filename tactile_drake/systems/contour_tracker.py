@@ -7,7 +7,7 @@ from tactile_drake.arm_model import ArmModel
 from tactile_drake.contact_estimation import ESTIMATE_FIELDS
 from tactile_drake.contour_stages import FREE, ContourTrackerParams, TrackerReading, TrackerState, tracker_tick
 # The stages' names, imported from here by the tasks and tests that read the tracker's stage.
-from tactile_drake.contour_stages import BACK_OFF, BLOCKED, FAULT, FOLLOW, PROBE, REACHED, STAGE_NAMES  # noqa: F401
+from tactile_drake.contour_stages import BACK_OFF, BLOCKED, FAULT, FOLLOW, LED_AWAY, PROBE, REACHED, STAGE_NAMES  # noqa: F401
 from tactile_drake.systems.discrete_blocks import DiscreteBlocksSystem
 
 # The TrackerState fields held as vectors (the others are scalars), each a state block of its name.

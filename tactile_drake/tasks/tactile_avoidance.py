@@ -40,7 +40,7 @@ from tactile_drake.station import (
     set_resting_start,
 )
 from tactile_drake.systems.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
-from tactile_drake.systems.contour_tracker import BACK_OFF, BLOCKED, FAULT, FOLLOW, PROBE, REACHED, STAGE_NAMES, ContourTracker, ContourTrackerParams
+from tactile_drake.systems.contour_tracker import BACK_OFF, BLOCKED, FAULT, FOLLOW, LED_AWAY, PROBE, REACHED, STAGE_NAMES, ContourTracker, ContourTrackerParams
 from tactile_drake.systems.joint_impedance_controller import JointImpedanceController
 from tactile_drake.systems.line_contact_locator import PAIR_TURN_RAD, POINT
 from tactile_drake.tasks import Task
@@ -68,7 +68,8 @@ BLOCKED_HOLD_MARGIN_N = 1.0
 def avoidance_success(summary: dict):
     """Whether an avoidance did its job, from its summary: reached after touching, with the
     fitted contour and the raw points within SURFACE_TOLERANCE_M of the surface; or blocked by
-    its upper arm and holding off with no more than the set force and BLOCKED_HOLD_MARGIN_N.
+    its upper arm, or led away by the outline, and holding with no more than the set force and
+    BLOCKED_HOLD_MARGIN_N.
     None where the arm never touched anything (nothing was avoided); False otherwise.
 
     A reach that only brushed past the object (`avoidance_outcome`) has no outline to score: it
@@ -81,7 +82,7 @@ def avoidance_success(summary: dict):
     if outcome == "reached":
         errors = (summary.get("contour_error_max_m"), summary.get("contour_raw_error_max_m"), summary.get("contact_points_error_max_m"))
         return all(e is not None and e <= SURFACE_TOLERANCE_M for e in errors)
-    if outcome == "blocked" and summary["target_blocked_by"] == "upper_arm":
+    if outcome == "blocked" and summary["target_blocked_by"] in ("upper_arm", "contour_leads_away"):
         return summary["final_contact_force_n"] <= summary["contact_force_setpoint_n"] + BLOCKED_HOLD_MARGIN_N
     return False
 
@@ -109,8 +110,10 @@ def avoidance_outcome(stage, fault_detected: bool, target_reached: bool, noticed
 
     fault_stop   the fault monitor judged a sensor broken (the tracker then holds, softly);
     blocked      the target cannot be reached: the first contact was on the upper arm
-                 (`upper_arm`), or the contact's torque passed the tracker's safety limit with
-                 every sensor healthy (`force_limit`: the arm stops rather than press on);
+                 (`upper_arm`), the outline led the arm away from the target
+                 (`contour_leads_away`: the tracker's led_away stage), or the contact's torque
+                 passed the tracker's safety limit with every sensor healthy (`force_limit`: the
+                 arm stops rather than press on);
     reached      the target reached after the arm met the obstacle (`noticed`: its contact
                  flag took the tracker out of free motion);
     brushed_past reached so, but the force loop held the object over less of the forearm's turn
@@ -125,6 +128,8 @@ def avoidance_outcome(stage, fault_detected: bool, target_reached: bool, noticed
         return "fault_stop", None
     if (stage == BLOCKED).any():
         return "blocked", "upper_arm"
+    if (stage == LED_AWAY).any():
+        return "blocked", "contour_leads_away"
     if (stage == FAULT).any():
         return "blocked", "force_limit"
     if target_reached:
@@ -327,7 +332,7 @@ def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict,
     holding = following & (log["holding"][:, 0] > 0)
     summary["holding_turn_deg"] = holding_turn_deg(model, log["plant_state"][:, station.arm.link_q], holding)
     reached = bool(error <= scenario.avoidance.target_tolerance_m)
-    noticed = bool(np.isin(stage, (BACK_OFF, PROBE, FOLLOW, BLOCKED, FAULT)).any())
+    noticed = bool(np.isin(stage, (BACK_OFF, PROBE, FOLLOW, BLOCKED, FAULT, LED_AWAY)).any())
     outcome, blocked_by = avoidance_outcome(stage, summary["fault_detected"] is not None, reached, noticed)
     if outcome == "reached" and not len(points) and summary["holding_turn_deg"] < np.degrees(PAIR_TURN_RAD):
         outcome = "brushed_past"
