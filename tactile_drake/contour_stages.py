@@ -86,6 +86,9 @@ class ContourTrackerParams:
     start_s: float = 0.1  # hold still this long first (the observers tare)
     start_ramp_s: float = 0.5  # then ease the free motion's speed in over this long
     probe_speed_rad_per_s: float = np.radians(3.0)  # the stiffness probe's elbow speed (seed Fig. 3)
+    # The estimator measures once the probing joint's rate is within this fraction of the probe
+    # speed (`probe_settled`).
+    probe_settle_fraction: float = 0.1
     probe_joint: int = 3  # the joint that probes (the elbow)
     # The impedance while probing: stiff, so that the arm's compliance is its springs' and motor
     # loops' (the estimator's k_r model), Nm/rad.
@@ -252,6 +255,18 @@ class TickResult:
     following: bool  # following the outline in contact at a steady force (for the shape gatherer)
     force_n: float  # the force magnitude the tracker holds, N
     finished: bool  # the task is over (`task_finished`)
+
+
+def probe_settled(rate_rad_per_s, wanted_rad_per_s, params: ContourTrackerParams) -> bool:
+    """Whether the probing joint's rate has settled on the probe's (within
+    `probe_settle_fraction` of the probe speed): the probe starts from the back-off's way out at
+    the set speed, and while the rate lag turns the elbow round its inertial torques, 0.02 Nm and
+    more, are read as external (the gravity observer does not model accelerations). A contact's
+    torque levels are the window's forces times the lever, 0.026 Nm at 3 N on a lever of 9 mm: a
+    stop read as a contact near the elbow had passed them, and its estimate (4 MN/m) then left
+    the force loop too slow to let go of a stiff table (11 N)."""
+    j = params.probe_joint
+    return bool(abs(float(rate_rad_per_s[j]) - float(wanted_rad_per_s[j])) <= params.probe_settle_fraction * params.probe_speed_rad_per_s)
 
 
 def lag_fraction(period_s: float, time_constant_s: float) -> float:
@@ -548,7 +563,7 @@ def finish_tick(stage_before: int, step: StepResult, reading: TrackerReading, pa
     return TickResult(
         stage=stage,
         state=after,
-        measure=stage == PROBE,
+        measure=stage == PROBE and probe_settled(after.rate_rad_per_s, step.wanted_rad_per_s, p),
         following=stage == FOLLOW and reading.contact and steady,
         force_n=force,
         finished=task_finished(stage, state.since_s, reading.time_s, p.back_off_clear_s),

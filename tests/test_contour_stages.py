@@ -425,3 +425,15 @@ def test_an_outline_that_leads_away_from_the_target_ends_led_away():
     assert np.all(step.wanted_rad_per_s == 0.0)
     tick = tracker_tick(LED_AWAY, step.state, reading(t=2.02, contact=True, force_n=2.0, estimate=known_estimate()), PARAMS, T)
     assert tick.stage == LED_AWAY and tick.finished and task_finished(LED_AWAY, 2.0, 2.02, PARAMS.back_off_clear_s)
+
+
+def test_the_estimator_measures_once_the_probe_has_settled():
+    """Probing at -3 deg/s (the press sign -1): the desired
+    rate still +11.7 deg/s, the back-off's way out, or -2 deg/s (1 deg/s off, over the tenth of
+    the probe speed): no measuring (the turn's inertial torques read as external); at -2.9 deg/s
+    (within 0.3 deg/s of it), measuring."""
+    for rate_deg_per_s, measuring in ((11.7, False), (-2.0, False), (-2.9, True)):
+        probing = start(since_s=5.0, press_sign=-1.0, rate_rad_per_s=np.radians([0.0, 0.0, 0.0, rate_deg_per_s]))
+        tick = tracker_tick(PROBE, probing, reading(t=5.2, contact=True), PARAMS, T)
+        assert tick.stage == PROBE
+        assert tick.measure is measuring
