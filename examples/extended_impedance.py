@@ -19,11 +19,11 @@ import shutil
 import sys
 from pathlib import Path
 
-from tactile_drake.redundancy import DIAGNOSTICS
-from tactile_drake.runner import run
-from tactile_drake.scenario import load_scenario
-from tactile_drake.scoring import json_ready
-from tactile_drake.truth import TRUTH
+from tactile_drake.control.redundancy import DIAGNOSTICS
+from tactile_drake.core.scenario import load_scenario
+from tactile_drake.core.scoring import json_ready
+from tactile_drake.runs.runner import run
+from tactile_drake.world.truth import TRUTH
 
 HERE = Path(__file__).resolve().parent
 SCENARIO = HERE / "scenarios" / "extended_impedance_wall.yaml"
@@ -62,7 +62,7 @@ def comparison_figure(results: dict, path: Path) -> Path:
     """Around the impact: the null velocity error (each law's own unit-V coordinates), the
     normal force (truth) and the manipulability, for the IDIC, W = I and the plain
     operational-space controller."""
-    from tactile_drake.plotting import pyplot
+    from tactile_drake.base.plotting import pyplot
 
     plt = pyplot()
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)

@@ -16,8 +16,8 @@ import json
 import sys
 from pathlib import Path
 
-from tactile_drake.minimum_impedance_study import plot_study, run_study
-from tactile_drake.scoring import json_ready
+from tactile_drake.core.scoring import json_ready
+from tactile_drake.runs.minimum_impedance_study import plot_study, run_study
 
 HERE = Path(__file__).resolve().parent
 

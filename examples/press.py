@@ -9,8 +9,8 @@ from pathlib import Path
 
 from pydrake.geometry import Meshcat, MeshcatParams
 
-from tactile_drake.runner import run
-from tactile_drake.scenario import load_scenario
+from tactile_drake.core.scenario import load_scenario
+from tactile_drake.runs.runner import run
 
 HERE = Path(__file__).resolve().parent
 

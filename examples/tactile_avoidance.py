@@ -12,8 +12,8 @@ from pathlib import Path
 
 from pydrake.geometry import Meshcat, MeshcatParams
 
-from tactile_drake.runner import run
-from tactile_drake.scenario import load_scenario
+from tactile_drake.core.scenario import load_scenario
+from tactile_drake.runs.runner import run
 
 HERE = Path(__file__).resolve().parent
 # How the vertex was found (summary.json's vertex_method).

@@ -9,7 +9,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from tactile_drake.scenario import ScenarioError
+from tactile_drake.core.scenario import ScenarioError
 
 
 def _matplotlib_cache_exists() -> bool:
@@ -42,9 +42,9 @@ def _cmd_run(args) -> int:
 
 
 def _run(args) -> int:
-    from tactile_drake.runner import run
-    from tactile_drake.scenario import load_scenario
-    from tactile_drake.simulation import STOP_REQUEST
+    from tactile_drake.core.scenario import load_scenario
+    from tactile_drake.core.simulation import STOP_REQUEST
+    from tactile_drake.runs.runner import run
 
     scenario = load_scenario(args.scenario)
     # SIGINT (Ctrl-C) and SIGTERM end a run at the simulation's next step: the summary (status
@@ -80,7 +80,7 @@ def _interrupt(signum, frame):
 
 
 def _cmd_sweep(args) -> int:
-    from tactile_drake.sweep_runner import run_sweep
+    from tactile_drake.sweeps.sweep_runner import run_sweep
 
     if args.workers is not None and args.workers < 1:
         raise ScenarioError(f"--workers: expected at least 1, got {args.workers}")
@@ -106,7 +106,7 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_sweep_report(args) -> int:
-    from tactile_drake.sweep_report import write_report
+    from tactile_drake.sweeps.sweep_report import write_report
 
     for path in write_report(args.dir):
         print(f"wrote {path}")
@@ -115,8 +115,8 @@ def _cmd_sweep_report(args) -> int:
 
 def calibration_table() -> dict:
     """name -> (probe-measured stiffness, Table II value or None), for every library material."""
-    from tactile_drake.contact_probe import reference_block_stiffness_n_per_m
-    from tactile_drake.materials import LIBRARY, TABLE_II_STIFFNESS_N_PER_M, calibrated_pressure_gradient
+    from tactile_drake.world.contact_probe import reference_block_stiffness_n_per_m
+    from tactile_drake.world.materials import LIBRARY, TABLE_II_STIFFNESS_N_PER_M, calibrated_pressure_gradient
 
     table = {}
     for name, material in LIBRARY.items():
@@ -146,7 +146,7 @@ def _cmd_calibrate(args) -> int:
 
 
 def _cmd_diagrams(args) -> int:
-    from tactile_drake.diagrams import write_diagrams
+    from tactile_drake.runs.diagrams import write_diagrams
 
     for path in write_diagrams(args.out):
         print(f"wrote {path}")
@@ -158,7 +158,7 @@ def _cmd_bench(args) -> int:
         return _bench_observers(args)
     if args.which == "sweep":
         return _bench_sweep(args)
-    from tactile_drake.bench_tasks import MATERIALS, benchmark
+    from tactile_drake.bench.bench_tasks import MATERIALS, benchmark
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -190,9 +190,9 @@ def _cmd_bench(args) -> int:
 
 
 def _bench_observers(args) -> int:
-    from tactile_drake.bench import observer_benchmark, write_observer_benchmark
-    from tactile_drake.paths import examples_dir
-    from tactile_drake.scenario import load_scenario
+    from tactile_drake.base.paths import examples_dir
+    from tactile_drake.bench.bench_observers import observer_benchmark, write_observer_benchmark
+    from tactile_drake.core.scenario import load_scenario
 
     contact = load_scenario(examples_dir() / "scenarios" / "stiffness_probe_wood.yaml")
     rows = observer_benchmark(tuple(args.speeds), contact)
@@ -208,7 +208,7 @@ def _bench_observers(args) -> int:
 
 
 def _bench_sweep(args) -> int:
-    from tactile_drake.bench_sweep import sweep_benchmark
+    from tactile_drake.bench.bench_sweep import sweep_benchmark
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

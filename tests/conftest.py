@@ -16,8 +16,8 @@ def press_run(tmp_path_factory):
     """The demo scenario run once, with its Meshcat recording saved as HTML."""
     from pydrake.geometry import Meshcat, MeshcatParams
 
-    from tactile_drake.runner import run
-    from tactile_drake.scenario import load_scenario
+    from tactile_drake.core.scenario import load_scenario
+    from tactile_drake.runs.runner import run
 
     out = tmp_path_factory.mktemp("press")
     meshcat = Meshcat(MeshcatParams(host="localhost"))

@@ -6,7 +6,7 @@ import copy
 import numpy as np
 import pytest
 
-from tactile_drake.systems.abstract_state import AppendOnlyRows, ReplacedEntries
+from tactile_drake.base.abstract_state import AppendOnlyRows, ReplacedEntries
 
 
 def test_append_returns_a_new_value_and_keeps_the_old():

@@ -7,7 +7,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from tactile_drake.arms.elastic import elastic_arm, set_arm_angles
 from tactile_drake.arms.parse import add_arm
 from tactile_drake.arms.tsetserukou import TSETSERUKOU_JOINTS, forearm_contact_stiffness_n_per_m
-from tactile_drake.arm_model import ArmModel, planar_gravity_torque_nm
+from tactile_drake.perception.arm_model import ArmModel, planar_gravity_torque_nm
 
 L1, L2 = 0.308, 0.241
 

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import pytest
 
-from tactile_drake.runner import run
-from tactile_drake.scoring import SUMMARY_KEYS
-from tactile_drake.scenario import CustomMaterial, load_scenario
+from tactile_drake.core.scenario import CustomMaterial, load_scenario
+from tactile_drake.core.scoring import SUMMARY_KEYS
+from tactile_drake.runs.runner import run
 
 from conftest import ROOT, full_tier_except
 

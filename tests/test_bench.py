@@ -52,7 +52,7 @@ def test_bench_sweep_reports_every_key(tmp_path):
 
 
 def test_marginal_cost_is_the_slope_between_durations():
-    from tactile_drake.bench_tasks import marginal_cost_s_per_s
+    from tactile_drake.bench.bench_tasks import marginal_cost_s_per_s
 
     # A run costing 2 s to start and 0.5 s a simulated second: 4.5, 9.5, 17, 32 s at 5, 15, 30, 60 s.
     assert marginal_cost_s_per_s([5, 15, 30, 60], [4.5, 9.5, 17.0, 32.0]) == [0.5, 0.5, 0.5]

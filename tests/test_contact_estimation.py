@@ -1,4 +1,4 @@
-"""The contact estimator's math with plain numbers (tactile_drake.contact_estimation), and the
+"""The contact estimator's math with plain numbers (tactile_drake.perception.contact_estimation), and the
 estimator system once its sample buffer is full.
 
 The hand-built arm: the upper arm 0.3 m straight down from the shoulder (the origin), the forearm
@@ -15,8 +15,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from tactile_drake.arm_model import ArmModel
-from tactile_drake.contact_estimation import (
+from tactile_drake.perception.arm_model import ArmModel
+from tactile_drake.perception.contact_estimation import (
     ESTIMATE,
     ESTIMATE_FIELDS,
     SAMPLES_ABOVE_UPPER_LEVEL,
@@ -25,7 +25,7 @@ from tactile_drake.contact_estimation import (
     locate_forearm_contact,
     samples_above_upper_level,
 )
-from tactile_drake.systems.contact_estimator import ContactEstimator, StiffnessProbeParams
+from tactile_drake.perception.contact_estimator import ContactEstimator, StiffnessProbeParams
 
 ELBOW = np.array([0.0, 0.0, -0.3])
 AXIS = np.array([np.sin(np.radians(60.0)), 0.0, -np.cos(np.radians(60.0))])
@@ -164,7 +164,7 @@ def test_the_contact_is_placed_by_the_torques_increments_not_their_offsets():
     d = 0.3 cos(60) tau_4 / (tau_1 - tau_4) with tau_1 = -0.27 F - 0.03, at 3 N 0.15 x 0.36 /
     0.48 = 0.1125 m (planar_contact_distance_m), 7.5 mm in, and k_i as 1 / P_C^2 14 % high; the
     increments over the window have no offset, and the estimate keeps 0.12 m and k_o 3636.4 N/m."""
-    from tactile_drake.contact_localization import planar_contact_distance_m
+    from tactile_drake.perception.contact_localization import planar_contact_distance_m
 
     assert planar_contact_distance_m(-0.27 * 3.0 - 0.03, -0.36, np.radians(60.0), 0.3) == pytest.approx(0.1125, abs=1e-12)
     estimate = estimate_after_samples(5, _rise_rows(2000.0, shoulder_offset_nm=-0.03), HAND_BUILT_FOREARM, HAND_BUILT_PARAMS, RADIUS_M, WEIGHTS)

@@ -1,9 +1,9 @@
-"""The contour-following formulas (tactile_drake.contour_following) against hand-worked numbers."""
+"""The contour-following formulas (tactile_drake.control.contour_following) against hand-worked numbers."""
 
 import numpy as np
 import pytest
 
-from tactile_drake.contour_following import (
+from tactile_drake.control.contour_following import (
     along_surface_rate,
     contact_normal_in_joint_space,
     force_correction_rate,
@@ -155,7 +155,7 @@ def test_planar_inverse_kinematics_inverts_the_seed_kinematics():
 def test_force_paced_rate():
     """The motion along the outline times F / F_set, at most 1: half at 1 N of 2, none at 0,
     all of it at and above the set value."""
-    from tactile_drake.contour_following import force_paced_rate
+    from tactile_drake.control.contour_following import force_paced_rate
 
     rate = np.array([0.1, 0.0, 0.0, -0.2])
     np.testing.assert_allclose(force_paced_rate(rate, 1.0, 2.0), 0.5 * rate)

@@ -1,4 +1,4 @@
-"""The contour tracker's stage machine as plain functions (tactile_drake.contour_stages): each
+"""The contour tracker's stage machine as plain functions (tactile_drake.control.contour_stages): each
 transition with plain numbers, no Simulator and no plant.
 
 The arm model is hand-built: the upper arm 0.3 m straight down from the shoulder (the origin), the
@@ -17,8 +17,8 @@ import sys
 import numpy as np
 import pytest
 
-from tactile_drake.contact_estimation import ESTIMATE, ESTIMATE_FIELDS
-from tactile_drake.contour_stages import (
+from tactile_drake.perception.contact_estimation import ESTIMATE, ESTIMATE_FIELDS
+from tactile_drake.control.contour_stages import (
     BACK_OFF,
     BLOCKED,
     FAULT,
@@ -324,7 +324,7 @@ def test_a_tick_changes_neither_the_state_nor_the_reading_it_was_given():
 
 def test_the_stages_import_no_pydrake():
     """The stage machine and the estimator's math are plain Python and numpy."""
-    code = "import sys, tactile_drake.contour_stages, tactile_drake.contact_estimation; print(sorted(m for m in sys.modules if m.startswith('pydrake')))"
+    code = "import sys, tactile_drake.control.contour_stages, tactile_drake.perception.contact_estimation; print(sorted(m for m in sys.modules if m.startswith('pydrake')))"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert result.stdout.strip() == "[]"
 

@@ -2,9 +2,9 @@
 
 import pytest
 
-from tactile_drake.diagrams import build_station, graphviz_string, shipped_scenarios
-from tactile_drake.paths import models_dir
-from tactile_drake.scenario import load_scenario
+from tactile_drake.base.paths import models_dir
+from tactile_drake.core.scenario import load_scenario
+from tactile_drake.runs.diagrams import build_station, graphviz_string, shipped_scenarios
 
 DIAGRAMS = models_dir().parent / "diagrams"
 

@@ -5,7 +5,7 @@ import pytest
 from scipy.linalg import expm
 from scipy.signal import cont2discrete
 
-from tactile_drake.joint_impedance import (
+from tactile_drake.control.joint_impedance import (
     continuous_impedance,
     critical_damping,
     discrete_critically_damped_impedance,

@@ -9,11 +9,11 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from tactile_drake.arm_model import ArmModel
-from tactile_drake.station import add_elastic_arm_plant, add_observers, set_resting_start
-from tactile_drake.scenario import load_scenario
-from tactile_drake.systems.joint_impedance_controller import JointImpedanceController, stiffness_for_class
-from tactile_drake.truth import TRUTH
+from tactile_drake.control.joint_impedance_controller import JointImpedanceController, stiffness_for_class
+from tactile_drake.core.scenario import load_scenario
+from tactile_drake.core.station import add_elastic_arm_plant, add_observers, set_resting_start
+from tactile_drake.perception.arm_model import ArmModel
+from tactile_drake.world.truth import TRUTH
 
 from conftest import ROOT
 

@@ -13,7 +13,7 @@ from pydrake.multibody.tree import PrismaticJoint, SpatialInertia
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from tactile_drake.contact_probe import (
+from tactile_drake.world.contact_probe import (
     FOREARM_LENGTH_M,
     FOREARM_MESH_RESOLUTION_M,
     FOREARM_RADIUS_M,
@@ -22,7 +22,7 @@ from tactile_drake.contact_probe import (
     probe_rotation,
     shape_depth_m,
 )
-from tactile_drake.materials import LIBRARY, TABLE_II_STIFFNESS_N_PER_M, calibrated_pressure_gradient, custom_material
+from tactile_drake.world.materials import LIBRARY, TABLE_II_STIFFNESS_N_PER_M, calibrated_pressure_gradient, custom_material
 
 
 def test_calibrate_json_matches_table_ii():
@@ -78,7 +78,7 @@ def test_force_grows_as_penetration_to_the_three_halves():
 
 @pytest.mark.parametrize("k", [300.0, 1000.0, 3000.0, 8000.0])
 def test_custom_stiffness_maps_through_the_calibration(k):
-    from tactile_drake.contact_probe import reference_block_stiffness_n_per_m
+    from tactile_drake.world.contact_probe import reference_block_stiffness_n_per_m
 
     material = custom_material(k)
     assert reference_block_stiffness_n_per_m(calibrated_pressure_gradient(material.stiffness_n_per_m)) == pytest.approx(k, rel=0.01)

@@ -12,14 +12,14 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from tactile_drake.arms.parse import add_arm
-from tactile_drake.friction import friction_torque_nm
-from tactile_drake.identification import coulomb_from_ramps, least_squares, stacked_regression
-from tactile_drake.minimum_impedance import FrictionModel, ImpedanceGains, inverse_kinematics_rad, minimum_impedance_torque_nm
-from tactile_drake.runner import run
-from tactile_drake.scenario import ScenarioError, load_scenario, load_scenario_text
-from tactile_drake.systems.joint_stiction import JointStiction
-from tactile_drake.wam_dynamics import WamGeometry, WamModel, regressor, tip_bias_acceleration, tip_jacobian, tip_position_m, true_base_parameters
-from tactile_drake.wam_trajectories import Probing, Quadrant
+from tactile_drake.control.minimum_impedance_law import FrictionModel, ImpedanceGains, inverse_kinematics_rad, minimum_impedance_torque_nm
+from tactile_drake.control.wam_dynamics import WamGeometry, WamModel, regressor, tip_bias_acceleration, tip_jacobian, tip_position_m, true_base_parameters
+from tactile_drake.control.wam_trajectories import Probing, Quadrant
+from tactile_drake.core.scenario import ScenarioError, load_scenario, load_scenario_text
+from tactile_drake.hardware.friction import friction_torque_nm
+from tactile_drake.hardware.joint_stiction import JointStiction
+from tactile_drake.identification.regression import coulomb_from_ramps, least_squares, stacked_regression
+from tactile_drake.runs.runner import run
 
 from conftest import ROOT, full_tier_except
 
@@ -227,7 +227,7 @@ pytestmark_e2e = pytest.mark.xdist_group("wam")
 
 @pytest.fixture(scope="module")
 def identified():
-    from tactile_drake.wam_experiments import identify
+    from tactile_drake.identification.wam_experiments import identify
 
     return identify(0.001)
 
@@ -235,7 +235,7 @@ def identified():
 @pytestmark_e2e
 def test_identification_meets_the_seeds_procedure(identified, wam_plant):
     from tactile_drake.arms.wam import COULOMB_FRICTION_NM
-    from tactile_drake.identification import relative_errors
+    from tactile_drake.identification.regression import relative_errors
 
     plant, context, instance = wam_plant
     truth = true_base_parameters(plant, context, instance)

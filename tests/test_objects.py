@@ -2,8 +2,8 @@
 
 import pytest
 
-from tactile_drake.materials import LIBRARY
-from tactile_drake.objects import FINEST_OBJECT_MESH_RESOLUTION_M, OBJECT_MESH_RESOLUTION_M, mesh_resolution_m
+from tactile_drake.world.materials import LIBRARY
+from tactile_drake.world.objects import FINEST_OBJECT_MESH_RESOLUTION_M, OBJECT_MESH_RESOLUTION_M, mesh_resolution_m
 
 WOOD = LIBRARY["wood"].stiffness_n_per_m  # 8562.9 N/m: 3 N press a face in 0.35035 mm
 

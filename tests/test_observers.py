@@ -4,9 +4,9 @@ tests/test_stiffness_probe.py."""
 import numpy as np
 import pytest
 
-from tactile_drake.contact_detection import hysteresis_flags, link_angles_from_spring, lowpass_gain
-from tactile_drake.systems.gravity_observer import gravity_external_torque_nm
-from tactile_drake.systems.momentum_observer import momentum_residual_step
+from tactile_drake.perception.contact_detection import hysteresis_flags, link_angles_from_spring, lowpass_gain
+from tactile_drake.perception.gravity_observer import gravity_external_torque_nm
+from tactile_drake.perception.momentum_observer import momentum_residual_step
 
 
 def test_gravity_external_torque_hand_worked():
@@ -41,7 +41,7 @@ def test_momentum_residual_tracks_a_step_push_on_a_mass():
 
 
 def test_probe_references_hand_worked():
-    from tactile_drake.systems.probe_controller import constant_velocity_reference, sinusoid_reference
+    from tactile_drake.control.probe_controller import constant_velocity_reference, sinusoid_reference
 
     # The ramp's integral: half the distance of full speed over the ramp, then full speed.
     assert constant_velocity_reference(0.5, 1.0, -0.1, 0.5) == pytest.approx(1.0 - 0.1 * 0.25)

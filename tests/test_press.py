@@ -7,12 +7,12 @@ import pytest
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import Simulator
 
-from tactile_drake.diagrams import build_station
-from tactile_drake.arm_model import ArmModel
-from tactile_drake.materials import LIBRARY
-from tactile_drake.scoring import SUMMARY_KEYS, true_force_n
-from tactile_drake.simulation import collect_log
-from tactile_drake.scenario import load_scenario_text
+from tactile_drake.core.scenario import load_scenario_text
+from tactile_drake.core.scoring import SUMMARY_KEYS, true_force_n
+from tactile_drake.core.simulation import collect_log
+from tactile_drake.perception.arm_model import ArmModel
+from tactile_drake.runs.diagrams import build_station
+from tactile_drake.world.materials import LIBRARY
 
 
 def test_static_hold_sensor_reads_spring_and_gravity():
@@ -72,7 +72,7 @@ def test_press_demo_against_truth(press_run):
 
 def test_contact_resolution_scale_multiplies_every_hint():
     """The scenario's contact_resolution_scale doubles the arm's 2 mm and the objects' 10 mm."""
-    from tactile_drake.objects import OBJECT_MESH_RESOLUTION_M
+    from tactile_drake.world.objects import OBJECT_MESH_RESOLUTION_M
 
     def hints(scale):
         scenario = load_scenario_text(

@@ -1,11 +1,11 @@
-"""Seed 002's formulas (tactile_drake/redundancy.py, trajectories.py) against hand-worked numbers,
+"""Seed 002's formulas (tactile_drake/control/redundancy.py, control/trajectories.py) against hand-worked numbers,
 finite differences and the controller's model plant of the planar3 arm."""
 
 import numpy as np
 import pytest
 
 from tactile_drake.arms.planar3 import PLANAR3_LINK_LENGTHS_M, planar3_tip_m
-from tactile_drake.redundancy import (
+from tactile_drake.control.redundancy import (
     desired_null_acceleration,
     desired_null_velocity,
     extended_impedance_torque,
@@ -27,8 +27,8 @@ from tactile_drake.redundancy import (
     task_inertia,
     weighted_pseudo_inverse,
 )
-from tactile_drake.rigid_arm_model import PlanarArmModel
-from tactile_drake.trajectories import CircleThenDwell, quintic_time_scaling
+from tactile_drake.control.rigid_arm_model import PlanarArmModel
+from tactile_drake.control.trajectories import CircleThenDwell, quintic_time_scaling
 
 # The hand-worked pose: q = (0, 90, 0) degrees. The joints sit at (0, 0), (0.4, 0), (0.4, 0.35)
 # and the tip at (0.4, 0.6); column i of J is the 90-degree turn of (tip - joint i):

@@ -11,8 +11,8 @@ import time
 import numpy as np
 import pytest
 
-from tactile_drake.files import write_atomically
-from tactile_drake.scenario import ScenarioError, load_scenario
+from tactile_drake.base.files import write_atomically
+from tactile_drake.core.scenario import ScenarioError, load_scenario
 
 from conftest import ROOT
 
@@ -51,7 +51,7 @@ def test_files_that_are_not_scenarios_end_in_one_line(tmp_path, content, message
     ("task: tactile_avoidance\navoidance: {target_tip_m: [0.5, 0, -0.4]}", "avoidance.target_tip_m"),
 ])
 def test_values_the_types_allow_but_the_arm_cannot(text, key):
-    from tactile_drake.scenario import load_scenario_text
+    from tactile_drake.core.scenario import load_scenario_text
 
     with pytest.raises(ScenarioError, match=key):
         load_scenario_text(text)
@@ -126,7 +126,7 @@ def test_the_same_seed_gives_the_same_summary_in_two_processes(tmp_path):
 
 
 def test_divergence_names_what_is_not_physical():
-    from tactile_drake.simulation import divergence
+    from tactile_drake.core.simulation import divergence
 
     assert divergence([0.1, 0.2, 1.0, -2.0], 2) is None
     assert "not finite" in divergence([0.1, np.nan, 0.0, 0.0], 2)
@@ -140,7 +140,7 @@ def test_divergence_bounds_the_kinetic_energy():
     reads the plant's own: the elbow's rotor (0.005 kg m^2 reflected) at 100 rad/s carries
     0.5 * 0.005 * 100^2 = 25 J."""
     from tactile_drake.arms.parse import arm_model_plant
-    from tactile_drake.simulation import MAX_KINETIC_ENERGY_J, divergence
+    from tactile_drake.core.simulation import MAX_KINETIC_ENERGY_J, divergence
 
     state = [0.1, 0.2, 0.0, 10.0]
     assert divergence(state, 2, kinetic_energy_j=0.5 * 30.0 * 10.0**2) == "the arm's kinetic energy is 1.5e+03 J, beyond the 1000 J no arm here carries"

@@ -6,8 +6,8 @@ import sys
 
 import pytest
 
-from tactile_drake.scoring import SUMMARY_KEYS
-from tactile_drake.scenario import ScenarioError, load_scenario_text
+from tactile_drake.core.scenario import ScenarioError, load_scenario_text
+from tactile_drake.core.scoring import SUMMARY_KEYS
 
 GOOD_OBJECT = "{name: block, shape: box, size_m: [0.1, 0.1, 0.1], position_m: [0.12, 0, -0.385], material: sponge}"
 

@@ -11,7 +11,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from tactile_drake.scenario import ScenarioError, load_scenario_text
+from tactile_drake.core.scenario import ScenarioError, load_scenario_text
 
 from conftest import ROOT
 

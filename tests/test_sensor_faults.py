@@ -13,9 +13,9 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain, RandomSource, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from tactile_drake.arm_model import ArmModel
 from tactile_drake.arms.tsetserukou import TSETSERUKOU_JOINTS
-from tactile_drake.fault_detection import (
+from tactile_drake.perception.arm_model import ArmModel
+from tactile_drake.perception.fault_detection import (
     detect_step,
     detection_limits,
     initial_state,
@@ -23,8 +23,8 @@ from tactile_drake.fault_detection import (
     repeat_probability,
     second_difference_variance,
 )
-from tactile_drake.scenario import FaultSpec, ScenarioError, load_scenario_text
-from tactile_drake.sensor_faults import (
+from tactile_drake.core.scenario import FaultSpec, ScenarioError, load_scenario_text
+from tactile_drake.hardware.sensor_faults import (
     dropped,
     drifted_nm,
     fault_code,
@@ -34,9 +34,9 @@ from tactile_drake.sensor_faults import (
     noisier_nm,
     saturated_nm,
 )
-from tactile_drake.sensor_model import TorqueSensorModel, quantize
-from tactile_drake.systems.fault_monitor import FaultMonitor, fault_detection_params, motor_inertia_and_damping
-from tactile_drake.systems.sensor_faults import SensorFaults
+from tactile_drake.hardware.sensor_fault_injector import SensorFaults
+from tactile_drake.hardware.sensor_model import TorqueSensorModel, quantize
+from tactile_drake.perception.fault_monitor import FaultMonitor, fault_detection_params, motor_inertia_and_damping
 
 FULL_SCALE = TSETSERUKOU_JOINTS.sensor_full_scale_nm
 SENSOR = TorqueSensorModel(full_scale_nm=FULL_SCALE)

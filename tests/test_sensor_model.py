@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from tactile_drake.arms.tsetserukou import TSETSERUKOU_JOINTS
-from tactile_drake.sensor_model import (
+from tactile_drake.hardware.sensor_model import (
     TorqueSensorModel,
     calibrate_from_weights,
     nonlinearity_nm,
@@ -75,7 +75,7 @@ def test_spring_force_matrix_is_the_spring_torque_on_both_sides():
 
     from tactile_drake.arms.elastic import elastic_arm
     from tactile_drake.arms.parse import add_arm
-    from tactile_drake.systems.torque_sensor import spring_force_matrix, spring_torque_nm
+    from tactile_drake.hardware.torque_sensor import spring_force_matrix, spring_torque_nm
 
     plant = MultibodyPlant(0.0)
     instance = add_arm(plant)
@@ -98,8 +98,8 @@ def test_the_bench_calibration_curve_takes_out_the_non_linearity(joint):
     degree-7 curve of load against reading: applied to noise-free readings across the range it
     gives back the load within 0.02 % of full scale, where the reading alone deviates by up to
     2.5 %; the C++ system that applies it gives the same numbers."""
-    from tactile_drake.sensor_model import calibration_curve
-    from tactile_drake.systems.torque_linearizer import torque_linearizer
+    from tactile_drake.hardware.sensor_model import calibration_curve
+    from tactile_drake.perception.torque_linearizer import torque_linearizer
 
     model = TorqueSensorModel(full_scale_nm=np.array([12.5, 10.5, 4.5, 4.5]))
     exact = TorqueSensorModel(full_scale_nm=model.full_scale_nm, noise_fraction=0.0, quantization_bits=0)

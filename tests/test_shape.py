@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from tactile_drake.shape import (
+from tactile_drake.perception.shape import (
     arc_interpolation,
     detect_vertices,
     distance_to_polyline,
@@ -59,7 +59,7 @@ def test_vertex_detection_and_distance():
 
 
 def test_control_points_average_groups_in_order():
-    from tactile_drake.shape import control_points
+    from tactile_drake.perception.shape import control_points
 
     points = np.array([[0.0, 0.0], [0.0, 2.0], [1.0, 0.0], [1.0, 2.0], [2.0, 0.0], [2.0, 2.0]])
     np.testing.assert_allclose(control_points(points, 3), [[0, 1], [1, 1], [2, 1]])
@@ -69,7 +69,7 @@ def test_control_points_average_groups_in_order():
 def test_find_vertex_in_a_cluster_of_points():
     """Lines pivoting on a vertex at (0.3, -0.2) meet there (within 1 mm); a few points on the
     faces either side are spread out: the vertex is the cluster's mean."""
-    from tactile_drake.shape import find_vertex
+    from tactile_drake.perception.shape import find_vertex
 
     rng = np.random.default_rng(0)
     cluster = np.array([0.3, -0.2]) + 0.001 * rng.standard_normal((20, 2))
@@ -82,7 +82,7 @@ def test_find_vertex_in_a_cluster_of_points():
 def test_distance_to_several_outlines_is_to_the_nearest():
     """Two unit squares side by side, 3 apart: a point 0.1 outside the second's left side is
     0.1 from the outlines, though 1.9 from the first's."""
-    from tactile_drake.contour import distance_to_outlines
+    from tactile_drake.perception.contour import distance_to_outlines
 
     square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]])
     points = [[2.9, 0.5], [0.5, 0.5]]
@@ -93,7 +93,7 @@ def test_touch_lines_meet_at_the_vertex():
     """Two lines through (0.3, -0.2) at -15 and +15 degrees, each given by the point 0.2 m back
     along it: they meet there, 0.2 m along both. Turned by 5 degrees only, or meeting beyond a
     0.1 m forearm, they give nothing."""
-    from tactile_drake.shape import meeting_of_touch_lines
+    from tactile_drake.perception.shape import meeting_of_touch_lines
 
     vertex = np.array([0.3, -0.2])
 
@@ -112,8 +112,8 @@ def test_vertex_from_touch_lines_not_the_sunken_cluster():
     left it at +15 degrees, each time at 0.2 N, its axis 30 - 6.32 = 23.68 mm above the vertex;
     while sliding, the points sank 10 mm below it (an indentation misjudged). The vertex is the
     touch lines' meeting, not the cluster; without touch lines, it is the cluster."""
-    from tactile_drake.contour import estimate_vertex
-    from tactile_drake.systems.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
+    from tactile_drake.perception.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
+    from tactile_drake.perception.contour import estimate_vertex
 
     vertex, radius = np.array([0.3, -0.2]), 0.03
     estimate = np.zeros(len(ESTIMATE_FIELDS))
@@ -142,7 +142,7 @@ def test_an_arc_between_the_touch_lines_or_a_pivot():
     Moved 1 mm in, they still do (within 3 mm); the same points 10 mm inside the circle do not
     touch the lines, and points strewn along a line below the lines' meeting (a pivot's, when
     the indentation is misjudged) do not lie on a circle."""
-    from tactile_drake.shape import traces_arc_between
+    from tactile_drake.perception.shape import traces_arc_between
 
     centre, radius = np.array([0.3, -0.39]), 0.09
 
@@ -169,8 +169,8 @@ def test_points_of_a_pivot_are_the_vertex():
     is (2, 4) and they become the vertex (y kept); those at 1 and 5 s stay. Points on an arc
     tangent to both lines are no pivot; nor is a vertex from the cluster. The touch times come
     from the log's touch lines."""
-    from tactile_drake.contour import pivot_window_s, points_over_vertex, touch_times_s
-    from tactile_drake.systems.line_contact_locator import TOUCH_LINE, TOUCH_LINE_SIZE
+    from tactile_drake.perception.contour import pivot_window_s, points_over_vertex, touch_times_s
+    from tactile_drake.perception.line_contact_locator import TOUCH_LINE, TOUCH_LINE_SIZE
 
     vertex = np.array([0.3, -0.3])
     lines = [(vertex - 0.2 * u, u) for u in (np.array([np.cos(a), np.sin(a)]) for a in np.radians([-15.0, 15.0]))]

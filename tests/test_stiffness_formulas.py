@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from tactile_drake.stiffness import (
+from tactile_drake.perception.stiffness import (
     compliance_relative_sigma,
     object_stiffness_or_bound,
     torque_sigma_nm,
@@ -57,7 +57,7 @@ def test_contact_law_fit_recovers_a_stiffening_contact():
     """F = c delta^1.7 with 2 N at 10 mm, pressed through a lever of 0.1 m by an arm of 1000 N/m
     (theta = theta_0 + (delta + F / k_r) / lever), with 20 urad of angle noise: the fit gives
     n = 1.70 and the indentation at 2 N within 0.1 mm, where F / k_secant (1-3 N) is 4 mm off."""
-    from tactile_drake.stiffness import fit_contact_law, indentation_m
+    from tactile_drake.perception.stiffness import fit_contact_law, indentation_m
 
     c, n, lever, k_r = 2.0 / 0.01**1.7, 1.7, 0.1, 1000.0
     force = np.linspace(0.05, 3.0, 300)
@@ -74,7 +74,7 @@ def test_contact_law_fit_recovers_a_stiffening_contact():
 def test_law_through_the_secant():
     """n = 1: c is k_o itself; n = 2 with k_o = 200 N/m: delta(3) - delta(1) = 0.01 m with
     delta = sqrt(F / c), so sqrt(c) = (sqrt(3) - 1) / 0.01 and delta(2 N) = 19.3 mm (3.86 / k_o)."""
-    from tactile_drake.stiffness import indentation_m, law_through_secant
+    from tactile_drake.perception.stiffness import indentation_m, law_through_secant
 
     assert law_through_secant(500.0, 1.0) == pytest.approx(500.0)
     c = law_through_secant(200.0, 2.0)

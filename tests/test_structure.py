@@ -10,7 +10,7 @@ import pytest
 import tactile_drake
 import tactile_drake.tasks
 from tactile_drake.arms import ARMS, arm_description
-from tactile_drake.scenario import ScenarioError, load_scenario_text
+from tactile_drake.core.scenario import ScenarioError, load_scenario_text
 from tactile_drake.tasks import TASK_NAMES, task
 
 PACKAGE = Path(tactile_drake.__file__).parent
@@ -87,8 +87,8 @@ def test_every_task_module_is_registered_under_its_name():
 
 
 def test_runner_has_no_per_task_branch():
-    """runner.py names no task: no task's name as a string, no task module imported."""
-    tree = ast.parse((PACKAGE / "runner.py").read_text())
+    """runs/runner.py names no task: no task's name as a string, no task module imported."""
+    tree = ast.parse((PACKAGE / "runs" / "runner.py").read_text())
     strings = {node.value for node in ast.walk(tree) if isinstance(node, ast.Constant) and isinstance(node.value, str)}
     assert strings.isdisjoint(TASK_NAMES)
     modules = {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}

@@ -14,11 +14,11 @@ import pytest
 import yaml
 
 from tactile_drake.cli import main
-from tactile_drake.scenario import ScenarioError
-from tactile_drake.sweep_report import error_statistics, main_error, present_errors, rate_by_group, stiffness_band_label
-from tactile_drake.sweep_spec import Criterion, check_runs, expand, load_sweep, load_sweep_text, set_path, success_failures
-from tactile_drake.sweep_folder import is_done, record_error, record_summary, write_manifest
-from tactile_drake.sweep_table import flatten, format_cell, read_table, write_tables
+from tactile_drake.core.scenario import ScenarioError
+from tactile_drake.sweeps.sweep_folder import is_done, record_error, record_summary, write_manifest
+from tactile_drake.sweeps.sweep_report import error_statistics, main_error, present_errors, rate_by_group, stiffness_band_label
+from tactile_drake.sweeps.sweep_spec import Criterion, check_runs, expand, load_sweep, load_sweep_text, set_path, success_failures
+from tactile_drake.sweeps.sweep_table import flatten, format_cell, read_table, write_tables
 
 from conftest import ROOT
 

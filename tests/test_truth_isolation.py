@@ -5,9 +5,9 @@ arm's sensors, never the plant's contact results."""
 import pytest
 from pydrake.systems.primitives import VectorLogSink
 
-from tactile_drake.diagrams import build_station, shipped_scenarios
-from tactile_drake.scenario import load_scenario
-from tactile_drake.truth import TRUTH_SIZE, ContactTruth
+from tactile_drake.core.scenario import load_scenario
+from tactile_drake.runs.diagrams import build_station, shipped_scenarios
+from tactile_drake.world.truth import TRUTH_SIZE, ContactTruth
 
 
 def readers_of(diagram, system, port_name: str) -> list:
@@ -48,7 +48,7 @@ def test_a_controller_wired_to_the_truth_is_caught():
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import Gain
 
-    from tactile_drake.station import add_elastic_arm_plant, add_observers, finish
+    from tactile_drake.core.station import add_elastic_arm_plant, add_observers, finish
 
     scenario = load_scenario(shipped_scenarios()["press"])
     builder = DiagramBuilder()
@@ -71,9 +71,9 @@ def test_the_fault_monitor_reads_what_a_controller_has(name):
     """With a fault injected, the monitor reads the (faulty) encoders and torque sensors and
     the controller's own command: not the plant, its contacts, the truth nor the fault's spec
     (which only the injection block holds); and truth still feeds only the loggers."""
-    from tactile_drake.scenario import FaultSpec
-    from tactile_drake.systems.fault_monitor import FaultMonitor
-    from tactile_drake.systems.sensor_faults import SensorFaults
+    from tactile_drake.core.scenario import FaultSpec
+    from tactile_drake.hardware.sensor_fault_injector import SensorFaults
+    from tactile_drake.perception.fault_monitor import FaultMonitor
 
     scenario = load_scenario(shipped_scenarios()[name])
     scenario.faults = [FaultSpec(kind="stuck", joint=3, start_s=1.0)]

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from tactile_drake.vector3 import cross
+from tactile_drake.base.vector3 import cross
 
 
 def test_cross_hand_worked():

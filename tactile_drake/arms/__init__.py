@@ -1,6 +1,7 @@
 """The arm registry: one module per arm, each an `ArmDescription` (see `description.py`).
 
 Adding an arm means adding its model under `models/`, one module here, and its line in `ARMS`.
+It may import `base` only: every layer above reads the arms.
 """
 
 from tactile_drake.arms.description import ArmDescription

@@ -1,6 +1,6 @@
 """What the library knows of an arm before it is built: its model, joints, sensors and gains.
 
-An `ArmDescription` is plain data. `station.py` builds the arm's plant from it, the scenario's
+An `ArmDescription` is plain data. `core/station.py` builds the arm's plant from it, the scenario's
 `arm:` key chooses it (`tactile_drake.arms.arm_description`), and scenario validation checks
 per-joint lists against `num_joints`.
 """

@@ -1,7 +1,7 @@
 """An elastic-joint arm parsed into a MultibodyPlant, with the index bookkeeping its systems need.
 
 An elastic-joint arm has, per joint, a link-side and a motor-side degree of freedom on the same
-axis, coupled only by the torque sensor's spring member (`systems/torque_sensor.py`).
+axis, coupled only by the torque sensor's spring member (`hardware/torque_sensor.py`).
 """
 
 import dataclasses

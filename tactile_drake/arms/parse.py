@@ -4,7 +4,7 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
 
 from tactile_drake.arms import arm_description
-from tactile_drake.paths import make_parser
+from tactile_drake.base.paths import make_parser
 
 
 def add_arm(plant: MultibodyPlant, name: str = "tsetserukou") -> object:

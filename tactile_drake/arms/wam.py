@@ -14,7 +14,7 @@ the link's x) and a central inertia that meets the triangle inequality.
   the middle of what is allowed (at the bound the forearm would be a flat disk across its own
   axis, and its base parameter I_y3 + m3 r3^2 - I_x3 a vanishing 0.0008).
 - Base link: I_z1 = 0.0917, the seed's.
-Only ten combinations of these reach the joint torques (`tactile_drake.wam_dynamics`).
+Only ten combinations of these reach the joint torques (`tactile_drake.control.wam_dynamics`).
 """
 
 import numpy as np
@@ -43,6 +43,6 @@ CAP_RADIUS_M = 0.03
 FOREARM_MASS_KG = 2.7069  # m3, weighed (the seed)
 
 # Friction in the plant (the seed's identified values): viscous V is the model's joint damping,
-# Coulomb S is applied with stiction by systems/joint_stiction.py. Per active joint.
+# Coulomb S is applied with stiction by hardware/joint_stiction.py. Per active joint.
 VISCOUS_FRICTION_NM_S_PER_RAD = np.array([1.1643, 1.9823, 1.0211])
 COULOMB_FRICTION_NM = np.array([1.0233, 1.4985, 0.5837])

@@ -1,12 +1,13 @@
 """The task registry: one module per task under `tactile_drake/tasks/`, each defining `TASK`.
 
 A `Task` says how to build the task's diagram from a scenario, how to score a run of it, how to
-plot it, and which arms it runs on. `runner.run` looks the scenario's task up here and has no
-per-task branch. Adding a task means adding one module here (and its name to `TASK_NAMES`), its
-section of the scenario (`scenario.py`) and its tests.
+plot it, and which arms it runs on. `runs.runner.run` looks the scenario's task up here and has
+no per-task branch. Adding a task means adding one module here (and its name to `TASK_NAMES`),
+its section of the scenario (`core/scenario.py`) and its tests.
 
 The modules are imported when first asked for, so that loading a scenario does not build the
-whole library.
+whole library. A task may import the layers below it, `base` to `identification`; `runs` and
+what stands on it read the tasks through this registry.
 """
 
 import dataclasses

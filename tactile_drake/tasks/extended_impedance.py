@@ -27,8 +27,8 @@ from tactile_drake.arms.planar3 import (
     TIP_SPHERE_RADIUS_M,
 )
 from tactile_drake.arms.rigid import rigid_arm
-from tactile_drake.plotting import pyplot
-from tactile_drake.redundancy import (
+from tactile_drake.base.plotting import pyplot
+from tactile_drake.control.redundancy import (
     DIAGNOSTICS,
     INERTIA,
     OPERATIONAL_SPACE,
@@ -39,21 +39,21 @@ from tactile_drake.redundancy import (
     null_space_climb,
     static_contact_force_n,
 )
-from tactile_drake.rigid_arm_model import PlanarArmModel
-from tactile_drake.scenario import ExtendedImpedanceSpec, Scenario
-from tactile_drake.scoring import at_first, base_summary, true_force_n
-from tactile_drake.station import Station, built_station, log_ports
-from tactile_drake.systems.extended_impedance_controller import (
+from tactile_drake.control.rigid_arm_model import PlanarArmModel
+from tactile_drake.core.scenario import ExtendedImpedanceSpec, Scenario
+from tactile_drake.core.scoring import at_first, base_summary, true_force_n
+from tactile_drake.core.station import Station, built_station, log_ports
+from tactile_drake.control.extended_impedance_controller import (
     ExtendedImpedanceController,
     ImpedanceGains,
 )
-from tactile_drake.systems.force_torque_sensor import WristForceTorqueSensor
-from tactile_drake.systems.joint_encoders import JointEncoders
-from tactile_drake.systems.tip_trajectory_source import TipTrajectorySource
+from tactile_drake.control.tip_trajectory_source import TipTrajectorySource
+from tactile_drake.control.trajectories import CircleThenDwell
+from tactile_drake.hardware.direct_drive_encoders import JointEncoders
+from tactile_drake.hardware.force_torque_sensor import WristForceTorqueSensor
 from tactile_drake.tasks import Task
-from tactile_drake.trajectories import CircleThenDwell
-from tactile_drake.truth import ContactTruth
-from tactile_drake.wall_contact import (
+from tactile_drake.world.truth import ContactTruth
+from tactile_drake.world.wall_contact import (
     HYDROELASTIC,
     add_wall,
     calibrated_wall_modulus_pa,

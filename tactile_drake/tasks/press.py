@@ -6,13 +6,13 @@ from pathlib import Path
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 
-from tactile_drake.plotting import pyplot
-from tactile_drake.scenario import Scenario
-from tactile_drake.scoring import at_first, common_contact_summary, fault_summary, true_class, true_force_n, true_stiffness_at
-from tactile_drake.station import Station, add_elastic_arm_plant, add_fault_monitor, add_observers, entry_in, fault_logs, finish, set_resting_start
-from tactile_drake.systems.press_controller import FAULT, PRESS, PressController
+from tactile_drake.base.plotting import pyplot
+from tactile_drake.control.press_controller import FAULT, PRESS, PressController
+from tactile_drake.core.scenario import Scenario
+from tactile_drake.core.scoring import at_first, common_contact_summary, fault_summary, true_class, true_force_n, true_stiffness_at
+from tactile_drake.core.station import Station, add_elastic_arm_plant, add_fault_monitor, add_observers, entry_in, fault_logs, finish, set_resting_start
 from tactile_drake.tasks import Task
-from tactile_drake.truth import TRUTH
+from tactile_drake.world.truth import TRUTH
 
 
 def build_press(scenario: Scenario, meshcat=None) -> Station:

@@ -12,10 +12,10 @@ from pydrake.systems.framework import DiagramBuilder
 
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.arms.tsetserukou import TSETSERUKOU
-from tactile_drake.plotting import pyplot
-from tactile_drake.scenario import Scenario, SensorSpec
-from tactile_drake.scoring import at_first, common_contact_summary, fault_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
-from tactile_drake.station import (
+from tactile_drake.base.plotting import pyplot
+from tactile_drake.core.scenario import Scenario, SensorSpec
+from tactile_drake.core.scoring import at_first, common_contact_summary, fault_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
+from tactile_drake.core.station import (
     Station,
     add_elastic_arm_plant,
     add_fault_monitor,
@@ -28,11 +28,11 @@ from tactile_drake.station import (
     measuring_torque_sigma_nm,
     set_resting_start,
 )
-from tactile_drake.systems.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
-from tactile_drake.systems.line_contact_locator import POINT, unpack_points
-from tactile_drake.systems.probe_controller import FAULT, ProbeController, sinusoid_reference
+from tactile_drake.control.probe_controller import FAULT, ProbeController, sinusoid_reference
+from tactile_drake.perception.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
+from tactile_drake.perception.line_contact_locator import POINT, unpack_points
 from tactile_drake.tasks import Task
-from tactile_drake.truth import TRUTH
+from tactile_drake.world.truth import TRUTH
 
 # The forearm's turn between two lines of the slide. It rolls slowly over the post, and a change
 # d_delta of the indentation between two lines moves their meeting by d_delta / turn along them:

@@ -1,0 +1,11 @@
+"""The controllers and their plain math: joint impedance (`joint_impedance.py`,
+`joint_impedance_controller.py`), the contour tracker and its stages (`contour_following.py`,
+`contour_stages.py`, `contour_tracker.py`), the press and probe controllers and the motor loops
+they share (`motor_loops.py`), seed 001's minimum impedance (`minimum_impedance_law.py`,
+`minimum_impedance_controller.py`, the WAM's model `wam_dynamics.py`), seed 002's redundancy and
+extended impedance (`redundancy.py`, `rigid_arm_model.py`, `extended_impedance_controller.py`),
+and the tip trajectories they follow.
+
+It may import `base`, `world`, `arms`, `hardware` and `perception`; not `core`, which stands
+beside it.
+"""

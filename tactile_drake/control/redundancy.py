@@ -1,0 +1,364 @@
+"""Redundancy resolution and the extended task space of seed 002 (Oh, Chung and Youm, "Extended
+impedance control of redundant manipulators"), as plain functions of the arm's J, h = J'q',
+H and n at one configuration.
+
+Notation (the seed's): n joints, an m-dimensional task, r = n - m; J (m x n) the tip Jacobian,
+H (n x n) the joint-space inertia, n(q, q') the Coriolis (and gravity) torque, W a symmetric
+positive definite metric on joint velocities, V (n x r) a basis of the null space of J.
+
+Every formula was re-derived from the physics; where the OCR'd text lost or garbled a symbol
+the function's docstring says so. The re-derivations:
+
+- J_E = [J; J_N] with J_N = (V^T W V)^-1 V^T W has the inverse [J_W^+ V] for every W: J J_W^+ =
+  I, J V = 0, J_N J_W^+ = (V^T W V)^-1 V^T J^T (J W^-1 J^T)^-1 = 0 and J_N V = I.
+- Lambda_E = J_E^-T H J_E^-1 has the off-diagonal block J_W^+T H V, zero for W = H (then
+  J_H^+T H V = Lambda J V = 0) and not in general (eq. 25 holds for W = H only).
+- The control law (eq. 23) makes the closed loop Lambda_E e_E'' + B_Ed e_E' + K_Ed e = alpha f_E
+  (eq. 20 with M_Ed = Lambda_E): substitute tau = J_E^T f_Ec into H q'' + n + J^T f = tau and
+  q'' = J_E^-1 (x_E'' - h_E). For W = H the null row reads e_N'' + beta_N e_N' = 0, untouched
+  by f; for W = I it carries -Lambda_N^-1 Lambda_Nx e'', which an impact makes large.
+
+The null-space basis here is for one degree of redundancy (r = 1), the seed's planar 3-link
+arm: V is the unit vector along the generalised cross product of J's rows (see
+`null_space_basis`), so that x_N' is the joint-space speed of the self-motion, rad/s.
+"""
+
+import numpy as np
+
+from tactile_drake.base.vector3 import cross
+
+# --- Kinematic decomposition (seed 002, section 3.1) -------------------------------------------
+
+
+def weighted_pseudo_inverse(J, W):
+    """J_W^+ = W^-1 J^T (J W^-1 J^T)^-1 (eq. 7): the right inverse of J that minimises the
+    W-norm q'^T W q' of the joint velocity for a given tip velocity."""
+    J, W = np.asarray(J, dtype=float), np.asarray(W, dtype=float)
+    W_inv_Jt = np.linalg.solve(W, J.T)
+    return W_inv_Jt @ np.linalg.inv(J @ W_inv_Jt)
+
+
+def null_space_basis(J):
+    """V (3 x 1) with J V = 0 for a 2 x 3 Jacobian (r = 1), normalised to unit Euclidean length.
+
+    V is the cross product of J's two rows (the generalised cross product, c_i = (-1)^i times
+    the minor of J without column i), divided by its length. By the Cauchy-Binet formula that
+    length is sqrt(det(J J^T)), the manipulability m: V is smooth and keeps its sign wherever
+    the arm is not singular, so x_N' = J_N q' is a continuous signal. Unit length makes x_N
+    an angle (rad) of joint-space self-motion, whatever the metric W.
+    """
+    J = np.asarray(J, dtype=float)
+    if J.shape != (2, 3):
+        raise ValueError(f"null_space_basis: expected a 2 x 3 Jacobian (one degree of redundancy), got {J.shape}")
+    c = cross(J[0], J[1])
+    return (c / np.linalg.norm(c))[:, None]
+
+
+def null_space_basis_rate(J, J_dot):
+    """V' along the motion, for V of `null_space_basis`: with c = J_1 x J_2,
+    c' = J_1' x J_2 + J_1 x J_2' and V' = (I - V V^T) c' / |c|."""
+    J, J_dot = np.asarray(J, dtype=float), np.asarray(J_dot, dtype=float)
+    c = cross(J[0], J[1])
+    c_dot = cross(J_dot[0], J[1]) + cross(J[0], J_dot[1])
+    norm = np.linalg.norm(c)
+    v = c / norm
+    return ((c_dot - v * (v @ c_dot)) / norm)[:, None]
+
+
+def null_jacobian(V, W):
+    """J_N = (V^T W V)^-1 V^T W (eq. 10): the null velocity x_N' of a joint velocity q', the
+    coefficients of its homogeneous part on V in the W-orthogonal split q' = J_W^+ x' + V x_N'."""
+    V, W = np.asarray(V, dtype=float), np.asarray(W, dtype=float)
+    return np.linalg.solve(V.T @ W @ V, V.T @ W)
+
+
+def null_jacobian_rate(V, V_dot, W, W_dot):
+    """J_N' (for h_N = J_N' q', eq. 27): with M = V^T W V,
+    J_N' = -M^-1 M' M^-1 V^T W + M^-1 (V'^T W + V^T W'), M' = V'^T W V + V^T W' V + V^T W V'."""
+    V, V_dot, W, W_dot = (np.asarray(a, dtype=float) for a in (V, V_dot, W, W_dot))
+    M = V.T @ W @ V
+    M_dot = V_dot.T @ W @ V + V.T @ W_dot @ V + V.T @ W @ V_dot
+    M_inv = np.linalg.inv(M)
+    return -M_inv @ M_dot @ M_inv @ V.T @ W + M_inv @ (V_dot.T @ W + V.T @ W_dot)
+
+
+def extended_jacobian(J, J_N):
+    """J_E = [J; J_N] (eq. 12), square (n x n) and invertible away from singularities."""
+    return np.vstack([np.asarray(J, dtype=float), np.asarray(J_N, dtype=float)])
+
+
+def extended_jacobian_inverse(J, V, W):
+    """J_E^-1 = [J_W^+ V] (derived in the module docstring), for every W."""
+    return np.hstack([weighted_pseudo_inverse(J, W), np.asarray(V, dtype=float)])
+
+
+# --- Dynamic decomposition (section 3.2) ----------------------------------------------------
+
+
+def task_inertia(J, H):
+    """Lambda = (J H^-1 J^T)^-1, the operational-space (pseudo-)inertia of the tip (eq. 25), kg."""
+    J = np.asarray(J, dtype=float)
+    return np.linalg.inv(J @ np.linalg.solve(H, J.T))
+
+
+def extended_inertia(J_E, H):
+    """Lambda_E = J_E^-T H J_E^-1 (eq. 17): the blocks J_W^+T H J_W^+ (tip, kg), J_W^+T H V
+    (coupling) and V^T H V (null inertia Lambda_N, kg m^2 per rad^2 for unit V)."""
+    J_E_inv = np.linalg.inv(np.asarray(J_E, dtype=float))
+    return J_E_inv.T @ np.asarray(H, dtype=float) @ J_E_inv
+
+
+def inertial_coupling(Lambda_E, m: int) -> float:
+    """The largest entry of Lambda_E's off-diagonal block, each divided by the geometric mean of
+    the two diagonal entries it couples: |L_ij| / sqrt(L_ii L_jj), i a task and j a null
+    coordinate. Dimensionless (the blocks have different units), 0 for inertial decoupling and
+    below 1 for any positive definite Lambda_E."""
+    L = np.asarray(Lambda_E, dtype=float)
+    d = np.sqrt(np.diag(L))
+    return float(np.max(np.abs(L[:m, m:]) / np.outer(d[:m], d[m:])))
+
+
+# --- Manipulability and the desired null motion (section 5) -----------------------------------
+
+
+def planar_jacobian_derivatives(J):
+    """dJ/dq (n, 2, n) and d2J/dq2 (n, n, 2, n) of the tip Jacobian of a planar arm whose joint
+    axes are all parallel (+z), from J itself.
+
+    Column i of J is S (p - o_i), S the 90-degree turn in the plane. Turning joint k moves p
+    by J_k, and for k <= i turns p - o_i with it: dJ_i/dq_k = S J_max(i,k). Again:
+    d2J_i/dq_k dq_l = S^2 J_max(i,k,l) = -J_max(i,k,l). `dJ[k]` is dJ/dq_k.
+    """
+    J = np.asarray(J, dtype=float)
+    n = J.shape[1]
+    S = np.array([[0.0, -1.0], [1.0, 0.0]])
+    dJ = np.empty((n, 2, n))
+    d2J = np.empty((n, n, 2, n))
+    for k in range(n):
+        for i in range(n):
+            dJ[k][:, i] = S @ J[:, max(i, k)]
+            for l in range(n):
+                d2J[k, l][:, i] = -J[:, max(i, k, l)]
+    return dJ, d2J
+
+
+def manipulability(J) -> float:
+    """m = sqrt(det(J J^T)) (Yoshikawa), m^2 for the planar arm's tip."""
+    J = np.asarray(J, dtype=float)
+    return float(np.sqrt(np.linalg.det(J @ J.T)))
+
+
+def manipulability_gradient(J, dJ):
+    """dm/dq_k = m tr((J J^T)^-1 J_k J^T), J_k = dJ/dq_k: from d det A = det A tr(A^-1 dA) with
+    A = J J^T, dA = J_k J^T + J J_k^T, and m = sqrt(det A)."""
+    J = np.asarray(J, dtype=float)
+    A_inv = np.linalg.inv(J @ J.T)
+    m = manipulability(J)
+    return np.array([m * np.trace(A_inv @ Jk @ J.T) for Jk in dJ])
+
+
+def manipulability_gradient_rate(J, dJ, d2J, q_dot):
+    """d/dt of `manipulability_gradient` along q' (its Hessian times q'), exactly:
+    g_k' = m' t_k + m tr(-A^-1 A' A^-1 J_k J^T + A^-1 (J_k' J^T + J_k J'^T)), with
+    t_k = tr(A^-1 J_k J^T), J' = sum_l J_l q_l', J_k' = sum_l J_kl q_l', A' = J' J^T + J J'^T and
+    m' = m sum_k t_k q_k'."""
+    J, q_dot = np.asarray(J, dtype=float), np.asarray(q_dot, dtype=float)
+    A_inv = np.linalg.inv(J @ J.T)
+    m = manipulability(J)
+    J_dot = np.tensordot(q_dot, dJ, axes=1)
+    A_dot = J_dot @ J.T + J @ J_dot.T
+    t = np.array([np.trace(A_inv @ Jk @ J.T) for Jk in dJ])
+    m_dot = m * (t @ q_dot)
+    rate = np.empty(len(dJ))
+    for k, Jk in enumerate(dJ):
+        Jk_dot = np.tensordot(q_dot, d2J[k], axes=1)
+        rate[k] = m_dot * t[k] + m * np.trace(-A_inv @ A_dot @ A_inv @ Jk @ J.T + A_inv @ (Jk_dot @ J.T + Jk @ J_dot.T))
+    return rate
+
+
+def desired_null_velocity(V, H, grad_m, kappa: float):
+    """x_Nd' = kappa Lambda_N^-1 V^T grad m (section 5), Lambda_N = V^T H V: the self-motion that
+    climbs the manipulability m, scaled by the null inertia. The OCR'd text dropped kappa (it
+    reads x_Nd' = Lambda_N^-1 V^T grad m, yet gives kappa = 100 among the null-motion
+    parameters): it is read as this gain."""
+    V = np.asarray(V, dtype=float)
+    return kappa * np.linalg.solve(V.T @ H @ V, V.T @ grad_m)
+
+
+def desired_null_acceleration(V, V_dot, H, H_dot, grad_m, grad_m_dot, kappa: float):
+    """x_Nd'' = d/dt x_Nd'(q) along q', exactly (x_Nd' depends on q alone): with L = V^T H V,
+    L' = V'^T H V + V^T H' V + V^T H V', x_Nd'' = kappa [L^-1 (V'^T g + V^T g') - L^-1 L' L^-1 V^T g]."""
+    V, V_dot = np.asarray(V, dtype=float), np.asarray(V_dot, dtype=float)
+    L = V.T @ H @ V
+    L_dot = V_dot.T @ H @ V + V.T @ H_dot @ V + V.T @ H @ V_dot
+    L_inv = np.linalg.inv(L)
+    return kappa * (L_inv @ (V_dot.T @ grad_m + V.T @ grad_m_dot) - L_inv @ L_dot @ L_inv @ (V.T @ grad_m))
+
+
+def null_space_climb(q_guess, tip_jacobian, target_m, step: float = 1.0, tol: float = 1e-10, max_steps: int = 200000):
+    """The seed's initial configuration: integrates q' = (I - J^+ J) grad m (J^+ the plain
+    pseudo-inverse) from `q_guess` until that self-motion stops (|q'| < `tol`, the tip within 1e-12 m of `target_m`). A term
+    J^+ (target - tip) is added to each step: it is zero on the exact flow and only holds the tip
+    on `target_m` against the Euler integration's drift.
+
+    Args:
+        tip_jacobian: q -> (tip position (2,), J (2 x n)) of a planar arm.
+    Returns:
+        (q, steps taken).
+    """
+    q = np.asarray(q_guess, dtype=float).copy()
+    for steps in range(max_steps):
+        tip, J = tip_jacobian(q)
+        J_pinv = np.linalg.pinv(J)
+        dJ, _ = planar_jacobian_derivatives(J)
+        q_dot = (np.eye(len(q)) - J_pinv @ J) @ manipulability_gradient(J, dJ)
+        miss = np.asarray(target_m) - tip
+        if np.linalg.norm(q_dot) < tol and np.linalg.norm(miss) < 1e-12:
+            return q, steps
+        q = q + step * q_dot + J_pinv @ miss
+    raise RuntimeError(f"null_space_climb: the self-motion had not stopped after {max_steps} steps")
+
+
+# --- The control laws (section 4) --------------------------------------------------------------
+
+
+def idic_torque(J, H, n, h, V, h_N, xdd_d, e, e_dot, f, xdd_Nd, eN_dot, alpha, B_d, K_d, beta_N):
+    """The inertially decoupled impedance controller, W = H (eqs. 24, 28, 29):
+
+        tau   = tau_P + tau_N + n
+        tau_P = J^T [Lambda (x_d'' - h) + B_d e' + K_d e] + (1 - alpha) J^T f
+        tau_N = H V [x_Nd'' + beta_N e_N' - h_N]
+
+    with B_N = beta_N Lambda_N. f is the force the tip exerts on the environment (N), e = x_d - x
+    (m), e_N' = x_Nd' - x_N' (rad/s), h = J' q', h_N = J_N' q' for W = H. Returns
+    (tau, tau_P, tau_N), N m.
+    """
+    J = np.asarray(J, dtype=float)
+    Lambda = task_inertia(J, H)
+    tau_P = J.T @ (Lambda @ (xdd_d - h) + B_d @ e_dot + K_d @ e) + (1.0 - alpha) * J.T @ f
+    tau_N = H @ V @ (xdd_Nd + beta_N * eN_dot - h_N)
+    return tau_P + tau_N + n, tau_P, tau_N
+
+
+def extended_impedance_torque(J, J_N, H, n, h, h_N, xdd_d, e, e_dot, f, xdd_Nd, eN_dot, alpha, B_d, K_d, beta_N):
+    """The general extended impedance law (eqs. 23 and 14) for any metric W (in J_N, h_N):
+
+        f_Ec = Lambda_E (x_Ed'' - h_E) + B_Ed e_E' + K_Ed e + (1 - alpha) f_E + J_E^-T n
+        tau  = J_E^T f_Ec
+
+    with the full Lambda_E (eq. 17), B_Ed = diag(B_d, beta_N Lambda_N), Lambda_N = V^T H V the
+    null block of Lambda_E, K_Ed = [K_d; 0] and f_E = [f; 0] (eqs. 19, 21). For W = H it equals
+    `idic_torque`. Returns tau, N m.
+    """
+    J = np.asarray(J, dtype=float)
+    m = J.shape[0]
+    J_E = extended_jacobian(J, J_N)
+    Lambda_E = extended_inertia(J_E, H)
+    Lambda_N = Lambda_E[m:, m:]
+    xdd_Ed = np.concatenate([xdd_d, np.atleast_1d(xdd_Nd)])
+    h_E = np.concatenate([h, np.atleast_1d(h_N)])
+    damping = np.concatenate([B_d @ e_dot, beta_N * Lambda_N @ np.atleast_1d(eN_dot)])
+    stiffness = np.concatenate([K_d @ e, np.zeros(len(Lambda_N))])
+    force = np.concatenate([(1.0 - alpha) * np.asarray(f, dtype=float), np.zeros(len(Lambda_N))])
+    f_Ec = Lambda_E @ (xdd_Ed - h_E) + damping + stiffness + force + np.linalg.solve(J_E.T, n)
+    return J_E.T @ f_Ec
+
+
+def operational_space_torque(J, H, n, h, xdd_d, e, e_dot, f, alpha, B_d, K_d):
+    """A plain operational-space impedance controller (Khatib's task-space dynamics, eq. 26,
+    with the same impedance and force scaling) and no null-space control:
+    tau = J^T [Lambda (x_d'' - h) + B_d e' + K_d e + (1 - alpha) f] + n. The self-motion is
+    left to itself."""
+    J = np.asarray(J, dtype=float)
+    Lambda = task_inertia(J, H)
+    return J.T @ (Lambda @ (xdd_d - h) + B_d @ e_dot + K_d @ e + (1.0 - alpha) * np.asarray(f)) + n
+
+
+def static_contact_force_n(K_d: float, K_e: float, alpha: float, x_d_m: float, x_wall_m: float) -> float:
+    """The steady force against a linear wall of stiffness K_e at x_wall under the impedance
+    (K_d, alpha) held at x_d: at rest alpha f = K_d (x_d - x) and f = K_e (x - x_wall), so
+    f = K_d K_e (x_d - x_wall) / (K_d + alpha K_e)."""
+    return K_d * K_e * (x_d_m - x_wall_m) / (K_d + alpha * K_e)
+
+
+# --- One control sample: the model's terms and the readings in, the torque out ----------------
+
+# The laws a controller can run.
+IDIC = "idic"  # eqs. 28-29, W = H
+GENERAL = "general"  # eq. 23 with the full Lambda_E, any W
+OPERATIONAL_SPACE = "operational_space"  # no null-space control
+LAWS = (IDIC, GENERAL, OPERATIONAL_SPACE)
+# The metrics W.
+INERTIA = "inertia"  # W = H(q)
+IDENTITY = "identity"  # W = I
+WEIGHTINGS = (INERTIA, IDENTITY)
+
+# The entries of `impedance_command`'s diagnostics, by name. The null velocities are in unit-V
+# coordinates (rad/s): x_N' = J_N q' with J_N of W = H and of W = I; `null_velocity_error` is
+# x_Nd' - x_N' with the controller's own W (W = H for the operational-space law, which has none).
+DIAGNOSTICS = {
+    "tip_m": slice(0, 2),
+    "tip_velocity_m_per_s": slice(2, 4),
+    "null_velocity_inertia_rad_per_s": 4,
+    "null_velocity_identity_rad_per_s": 5,
+    "null_velocity_desired_rad_per_s": 6,
+    "null_velocity_error_rad_per_s": 7,
+    "manipulability_m2": 8,
+    "inertial_coupling": 9,
+    "force_W_n": slice(10, 12),
+    "null_inertia_kg_m2": 12,
+}
+DIAGNOSTICS_SIZE = 13
+
+
+def impedance_command(terms, q_dot, x_d, xd_d, xdd_d, f_W, law: str, weighting: str, alpha, B_d, K_d, kappa, beta_N):
+    """One sample of an extended impedance controller.
+
+    Args:
+        terms: the controller model's `PlanarArmTerms` at the encoders' (q, q').
+        q_dot: the encoders' joint rates, rad/s.
+        x_d, xd_d, xdd_d: the desired tip point, m, m/s, m/s^2.
+        f_W: the force the tip exerts on the environment, in the plane (the wrist sensor's), N.
+        law: IDIC, GENERAL or OPERATIONAL_SPACE; weighting: INERTIA or IDENTITY (IDIC needs
+            INERTIA).
+        alpha, B_d, K_d, kappa, beta_N: the seed's impedance (eq. 30) and null-motion gains.
+    Returns:
+        (tau (n,), N m; diagnostics, laid out by DIAGNOSTICS).
+    """
+    J, H, H_dot, n = terms.J, terms.H, terms.H_dot, terms.n
+    dJ, d2J = planar_jacobian_derivatives(J)
+    J_dot = np.tensordot(q_dot, dJ, axes=1)
+    V = null_space_basis(J)
+    V_dot = null_space_basis_rate(J, J_dot)
+    eye, zero = np.eye(len(q_dot)), np.zeros((len(q_dot), len(q_dot)))
+    W, W_dot = (H, H_dot) if weighting == INERTIA else (eye, zero)
+    J_N = null_jacobian(V, W)
+    h_N = null_jacobian_rate(V, V_dot, W, W_dot) @ q_dot
+    grad_m = manipulability_gradient(J, dJ)
+    xd_Nd = desired_null_velocity(V, H, grad_m, kappa)
+    xdd_Nd = desired_null_acceleration(V, V_dot, H, H_dot, grad_m, manipulability_gradient_rate(J, dJ, d2J, q_dot), kappa)
+    eN_dot = xd_Nd - J_N @ q_dot
+    e, e_dot = x_d - terms.tip_m, xd_d - terms.tip_velocity_m_per_s
+    if law == IDIC:
+        if weighting != INERTIA:
+            raise ValueError("the IDIC (eqs. 28-29) holds for W = H only: use the general law for another W")
+        tau = idic_torque(J, H, n, terms.h, V, h_N, xdd_d, e, e_dot, f_W, xdd_Nd, eN_dot, alpha, B_d, K_d, beta_N)[0]
+    elif law == GENERAL:
+        tau = extended_impedance_torque(J, J_N, H, n, terms.h, h_N, xdd_d, e, e_dot, f_W, xdd_Nd, eN_dot, alpha, B_d, K_d, beta_N)
+    elif law == OPERATIONAL_SPACE:
+        tau = operational_space_torque(J, H, n, terms.h, xdd_d, e, e_dot, f_W, alpha, B_d, K_d)
+    else:
+        raise ValueError(f"unknown law {law!r}; expected one of {', '.join(LAWS)}")
+    J_N_inertia = J_N if weighting == INERTIA else null_jacobian(V, H)
+    diagnostics = np.zeros(DIAGNOSTICS_SIZE)
+    diagnostics[DIAGNOSTICS["tip_m"]] = terms.tip_m
+    diagnostics[DIAGNOSTICS["tip_velocity_m_per_s"]] = terms.tip_velocity_m_per_s
+    diagnostics[DIAGNOSTICS["null_velocity_inertia_rad_per_s"]] = (J_N_inertia @ q_dot)[0]
+    diagnostics[DIAGNOSTICS["null_velocity_identity_rad_per_s"]] = (V.T @ q_dot)[0]
+    diagnostics[DIAGNOSTICS["null_velocity_desired_rad_per_s"]] = xd_Nd[0]
+    diagnostics[DIAGNOSTICS["null_velocity_error_rad_per_s"]] = eN_dot[0]
+    diagnostics[DIAGNOSTICS["manipulability_m2"]] = manipulability(J)
+    diagnostics[DIAGNOSTICS["inertial_coupling"]] = inertial_coupling(extended_inertia(extended_jacobian(J, J_N), H), len(x_d))
+    diagnostics[DIAGNOSTICS["force_W_n"]] = f_W
+    diagnostics[DIAGNOSTICS["null_inertia_kg_m2"]] = (V.T @ H @ V)[0, 0]
+    return tau, diagnostics

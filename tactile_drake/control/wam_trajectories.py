@@ -1,0 +1,116 @@
+"""The seed 001 experiments' tip targets, each a function of time to (X_o, Xd_o, Xdd_o) in
+metres, m/s, m/s^2 (world frame, shoulder at the origin)."""
+
+import dataclasses
+
+import numpy as np
+
+from tactile_drake.control.trajectories import quintic_time_scaling
+
+
+@dataclasses.dataclass(frozen=True)
+class Sinusoid:
+    """Seed Fig. 3a: x(t) = centre + amplitude sin(2 pi t / period), y and z held; t is the
+    seed's time, which starts at `start_s` (at rest at the sinusoid's low point for
+    start_s = -period/4)."""
+
+    centre_x_m: float = 0.6
+    amplitude_m: float = 0.2
+    period_s: float = 8.0
+    y_m: float = 0.0
+    z_m: float = -0.25
+    start_s: float = -2.0
+
+    def __call__(self, time_s: float):
+        t = time_s + self.start_s
+        w = 2 * np.pi / self.period_s
+        x = self.centre_x_m + self.amplitude_m * np.sin(w * t)
+        xd = self.amplitude_m * w * np.cos(w * t)
+        xdd = -self.amplitude_m * w**2 * np.sin(w * t)
+        return np.array([x, self.y_m, self.z_m]), np.array([xd, 0.0, 0.0]), np.array([xdd, 0.0, 0.0])
+
+
+@dataclasses.dataclass(frozen=True)
+class Quadrant:
+    """Seed Fig. 3b: a quarter ellipse closed by its two radii, in a vertical plane through the
+    base: from the corner C out along x by `a_m`, round the arc to C + b_m z, straight back down
+    to C. The lines at `speed_m_per_s`, the arc at a constant angular rate of the same mean speed;
+    the velocity jumps at the three corners. After `rest_s` at C, loops repeat."""
+
+    corner_m: tuple = (0.5, 0.0, -0.35)
+    a_m: float = 0.20
+    b_m: float = 0.12
+    speed_m_per_s: float = 0.1
+    rest_s: float = 1.0
+
+    @property
+    def arc_s(self) -> float:
+        return 0.5 * np.pi * 0.5 * (self.a_m + self.b_m) / self.speed_m_per_s
+
+    @property
+    def loop_s(self) -> float:
+        return self.a_m / self.speed_m_per_s + self.arc_s + self.b_m / self.speed_m_per_s
+
+    @property
+    def corner_times_s(self) -> tuple:
+        t1 = self.rest_s + self.a_m / self.speed_m_per_s
+        return (self.rest_s, t1, t1 + self.arc_s)
+
+    def __call__(self, time_s: float):
+        C, v = np.asarray(self.corner_m, float), self.speed_m_per_s
+        ex, ez = np.array([1.0, 0, 0]), np.array([0, 0, 1.0])
+        zero = np.zeros(3)
+        if time_s < self.rest_s:
+            return C, zero, zero
+        t = (time_s - self.rest_s) % self.loop_s
+        t_line = self.a_m / v
+        if t < t_line:
+            return C + v * t * ex, v * ex, zero
+        t -= t_line
+        if t < self.arc_s:
+            w = 0.5 * np.pi / self.arc_s
+            phi = w * t
+            X = C + self.a_m * np.cos(phi) * ex + self.b_m * np.sin(phi) * ez
+            Xd = w * (-self.a_m * np.sin(phi) * ex + self.b_m * np.cos(phi) * ez)
+            Xdd = -(w**2) * (self.a_m * np.cos(phi) * ex + self.b_m * np.sin(phi) * ez)
+            return X, Xd, Xdd
+        t -= self.arc_s
+        return C + (self.b_m - v * t) * ez, -v * ez, zero
+
+
+@dataclasses.dataclass(frozen=True)
+class Probing:
+    """Seed Figs. 5-6: from `start_m`, down `depth_m`, back up, then out along the radial
+    direction (away from the base) by `step_m`; repeated. Each leg is a minimum-jerk move, so the
+    descent's peak speed is 1.875 depth / down_s."""
+
+    start_m: tuple = (0.55, 0.0, -0.20)
+    depth_m: float = 0.10
+    step_m: float = 0.00667
+    down_s: float = 1.0
+    up_s: float = 1.0
+    step_s: float = 0.4
+    rest_s: float = 0.5
+
+    @property
+    def cycle_s(self) -> float:
+        return self.down_s + self.up_s + self.step_s
+
+    def cycle_start_s(self, k: int) -> float:
+        return self.rest_s + k * self.cycle_s
+
+    def __call__(self, time_s: float):
+        start = np.asarray(self.start_m, float)
+        radial = np.array([start[0], start[1], 0.0]) / np.hypot(start[0], start[1])
+        down = np.array([0.0, 0.0, -1.0])
+        if time_s < self.rest_s:
+            return start, np.zeros(3), np.zeros(3)
+        k, t = divmod(time_s - self.rest_s, self.cycle_s)
+        base = start + k * self.step_m * radial
+        for length, duration, direction in ((self.depth_m, self.down_s, down), (self.depth_m, self.up_s, -down), (self.step_m, self.step_s, radial)):
+            if t < duration:
+                s, s_dot, s_ddot = quintic_time_scaling(t, duration)
+                return base + length * s * direction, length * s_dot * direction, length * s_ddot * direction
+            base = base + length * direction
+            t -= duration
+        return base, np.zeros(3), np.zeros(3)

@@ -1,0 +1,60 @@
+"""Incremental encoders of a rigid-joint arm: quantised angles and filtered backward-difference
+rates."""
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from tactile_drake.hardware.sensor_model import quantize
+
+
+def filtered_rate_step(rate, angle_now, angle_before, period_s: float, cutoff_hz: float):
+    """One sample of a first-order low-pass on the backward difference of two angle readings."""
+    alpha = 1.0 - np.exp(-2.0 * np.pi * cutoff_hz * period_s)
+    return rate + alpha * ((angle_now - angle_before) / period_s - rate)
+
+
+class IncrementalEncoders(LeafSystem):
+    """Incremental encoders on every joint of a rigid arm, sampled every `period_s`: the angle
+    quantised to `resolution_rad`, the rate the backward difference of successive readings
+    through a first-order low-pass at `rate_cutoff_hz`. The outputs hold between samples.
+
+    Input ports:
+        plant_state: the plant's [q; v] (rad, rad/s).
+    Output ports:
+        joint_angles_rad: the readings of the joints `position_indices` (rad).
+        joint_velocities_rad_per_s: their filtered rates (rad/s).
+    """
+
+    def __init__(self, num_positions: int, num_velocities: int, position_indices, resolution_rad: float,
+                 period_s: float = 0.001, rate_cutoff_hz: float = 50.0):
+        super().__init__()
+        self._nq, self._q_index = num_positions, np.asarray(position_indices)
+        self._resolution, self._period, self._cutoff = resolution_rad, period_s, rate_cutoff_hz
+        n = len(self._q_index)
+        self._n = n
+        self._state_port = self.DeclareVectorInputPort("plant_state", num_positions + num_velocities)
+        # Discrete state: [angle reading, filtered rate].
+        self._reading = self.DeclareDiscreteState(2 * n)
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._sample)
+        self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
+        self.DeclareVectorOutputPort("joint_angles_rad", n, self._calc_angles, {self.xd_ticket()})
+        self.DeclareVectorOutputPort("joint_velocities_rad_per_s", n, self._calc_rates, {self.xd_ticket()})
+
+    def _read(self, context):
+        q = self._state_port.Eval(context)[: self._nq]
+        return quantize(q[self._q_index], self._resolution)
+
+    def _initialize(self, context, discrete_state):
+        discrete_state.get_mutable_vector().SetFromVector(np.concatenate([self._read(context), np.zeros(self._n)]))
+
+    def _sample(self, context, discrete_state):
+        before = context.get_discrete_state_vector().value()
+        angle = self._read(context)
+        rate = filtered_rate_step(before[self._n :], angle, before[: self._n], self._period, self._cutoff)
+        discrete_state.get_mutable_vector().SetFromVector(np.concatenate([angle, rate]))
+
+    def _calc_angles(self, context, output):
+        output.SetFromVector(context.get_discrete_state_vector().value()[: self._n])
+
+    def _calc_rates(self, context, output):
+        output.SetFromVector(context.get_discrete_state_vector().value()[self._n :])

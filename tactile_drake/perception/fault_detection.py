@@ -1,0 +1,262 @@
+"""How a controller notices a failing sensor from what it has, as plain
+functions: its encoder angles, its measured torques and its own motor commands. Nothing here
+knows which fault was injected, nor the plant's state or contacts.
+
+Two kinds of evidence:
+
+- Signatures of a broken channel, which no healthy sensor gives. A sensor with white noise of
+  at least half an ADC step (the rating: 0.05 % of full scale against 12-bit steps of 0.049 %)
+  does not repeat one value `stuck_samples` times running (stuck), nor read exactly 0 for
+  `zero_samples` running where the model says its joint carries the arm's weight (zero); it
+  does not sit at its full scale (saturation); its second differences, whose variance is 6
+  sigma^2 for white noise and which a smooth torque hardly moves, keep to its rating (noise);
+  and the share of samples equal to the one before keeps near what its noise gives, about a
+  quarter (dropped samples repeat the last one).
+- The motor's own dynamics, which the torque sensor's spring closes: J_m theta_m'' =
+  tau_command - tau_spring - b theta_m' - friction. A motor-side momentum residual (De Luca's,
+  on the rotor alone: `motor_residual_step`) of the commands, the encoder's rates and the
+  measured torque follows whatever the reading leaves out. Healthy, it stays within the sensor's
+  rated non-linearity and the friction model's error; a bias drift, a zero reading under load or
+  a sensor stuck while the load changes takes it out. An encoder whose count stays while the
+  motor loop's command changes by what would turn a healthy motor many counts has stopped (the
+  motor was commanded to move; it moved, unseen); so has one whose turning motor's count stops
+  while the residual leaves its bound.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+
+from tactile_drake.hardware.motor_drive import coulomb_friction_nm
+
+
+@dataclasses.dataclass(frozen=True)
+class FaultDetectionParams:
+    """What the monitor knows of the sensors and motors (their ratings and model), and its
+    thresholds. Arrays have one entry per joint."""
+
+    full_scale_nm: np.ndarray  # the torque sensors' range
+    noise_nm: np.ndarray  # their rated noise (standard deviation)
+    resolution_nm: np.ndarray  # their ADC step (0: none)
+    nonlinearity_nm: np.ndarray  # their rated non-linearity (the largest deviation from the line)
+    rotor_inertia_kg_m2: np.ndarray  # the motors' reflected inertia
+    motor_damping_nm_s_per_rad: np.ndarray  # the drives' viscous friction
+    coulomb_friction_nm: np.ndarray  # the drives' Coulomb friction ...
+    friction_velocity_rad_per_s: float  # ... and its regularisation
+    motor_torque_limit_nm: np.ndarray  # where the drives clip the command
+    motor_stiffness_nm_per_rad: np.ndarray  # the motor position loop's stiffness
+    encoder_resolution_rad: float  # one count of the motor encoders
+    period_s: float = 0.001
+    saturation_fraction: float = 0.98  # |reading| at this share of full scale is at the rail ...
+    saturation_samples: int = 3  # ... for this many samples running
+    zero_samples: int = 20  # exact zeros running, where the model's gravity torque is over ...
+    zero_min_gravity_steps: float = 10.0  # ... this many ADC steps (or noise deviations)
+    stuck_samples: int = 40  # one value repeated this many times running
+    # Where the motor residual is out of its bound too, this many samples of a signature confirm it.
+    confirm_samples: int = 5
+    repeat_time_constant_s: float = 0.1  # the running share of repeated samples ...
+    repeat_margin: float = 0.25  # ... may exceed what the noise gives by this much
+    noise_time_constant_s: float = 0.05  # the running mean of squared second differences ...
+    noise_variance_ratio: float = 9.0  # ... over this times its rated value: noise over 3 sigma
+    residual_gain_per_s: float = 20.0  # the motor residual's bandwidth
+    residual_friction_share: float = 0.5  # the friction model's error, a share of the Coulomb friction
+    residual_margin_nm: np.ndarray = None  # added to the bound: noise and timing (default 10 sigma)
+    frozen_samples: int = 20  # an encoder count unchanged this long ...
+    # ... while the command changed by the motor loop's stiffness times this many counts (and
+    # eight deviations of the torque's noise): in the shipped runs a still motor's command
+    # moves by a third of it at most.
+    frozen_command_counts: float = 16.0
+    # A motor that turned this many counts a sample cannot keep one count `confirm_samples`
+    # running: if it does while the residual is out of its bound, its encoder stopped.
+    moving_counts_per_sample: float = 2.0
+    warmup_s: float = 0.1  # the residual and the running shares settle this long first
+
+    def residual_bound_nm(self) -> np.ndarray:
+        """The motor residual's healthy bound: the sensor's non-linearity, the friction model's
+        error and a margin for noise and the one-sample offsets between the signals."""
+        margin = 10.0 * self.noise_nm if self.residual_margin_nm is None else self.residual_margin_nm
+        return self.nonlinearity_nm + self.residual_friction_share * self.coulomb_friction_nm + margin
+
+    def signatures_apply(self) -> np.ndarray:
+        """Where the noise makes repeats improbable: the rating at least half an ADC step."""
+        return (self.noise_nm > 0) & ((self.resolution_nm == 0) | (self.noise_nm >= 0.5 * self.resolution_nm))
+
+
+def repeat_probability(noise_nm: float, resolution_nm: float) -> float:
+    """The chance that two successive samples of a steady load read the same ADC code: the
+    difference D ~ N(0, 2 sigma^2) of their noise, over a uniformly placed step q, gives
+    P = E[max(0, 1 - |D| / q)] (0 without quantisation, 1 without noise)."""
+    if resolution_nm <= 0:
+        return 0.0
+    if noise_nm <= 0:
+        return 1.0
+    s = math.sqrt(2.0) * noise_nm / resolution_nm  # D's deviation in steps
+    # E[max(0, 1 - |D|)] for D ~ N(0, s^2) in closed form.
+    phi = math.exp(-0.5 / s**2) / math.sqrt(2.0 * math.pi)
+    return math.erf(1.0 / (math.sqrt(2.0) * s)) - 2.0 * s * (1.0 / math.sqrt(2.0 * math.pi) - phi)
+
+
+def second_difference_variance(noise_nm, resolution_nm):
+    """E[(x_k - 2 x_k-1 + x_k-2)^2] of white noise of deviation sigma and the quantisation's
+    uniform error (q^2 / 12 a sample): (1 + 4 + 1) (sigma^2 + q^2 / 12)."""
+    return 6.0 * (np.asarray(noise_nm) ** 2 + np.asarray(resolution_nm) ** 2 / 12.0)
+
+
+def motor_residual_step(residual, integral, momentum, initial_momentum, command_nm, torque_nm, rate_rad_per_s, params: FaultDetectionParams):
+    """One step of the motor side's momentum residual, per joint:
+
+        r = K (J_m w - J_m w(0) - integral (tau_command - tau_measured - b w + friction(w) + r) dt)
+
+    obeys r' = K (e - r), e the reading's error tau_measured - tau_spring for a healthy encoder
+    (J_m w' = tau_command - tau_spring - ...): what the motor's model leaves out. The command is
+    the drive's, clipped at its limit. Returns (residual, integral)."""
+    friction = coulomb_friction_nm(rate_rad_per_s, params.coulomb_friction_nm, params.friction_velocity_rad_per_s)
+    command = np.clip(command_nm, -params.motor_torque_limit_nm, params.motor_torque_limit_nm)
+    drive = command - np.asarray(torque_nm) - params.motor_damping_nm_s_per_rad * np.asarray(rate_rad_per_s) + friction
+    integral = integral + params.period_s * (drive + residual)
+    residual = params.residual_gain_per_s * (momentum - initial_momentum - integral)
+    return residual, integral
+
+
+def run_lengths(run, same) -> np.ndarray:
+    """How many samples running a condition has held: `run` + 1 where `same`, else 0."""
+    return np.where(same, np.asarray(run) + 1, 0)
+
+
+@dataclasses.dataclass(frozen=True)
+class DetectionLimits:
+    """The thresholds of `detect_step`, per joint, computed once from FaultDetectionParams."""
+
+    residual_bound_nm: np.ndarray  # FaultDetectionParams.residual_bound_nm
+    signatures: np.ndarray  # where the noise makes repeats improbable (signatures_apply)
+    repeat_share: np.ndarray  # the share of repeats the noise gives (repeat_probability) ...
+    dropped_share: np.ndarray  # ... and over which samples are being lost
+    second_difference_nm2: np.ndarray  # the healthy mean of squared second differences ...
+    noisy_nm2: np.ndarray  # ... and over which the noise is beyond its rating
+    rail_nm: np.ndarray  # |reading| at the rail
+    zero_gravity_nm: np.ndarray  # the least gravity torque under which a zero reading is wrong
+    commanded_nm: np.ndarray  # a command change that would turn a healthy motor (encoder_stop)
+    moving_rad_per_s: float  # a motor's rate at which its count changes every sample (encoder_stop)
+
+
+def detection_limits(params: FaultDetectionParams) -> DetectionLimits:
+    """The thresholds of `detect_step` from the sensors' ratings and the monitor's settings."""
+    repeat = np.array([repeat_probability(s, q) for s, q in zip(params.noise_nm, params.resolution_nm)])
+    healthy = second_difference_variance(params.noise_nm, params.resolution_nm)
+    return DetectionLimits(
+        residual_bound_nm=params.residual_bound_nm(),
+        signatures=params.signatures_apply(),
+        repeat_share=repeat,
+        dropped_share=repeat + params.repeat_margin,
+        second_difference_nm2=healthy,
+        noisy_nm2=params.noise_variance_ratio * healthy,
+        rail_nm=params.saturation_fraction * params.full_scale_nm,
+        zero_gravity_nm=params.zero_min_gravity_steps * np.maximum(params.resolution_nm, params.noise_nm),
+        commanded_nm=params.motor_stiffness_nm_per_rad * params.frozen_command_counts * params.encoder_resolution_rad + 8.0 * params.noise_nm,
+        moving_rad_per_s=params.moving_counts_per_sample * params.encoder_resolution_rad / params.period_s,
+    )
+
+
+# The monitor's running state, per joint unless it says otherwise: what `detect_step` carries
+# from one sample to the next (the monitor system keeps it as named discrete-state blocks).
+STATE_SIZES = {
+    "residual": "n", "integral": "n", "initial_momentum": "n",
+    "previous_angles": "n", "previous_torque": "n", "previous2_torque": "n",
+    # How many samples running each joint's reading has repeated, read zero, sat at the rail,
+    # and its encoder's count stayed: RUNS rows of n.
+    "runs": "runs", "frozen_command": "n", "moving_rate": "n",
+    "repeat_share": "n", "second_difference_mean": "n", "samples": 1,
+}
+
+RUNS = ("repeat", "zero", "rail", "frozen")
+REPEAT, ZERO, RAIL, FROZEN = range(len(RUNS))
+
+# The kinds `detect_step` names, in the order it tries them at each joint.
+DETECTED_ORDER = ("saturation", "zero", "stuck", "noise", "encoder_stop", "dropped", "bias_drift")
+
+
+def initial_state(num_joints: int, limits: DetectionLimits) -> dict:
+    """The state before the first sample: the running share of repeats at its healthy value,
+    the second differences' mean at theirs."""
+    sizes = {"n": num_joints, "runs": len(RUNS) * num_joints}
+    state = {name: np.zeros(sizes.get(size, size)) for name, size in STATE_SIZES.items()}
+    state["repeat_share"][:] = limits.repeat_share
+    state["second_difference_mean"][:] = limits.second_difference_nm2
+    return state
+
+
+def detect_step(state: dict, angles_rad, torque_nm, command_nm, gravity_nm, params: FaultDetectionParams, limits: DetectionLimits):
+    """One sample of the monitor: updates `state` (in place) from the encoders' angles, the
+    measured torques and the motor commands, and returns (kind, joint) of a fault it sees now,
+    or None. `gravity_nm` is () -> the model's gravity torque at the angles (evaluated only when
+    a zero reading asks for it); `limits` are `detection_limits(params)`.
+
+    Kinds, in the order they are tried at each joint (DETECTED_ORDER): saturation, zero, stuck,
+    noise, encoder_stop, dropped, and a motor residual out of its bound that no signature
+    explains: bias_drift.
+    """
+    angles, torque, command = np.asarray(angles_rad, dtype=float), np.asarray(torque_nm, dtype=float), np.asarray(command_nm, dtype=float)
+    T = params.period_s
+    if state["samples"][0] == 0:
+        state.update(previous_angles=angles, previous_torque=torque, previous2_torque=torque, frozen_command=command)
+        state["samples"][0] = 1
+        return None
+    rate = (angles - state["previous_angles"]) / T
+    momentum = params.rotor_inertia_kg_m2 * rate
+    if state["samples"][0] == 1:
+        state["initial_momentum"] = momentum
+    state["residual"], state["integral"] = motor_residual_step(
+        state["residual"], state["integral"], momentum, state["initial_momentum"], command, torque, rate, params
+    )
+    repeated = torque == state["previous_torque"]
+    frozen = angles == state["previous_angles"]
+    holds = np.concatenate([repeated, torque == 0.0, np.abs(torque) >= limits.rail_nm, frozen])
+    state["runs"] = run_lengths(state["runs"], holds)
+    state["frozen_command"] = np.where(frozen, state["frozen_command"], command)
+    state["moving_rate"] = np.where(frozen, state["moving_rate"], np.abs(rate))  # before the count stayed
+    state["repeat_share"] += (T / params.repeat_time_constant_s) * (repeated - state["repeat_share"])
+    # Each sample's square is capped at 100 times the healthy mean: an impact's kink is one large
+    # sample, noise is many.
+    d2 = torque - 2.0 * state["previous_torque"] + state["previous2_torque"]
+    capped = np.minimum(d2 * d2, 100.0 * limits.second_difference_nm2)
+    state["second_difference_mean"] += (T / params.noise_time_constant_s) * (capped - state["second_difference_mean"])
+    state.update(previous2_torque=state["previous_torque"], previous_torque=torque, previous_angles=angles)
+    state["samples"][0] += 1
+    if state["samples"][0] * T < params.warmup_s:
+        return None
+    return _diagnose(state, command, gravity_nm, params, limits)
+
+
+def _diagnose(state, command, gravity_nm, params: FaultDetectionParams, limits: DetectionLimits):
+    """(kind, joint) of the first joint with a fault's evidence, or None (see `detect_step`)."""
+    implausible = np.abs(state["residual"]) > limits.residual_bound_nm
+    runs = state["runs"].reshape(len(RUNS), -1)
+    # Where the residual is out of its bound too, a few samples of a signature confirm it.
+    confirmed = np.where(implausible, params.confirm_samples, np.inf)
+    evidence = np.array([
+        runs[RAIL] >= params.saturation_samples,
+        runs[ZERO] >= np.minimum(confirmed, params.zero_samples),
+        limits.signatures & (runs[REPEAT] >= np.minimum(confirmed, params.stuck_samples)),
+        state["second_difference_mean"] > limits.noisy_nm2,
+        # The count stays while the command has changed by what would turn a healthy motor
+        # `frozen_command_counts` counts: the motor was commanded to move, and moved unseen. Or
+        # it stays, a motor that was turning fast, while the residual leaves its bound: the
+        # motor turns on, unseen (a reading's fault leaves a turning motor's count moving).
+        ((runs[FROZEN] >= params.frozen_samples) & (np.abs(command - state["frozen_command"]) > limits.commanded_nm))
+        | (implausible & (runs[FROZEN] >= params.confirm_samples) & (state["moving_rate"] >= limits.moving_rad_per_s)),
+        # Lost samples repeat in short runs (ten running at a loss of half of them: 1 in 1000);
+        # a longer run is a stuck sensor's, named above once it is long enough.
+        limits.signatures & (runs[REPEAT] < params.stuck_samples / 4) & (state["repeat_share"] > limits.dropped_share),
+        implausible,
+    ])
+    if not evidence.any():
+        return None
+    zero = DETECTED_ORDER.index("zero")
+    if evidence[zero].any():  # a zero reading is wrong only where the joint carries the arm's weight
+        evidence[zero] &= np.abs(gravity_nm()) >= limits.zero_gravity_nm
+    joints = np.flatnonzero(evidence.any(axis=0))
+    if len(joints) == 0:
+        return None
+    joint = int(joints[0])
+    return DETECTED_ORDER[int(np.argmax(evidence[:, joint]))], joint

@@ -1,0 +1,135 @@
+"""Ground truth from the plant's contact results: for logs and scores only.
+
+Nothing in perception or control may read these ports; they feed loggers and `summary.json`.
+"""
+
+import numpy as np
+from pydrake.multibody.plant import ContactResults, MultibodyPlant
+from pydrake.systems.framework import LeafSystem
+
+from tactile_drake.base.vector3 import cross
+from tactile_drake.world.contact_probe import ContactProbe
+from tactile_drake.world.objects import PlacedObject, outward_normal_O
+
+# Layout of the truth vector, by name: the total force the world exerts on the arm, its magnitude,
+# the contact's centre of pressure (see centre_of_pressure), the mean contact normal pointing into
+# the arm, the number of contacts, and the index of the arm body that carries the largest force
+# (-1 without contact). World frame, newtons and metres.
+TRUTH = {
+    "force_W": slice(0, 3),
+    "force_n": 3,
+    "centre_of_pressure_W": slice(4, 7),
+    "normal_W": slice(7, 10),
+    "contact_count": 10,
+    "body_index": 11,
+}
+TRUTH_SIZE = 12
+
+
+class ContactTruth(LeafSystem):
+    """The total contact force the world exerts on the arm, where, and along which normal.
+
+    Input ports:
+        contact_results: the plant's ContactResults.
+    Output ports:
+        truth: [force_W (N, 3), |force| (N), centre of pressure_W (m, 3), normal_W (3), contact count,
+            body index of the most loaded arm link].
+    """
+
+    def __init__(self, plant: MultibodyPlant, arm_instance):
+        super().__init__()
+        self._arm_bodies = set(plant.GetBodyIndices(arm_instance))
+        self._geometry_body = {
+            g: int(b)
+            for b in self._arm_bodies
+            for g in plant.GetCollisionGeometriesForBody(plant.get_body(b))
+        }
+        self._arm_geometries = set(self._geometry_body)
+        self._results_port = self.DeclareAbstractInputPort(
+            "contact_results", plant.get_contact_results_output_port().Allocate()
+        )
+        self.DeclareVectorOutputPort("truth", TRUTH_SIZE, self._calc)
+
+    def _calc(self, context, output):
+        results: ContactResults = self._results_port.Eval(context)
+        forces, points, bodies, moments = [], [], [], []
+        for i in range(results.num_hydroelastic_contacts()):
+            info = results.hydroelastic_contact_info(i)
+            surface = info.contact_surface()
+            spatial = info.F_Ac_W()  # on the body of geometry M, at the surface's centroid
+            if surface.id_M() in self._arm_geometries:
+                sign = 1.0
+                bodies.append(self._geometry_body[surface.id_M()])
+            elif surface.id_N() in self._arm_geometries:
+                sign = -1.0
+                bodies.append(self._geometry_body[surface.id_N()])
+            else:
+                continue
+            forces.append(sign * spatial.translational())
+            moments.append(sign * spatial.rotational())
+            points.append(surface.centroid())
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)
+            a, b = info.bodyA_index() in self._arm_bodies, info.bodyB_index() in self._arm_bodies
+            if a == b:
+                continue  # the arm touching itself, or nothing of the arm
+            f = info.contact_force()  # on body B
+            forces.append(f if b else -f)
+            moments.append(np.zeros(3))
+            bodies.append(int(info.bodyB_index() if b else info.bodyA_index()))
+            points.append(info.contact_point())
+        out = np.zeros(TRUTH_SIZE)
+        out[TRUTH["body_index"]] = -1
+        if forces:
+            total = np.sum(forces, axis=0)
+            weights = np.array([np.linalg.norm(f) for f in forces])
+            weights = weights / weights.sum() if weights.sum() > 0 else np.full(len(forces), 1 / len(forces))
+            magnitude = np.linalg.norm(total)
+            out[TRUTH["force_W"]] = total
+            out[TRUTH["force_n"]] = magnitude
+            out[TRUTH["centre_of_pressure_W"]] = centre_of_pressure(np.array(forces), np.array(moments), np.array(points), weights)
+            out[TRUTH["normal_W"]] = total / magnitude if magnitude > 0 else 0.0
+            out[TRUTH["contact_count"]] = len(forces)
+            out[TRUTH["body_index"]] = bodies[int(np.argmax(weights))]
+        output.SetFromVector(out)
+
+
+def centre_of_pressure(forces, moments, points, weights):
+    """The point of the total force's line of action nearest to the force-weighted centroid of
+    the contact surfaces: where a single force would act to give the same force and moment.
+    For a large, curved (soft) contact the area centroid of the surface lies off that line."""
+    centroid = weights @ points
+    total = forces.sum(axis=0)
+    moment = np.sum(cross(points - centroid, forces), axis=0) + moments.sum(axis=0)
+    norm2 = total @ total
+    return centroid + cross(total, moment) / norm2 if norm2 > 0 else centroid
+
+
+def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W, push_W=None, tip: bool = False):
+    """The object's own stiffness where the arm touched it: the forearm probe at the contact
+    centroid, along the undeformed surface's normal there (or, where given, along the true
+    contact force on the arm `push_W`: at a box's vertex the face normals do not say which way
+    the arm pushed), with the forearm's axis (world frame); with `tip`, the probe is the
+    forearm's end as it stands, its rounded tip and the side behind it, for a contact there.
+    """
+    R_OW = obj.X_WO.rotation().inverse()
+    centroid_O = obj.X_WO.inverse() @ np.asarray(centroid_W)
+    if push_W is None:
+        normal_O = outward_normal_O(obj.shape, obj.spec.size_m, centroid_O)
+    else:
+        normal_O = R_OW @ (np.asarray(push_W, dtype=float) / np.linalg.norm(push_W))
+    # Start the probe 5 cm outside the (deformed) contact so the search brackets the first touch
+    # (a soft object's contact lies centimetres inside its undeformed surface).
+    start_O = centroid_O + 0.05 * normal_O
+    probe = ContactProbe(
+        obj.shape,
+        obj.spec.size_m,
+        obj.hydroelastic_modulus_pa,
+        surface_point_m=start_O,
+        normal=normal_O,
+        probe_axis=R_OW @ np.asarray(forearm_axis_W),
+        max_depth_m=0.095,
+        tip=tip,
+        resolution_hint_m=obj.resolution_hint_m,
+    )
+    return probe.secant_stiffness().stiffness_n_per_m
