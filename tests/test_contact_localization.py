@@ -70,7 +70,7 @@ def test_surface_point_from_lines_rolling_round_a_post():
     """A forearm (radius 0.03) rolling round a post of radius 0.04 centred at c: its axis lines
     are tangent to the circle of radius 0.07; two of them 1 degree apart meet near the tangent
     points, and the surface point lies on the post (0.04 from c) within 0.1 mm."""
-    from tactile_drake.perception.line_contact_locator import surface_line, surface_point_from_lines
+    from tactile_drake.perception.line_contact_location import surface_line, surface_point_from_lines
 
     c = np.array([0.2, 0.0, -0.4])
     lines = []
@@ -93,7 +93,7 @@ def test_surface_lines_corrected_for_indentation():
     lines are tangent to circles 0.065 and 0.068 from the centre, so their intersection is off by
     centimetres; moved onto the undeformed surface by radius less indentation, both are tangent to
     the post (0.04) and meet on it."""
-    from tactile_drake.perception.line_contact_locator import surface_line, surface_point_from_lines
+    from tactile_drake.perception.line_contact_location import surface_line, surface_point_from_lines
 
     c = np.array([0.2, 0.0, -0.4])
     lines, raw = [], []
@@ -165,7 +165,7 @@ def test_a_tip_force_reads_where_the_formula_says_and_is_recognised_past_the_end
 def test_tip_surface_point_hand_worked():
     """A tip of radius 0.03 m centred at (0.2, 0, -0.37), pushed straight up (+z) and pressed 4 mm
     in: the undeformed surface lies 0.026 m below the centre."""
-    from tactile_drake.perception.line_contact_locator import tip_surface_point
+    from tactile_drake.perception.line_contact_location import tip_surface_point
 
     point = tip_surface_point([0.2, 0.0, -0.37], [0.0, 0.0, 2.0], radius_m=0.03, indentation_m=0.004)
     np.testing.assert_allclose(point, [0.2, 0.0, -0.396])
@@ -184,7 +184,8 @@ def test_locator_keeps_the_first_touch_and_the_release_after_sliding(model):
     from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource
     from pydrake.trajectories import PiecewisePolynomial
 
-    from tactile_drake.perception.line_contact_locator import TOUCH_LINE, TOUCH_LINE_SIZE, LineContactLocator
+    from tactile_drake.perception.line_contact_location import TOUCH_LINE, TOUCH_LINE_SIZE
+    from tactile_drake.perception.line_contact_locator import LineContactLocator
 
     def angles_at(t):
         return np.radians([30.0, 0.0, 0.0, 30.0]) + [0.0, 0.0, 0.0, 0.5 * t]
@@ -220,7 +221,7 @@ def test_offset_noise_over_the_turn_between_paired_lines():
     """Why points come from the lines of a window of turn: two lines through a vertex, the second
     moved 0.5 mm along its normal (the indentation's jitter), meet 0.5 mm / sin(turn) along the
     first from the vertex: 57.3 mm for 0.5 degrees, 14.3 mm for 2."""
-    from tactile_drake.perception.line_contact_locator import surface_point_from_lines
+    from tactile_drake.perception.line_contact_location import surface_point_from_lines
 
     for turn_deg, along_mm in ((0.5, 57.3), (2.0, 14.33)):
         point = surface_point_from_lines(_line_through(VERTEX, 0.0), _line_through(VERTEX, turn_deg, 0.0005), length_m=0.241)
@@ -268,7 +269,7 @@ def test_window_of_lines_over_a_vertex_averages_the_jitter():
     point (16 lines over 8 degrees) lies within a few millimetres of the vertex, where pairs 2
     degrees apart scatter by about 20 mm (41 sigma); lines spanning less than the pair's turn give
     no point, and lines that turn about the elbow (a press) meet at the joint: none."""
-    from tactile_drake.perception.line_contact_locator import surface_point_from_lines, surface_point_from_window
+    from tactile_drake.perception.line_contact_location import surface_point_from_lines, surface_point_from_window
 
     rng = np.random.default_rng(3)
     window_errors, pair_errors = [], []

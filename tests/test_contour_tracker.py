@@ -6,7 +6,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from tactile_drake.control.contour_tracker import BACK_OFF, BLOCKED, FAULT, FOLLOW, FREE, REACHED, ContourTracker, ContourTrackerParams
+from tactile_drake.control.contour_stages import BACK_OFF, BLOCKED, FAULT, FOLLOW, FREE, REACHED
+from tactile_drake.control.contour_tracker import ContourTracker, ContourTrackerParams
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
 
@@ -112,7 +113,7 @@ def test_the_fault_monitors_flag_stops_the_tracker_softly():
 def test_the_safe_holds_command():
     """K (hold - theta_m) - D omega_m + tau_g: 3 N m/rad x 0.01 rad - 1.7 N m s/rad x 0.1 rad/s
     + 0.9 N m = 0.76 N m."""
-    from tactile_drake.control.press_controller import safe_hold_torque_nm
+    from tactile_drake.control.motor_loops import safe_hold_torque_nm
 
     assert safe_hold_torque_nm(0.51, 0.50, 0.1, 3.0, 1.7, 0.9) == pytest.approx(0.03 - 0.17 + 0.9)
 

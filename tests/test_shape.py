@@ -170,7 +170,7 @@ def test_points_of_a_pivot_are_the_vertex():
     tangent to both lines are no pivot; nor is a vertex from the cluster. The touch times come
     from the log's touch lines."""
     from tactile_drake.perception.contour import pivot_window_s, points_over_vertex, touch_times_s
-    from tactile_drake.perception.line_contact_locator import TOUCH_LINE, TOUCH_LINE_SIZE
+    from tactile_drake.perception.line_contact_location import TOUCH_LINE, TOUCH_LINE_SIZE
 
     vertex = np.array([0.3, -0.3])
     lines = [(vertex - 0.2 * u, u) for u in (np.array([np.cos(a), np.sin(a)]) for a in np.radians([-15.0, 15.0]))]

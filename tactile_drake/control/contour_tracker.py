@@ -3,12 +3,10 @@ ports and the state around `tactile_drake.control.contour_stages`, whose functio
 
 import dataclasses
 
+from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.control.contour_stages import FREE, ContourTrackerParams, TrackerReading, TrackerState, tracker_tick
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.contact_estimation import ESTIMATE_FIELDS
-# The stages' names, imported from here by the tasks and tests that read the tracker's stage.
-from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
-from tactile_drake.control.contour_stages import BACK_OFF, BLOCKED, FAULT, FOLLOW, PROBE, REACHED, STAGE_NAMES  # noqa: F401
 
 # The TrackerState fields held as vectors (the others are scalars), each a state block of its name.
 _VECTOR_FIELDS = ("desired_rad", "rate_rad_per_s", "stiffness_nm_per_rad", "push", "torque_integral_nm_s")

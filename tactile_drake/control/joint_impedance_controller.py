@@ -4,12 +4,11 @@ import functools
 
 import numpy as np
 
-from tactile_drake.arms.elastic import ElasticArm
-from tactile_drake.control.joint_impedance import discrete_critically_damped_impedance, impedance_step
-from tactile_drake.control.joint_impedance import stiffness_for_class  # noqa: F401 (imported from here)
 from tactile_drake.arms.description import MotorLoopGains
+from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
-from tactile_drake.control.press_controller import motor_pd_torque_nm, safe_hold_torque_nm
+from tactile_drake.control.joint_impedance import discrete_critically_damped_impedance, impedance_step
+from tactile_drake.control.motor_loops import motor_pd_torque_nm, safe_hold_torque_nm
 
 
 def motor_reference_for_link(link_reference_rad, gravity_torque_nm, spring_stiffness):

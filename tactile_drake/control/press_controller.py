@@ -5,36 +5,16 @@ import numpy as np
 from tactile_drake.arms.description import MotorLoopGains
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
+from tactile_drake.control.motor_loops import FAULT_STIFFNESS_RATIO, motor_pd_torque_nm, press_reference_rate, safe_hold_torque_nm
 
 APPROACH, PRESS, FAULT = 0, 1, 2
 STAGE_NAMES = ("approach", "press", "fault")
-# The safe stop's motor loop, once the fault monitor has seen a sensor fail: this share of the
-# loop's stiffness (its damping kept), so that the arm gives way.
-FAULT_STIFFNESS_RATIO = 0.1
-
-
-def motor_pd_torque_nm(reference, angle, rate, stiffness, damping, feedforward):
-    """The motor position loop: K (ref - theta_m) - D omega_m + feed-forward."""
-    return stiffness * (reference - angle) - damping * rate + feedforward
-
-
-def safe_hold_torque_nm(hold_rad, angles_rad, rates_rad_per_s, stiffness_nm_per_rad, damping_nm_s_per_rad, gravity_torque_nm):
-    """The safe stop's motor command once a sensor has failed: the motors held at `hold_rad`
-    (where they were when it failed) by a soft position loop of `stiffness_nm_per_rad`, with the
-    model gravity torque as feed-forward; no measured torque goes in, and nothing pushes on."""
-    return motor_pd_torque_nm(hold_rad, angles_rad, rates_rad_per_s, stiffness_nm_per_rad, damping_nm_s_per_rad, gravity_torque_nm)
 
 
 def smooth_start(time_s, ramp_s):
     """0 -> 1 over `ramp_s` as (1 - cos)/2: the approach accelerates without a jerk that the
     torque sensors would read as a contact."""
     return 0.5 * (1.0 - np.cos(np.pi * min(time_s / ramp_s, 1.0))) if ramp_s > 0 else 1.0
-
-
-def press_reference_rate(resistance_nm, setpoint_nm, direction, gain, max_rate):
-    """How fast the pressing joint's reference moves on: toward the object while the object
-    resists less than the set torque, back while it resists more, `max_rate` at most."""
-    return direction * np.clip(gain * (setpoint_nm - resistance_nm), -max_rate, max_rate)
 
 
 class PressController(DiscreteBlocksSystem):

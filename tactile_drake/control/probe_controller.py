@@ -9,9 +9,9 @@ from tactile_drake.arms.description import MotorLoopGains
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.control.contour_following import along_surface_rate, contact_normal_in_joint_space
-from tactile_drake.control.press_controller import FAULT_STIFFNESS_RATIO, motor_pd_torque_nm, press_reference_rate, safe_hold_torque_nm
+from tactile_drake.control.motor_loops import FAULT_STIFFNESS_RATIO, motor_pd_torque_nm, press_reference_rate, safe_hold_torque_nm
 from tactile_drake.perception.arm_model import ArmModel
-from tactile_drake.perception.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
+from tactile_drake.perception.contact_estimation import ESTIMATE, ESTIMATE_FIELDS
 
 APPROACH, SLIDE, HOLD, FAULT = 0, 1, 2, 3
 # The slide's push counts as steady once it has stayed within this fraction of its set torque

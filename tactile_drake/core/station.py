@@ -24,7 +24,8 @@ from tactile_drake.hardware.torque_sensor import TorqueSensor, spring_force_matr
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.fault_monitor import FaultMonitor, fault_detection_params
 from tactile_drake.perception.gravity_observer import GravityObserver
-from tactile_drake.perception.line_contact_locator import MIN_TURN_RAD, PAIR_TURN_RAD, LineContactLocator
+from tactile_drake.perception.line_contact_location import PAIR_TURN_RAD
+from tactile_drake.perception.line_contact_locator import MIN_TURN_RAD, LineContactLocator
 from tactile_drake.perception.momentum_observer import MomentumObserver
 from tactile_drake.perception.stiffness import torque_sigma_nm
 from tactile_drake.perception.torque_linearizer import torque_linearizer

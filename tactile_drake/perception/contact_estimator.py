@@ -15,7 +15,6 @@ from tactile_drake.perception.contact_estimation import (
     locate_forearm_contact,
     samples_above_upper_level,
 )
-from tactile_drake.perception.contact_estimation import indentation_from_estimate_m  # noqa: F401 (imported from here)
 from tactile_drake.base.abstract_state import AppendOnlyRows, ReplacedEntries
 from tactile_drake.world.contact_probe import STIFFNESS_WINDOW_N
 from tactile_drake.world.materials import DANGER_THRESHOLD_N_PER_M

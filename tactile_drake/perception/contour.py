@@ -5,6 +5,8 @@ arm's x-z plane; nothing here reads the plant."""
 
 import numpy as np
 
+from tactile_drake.perception.contact_estimation import indentation_from_estimate_m
+from tactile_drake.perception.line_contact_location import POINT, POINT_SIZE, TOUCH_LINE, TOUCH_LINE_SIZE, surface_line, unpack_points
 from tactile_drake.perception.shape import (
     arc_interpolation,
     control_points,
@@ -15,8 +17,6 @@ from tactile_drake.perception.shape import (
     quadratic_bspline,
     traces_arc_between,
 )
-from tactile_drake.perception.contact_estimator import indentation_from_estimate_m
-from tactile_drake.perception.line_contact_locator import POINT, POINT_SIZE, TOUCH_LINE, TOUCH_LINE_SIZE, surface_line, unpack_points
 
 # The arm's plane is y = 0: the columns (x, z) of a gathered point, and of a world vector.
 IN_PLANE = [POINT["x_m"], POINT["z_m"]]

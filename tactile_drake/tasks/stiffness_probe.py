@@ -30,7 +30,7 @@ from tactile_drake.core.station import (
 )
 from tactile_drake.control.probe_controller import FAULT, ProbeController, sinusoid_reference
 from tactile_drake.perception.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
-from tactile_drake.perception.line_contact_locator import POINT, unpack_points
+from tactile_drake.perception.line_contact_location import POINT, unpack_points
 from tactile_drake.tasks import Task
 from tactile_drake.world.truth import TRUTH
 

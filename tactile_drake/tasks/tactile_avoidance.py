@@ -39,10 +39,11 @@ from tactile_drake.core.station import (
     measuring_torque_sigma_nm,
     set_resting_start,
 )
-from tactile_drake.control.contour_tracker import BACK_OFF, BLOCKED, FAULT, FOLLOW, PROBE, REACHED, STAGE_NAMES, ContourTracker, ContourTrackerParams
+from tactile_drake.control.contour_stages import BACK_OFF, BLOCKED, FAULT, FOLLOW, PROBE, REACHED, STAGE_NAMES
+from tactile_drake.control.contour_tracker import ContourTracker, ContourTrackerParams
 from tactile_drake.control.joint_impedance_controller import JointImpedanceController
 from tactile_drake.perception.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
-from tactile_drake.perception.line_contact_locator import PAIR_TURN_RAD, POINT
+from tactile_drake.perception.line_contact_location import PAIR_TURN_RAD, POINT
 from tactile_drake.tasks import Task
 
 
