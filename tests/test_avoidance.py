@@ -12,9 +12,10 @@ from pathlib import Path
 
 import pytest
 
-from tactile_drake.core.scenario import CustomMaterial, load_scenario
+from tactile_drake.core.scenario import load_scenario
 from tactile_drake.core.scoring import SUMMARY_KEYS
 from tactile_drake.runs.runner import run
+from tactile_drake.world.object_spec import CustomMaterial
 
 from conftest import ROOT, full_tier_except
 

@@ -61,7 +61,7 @@ def test_probe_along_the_forearm_and_custom_stiffness(tmp_path, distance_m, mate
     """Anywhere on the middle 60 % of the forearm (0.048-0.193 m), and for custom stiffnesses.
     Nearer the elbow the contact moves more slowly at the same 3 deg/s, so the run is longer (the
     estimate is rate-dependent: at 6 deg/s wood comes out 20 % high)."""
-    from tactile_drake.core.scenario import CustomMaterial
+    from tactile_drake.world.object_spec import CustomMaterial
 
     scenario = load_scenario(PROBE)
     scenario.objects[0].position_m = post_position_m(distance_m).tolist()

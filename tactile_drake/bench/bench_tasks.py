@@ -323,7 +323,7 @@ def _log_width(scenario: Scenario) -> int:
 
 
 def far_sphere(i: int):
-    from tactile_drake.core.scenario import ObjectSpec
+    from tactile_drake.world.object_spec import ObjectSpec
 
     return ObjectSpec(name=f"far_sphere_{i}", shape="sphere", size_m=[0.03], position_m=[1.0 + 0.1 * i, 1.0, 0.0], material="wood")
 

@@ -1,4 +1,5 @@
-"""The typed YAML scenario (its schema: the dataclasses below) and its validation.
+"""The typed YAML scenario (its schema: the dataclasses below, and an object's in
+`world/object_spec.py`) and its validation.
 
 Loading goes through `pydrake.common.yaml.yaml_load_typed`; before that, `check_schema` walks the
 raw YAML against the dataclasses so that a bad key or value is reported by its path
@@ -15,37 +16,16 @@ from pydrake.common.yaml import yaml_load_typed
 
 from tactile_drake.arms import ARM_NAMES, arm_description
 from tactile_drake.hardware.sensor_faults import FAULT_KINDS
-from tactile_drake.tasks import TASK_NAMES
-from tactile_drake.world.materials import custom_material, material_by_name
+from tactile_drake.world.object_spec import CustomMaterial, ObjectSpec, resolve_material
 
+# The scenario's `task:` values, each a module under tasks/ that the registry loads by this name.
+TASK_NAMES = ("press", "stiffness_probe", "tactile_avoidance", "minimum_impedance", "extended_impedance")
 SHAPES = ("box", "cylinder", "sphere", "table")
 
 
 
 class ScenarioError(ValueError):
     """A scenario that cannot be run; the message names the offending key."""
-
-
-@dataclasses.dataclass
-class CustomMaterial:
-    # Nominal secant stiffness on the reference block (see tactile_drake.world.materials), N/m.
-    stiffness_n_per_m: float = math.nan
-
-
-@dataclasses.dataclass
-class ObjectSpec:
-    # Name of the object in the plant and in Meshcat.
-    name: str = "object"
-    # box | cylinder | sphere | table (a table is a large box).
-    shape: str = "box"
-    # box and table [x, y, z]; cylinder [radius, length]; sphere [radius]; metres.
-    size_m: typing.List[float] = dataclasses.field(default_factory=lambda: [0.1, 0.1, 0.1])
-    # Position of the object's centre in the world (the shoulder is the origin), metres.
-    position_m: typing.List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
-    # Orientation as roll, pitch, yaw, degrees (a cylinder's axis is its z).
-    rpy_deg: typing.List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
-    # A library name (sponge, rubber_sponge, rubber, wood, aluminium) or {stiffness_n_per_m: k}.
-    material: typing.Union[str, CustomMaterial] = "wood"
 
 
 @dataclasses.dataclass
@@ -535,13 +515,6 @@ _SECTION_CHECKS = {
     "minimum_impedance": _validate_minimum_impedance,
     "extended_impedance": _validate_extended_impedance,
 }
-
-
-def resolve_material(material):
-    """The library Material of a scenario's `material` value."""
-    if isinstance(material, CustomMaterial):
-        return custom_material(material.stiffness_n_per_m)
-    return material_by_name(material)
 
 
 def load_scenario_text(text: str, source: str = "scenario") -> Scenario:

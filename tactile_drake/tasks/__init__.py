@@ -2,8 +2,8 @@
 
 A `Task` says how to build the task's diagram from a scenario, how to score a run of it, how to
 plot it, and which arms it runs on. `runs.runner.run` looks the scenario's task up here and has
-no per-task branch. Adding a task means adding one module here (and its name to `TASK_NAMES`),
-its section of the scenario (`core/scenario.py`) and its tests.
+no per-task branch. Adding a task means adding one module here, its name to `TASK_NAMES` and
+its section in the scenario (both in `core/scenario.py`), and its tests.
 
 The modules are imported when first asked for, so that loading a scenario does not build the
 whole library. A task may import the layers below it, `base` to `identification`; `runs` and
@@ -14,7 +14,7 @@ import dataclasses
 import importlib
 import typing
 
-TASK_NAMES = ("press", "stiffness_probe", "tactile_avoidance", "minimum_impedance", "extended_impedance")
+from tactile_drake.core.scenario import TASK_NAMES
 
 
 def _no_options(scenario) -> dict:

@@ -12,9 +12,9 @@ from pydrake.geometry import (
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 
-from tactile_drake.core.scenario import ObjectSpec, resolve_material
 from tactile_drake.world.contact_probe import STIFFNESS_WINDOW_N, make_shape, shape_depth_m
 from tactile_drake.world.materials import Material, calibrated_pressure_gradient
+from tactile_drake.world.object_spec import ObjectSpec, resolve_material
 
 # The mesh resolution of compliant objects. A box's pressure field is exact at any hint; a
 # cylinder's or a sphere's round surface (radius r) is faceted, each facet of width h turning the
