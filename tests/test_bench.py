@@ -21,7 +21,7 @@ def test_bench_reports_every_key(tmp_path):
         for key in ("real_time_factor", "stock_real_time_factor", "ratio_vs_stock", "real_time_factor_spread", "simulated_s"):
             assert key in row, key
         assert row["real_time_factor"] > 0 and row["stock_real_time_factor"] > 0
-    assert "systems/contact_estimator" in report["per_system_us"]
+    assert "perception/contact_estimator" in report["per_system_us"]
     floor = report["python_floor"]
     assert set(floor) >= {"per_python_system_us_per_tick", "stock_us_per_tick", "python_systems_in_ours", "floor_ratio_vs_stock"}
     assert floor["python_systems_in_ours"] > 0 and floor["stock_us_per_tick"] > 0
