@@ -17,7 +17,6 @@ import sys
 import numpy as np
 import pytest
 
-from tactile_drake.perception.contact_estimation import ESTIMATE, ESTIMATE_FIELDS
 from tactile_drake.control.contour_stages import (
     BACK_OFF,
     BLOCKED,
@@ -39,6 +38,7 @@ from tactile_drake.control.contour_stages import (
     stage_step,
     tracker_tick,
 )
+from tactile_drake.perception.contact_estimation import ESTIMATE, ESTIMATE_FIELDS
 
 START = np.radians([55.0, 0.0, 0.0, 0.0])
 TARGET = np.radians([45.0, 0.0, 0.0, 20.0])

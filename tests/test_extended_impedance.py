@@ -27,16 +27,16 @@ from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 from tactile_drake.arms.parse import add_arm
 from tactile_drake.arms.planar3 import SENSOR_JOINT, TIP_BODY, TIP_SPHERE_RADIUS_M
 from tactile_drake.base.paths import examples_dir
-from tactile_drake.control.redundancy import DIAGNOSTICS, impedance_command
-from tactile_drake.control.rigid_arm_model import P_TIP_S, PlanarArmModel
-from tactile_drake.core.scenario import ScenarioError, load_scenario, load_scenario_text
-from tactile_drake.core.scoring import SUMMARY_KEYS
-from tactile_drake.runs.runner import run
 from tactile_drake.control.extended_impedance_controller import (
     ExtendedImpedanceController,
     ImpedanceGains,
 )
+from tactile_drake.control.redundancy import DIAGNOSTICS, impedance_command
+from tactile_drake.control.rigid_arm_model import P_TIP_S, PlanarArmModel
+from tactile_drake.core.scenario import ScenarioError, load_scenario, load_scenario_text
+from tactile_drake.core.scoring import SUMMARY_KEYS
 from tactile_drake.hardware.force_torque_sensor import WristForceTorqueSensor
+from tactile_drake.runs.runner import run
 from tactile_drake.tasks.extended_impedance import true_tip_m
 from tactile_drake.world.truth import TRUTH
 from tactile_drake.world.wall_contact import (

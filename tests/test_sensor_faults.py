@@ -14,16 +14,8 @@ from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain, Random
 from pydrake.trajectories import PiecewisePolynomial
 
 from tactile_drake.arms.tsetserukou import TSETSERUKOU_JOINTS
-from tactile_drake.perception.arm_model import ArmModel
-from tactile_drake.perception.fault_detection import (
-    detect_step,
-    detection_limits,
-    initial_state,
-    motor_residual_step,
-    repeat_probability,
-    second_difference_variance,
-)
 from tactile_drake.core.scenario import FaultSpec, ScenarioError, load_scenario_text
+from tactile_drake.hardware.sensor_fault_injector import SensorFaults
 from tactile_drake.hardware.sensor_faults import (
     dropped,
     drifted_nm,
@@ -34,8 +26,16 @@ from tactile_drake.hardware.sensor_faults import (
     noisier_nm,
     saturated_nm,
 )
-from tactile_drake.hardware.sensor_fault_injector import SensorFaults
 from tactile_drake.hardware.sensor_model import TorqueSensorModel, quantize
+from tactile_drake.perception.arm_model import ArmModel
+from tactile_drake.perception.fault_detection import (
+    detect_step,
+    detection_limits,
+    initial_state,
+    motor_residual_step,
+    repeat_probability,
+    second_difference_variance,
+)
 from tactile_drake.perception.fault_monitor import FaultMonitor, fault_detection_params, motor_inertia_and_damping
 
 FULL_SCALE = TSETSERUKOU_JOINTS.sensor_full_scale_nm

@@ -51,7 +51,7 @@ from typing import Callable
 
 import numpy as np
 
-from tactile_drake.perception.contact_estimation import ESTIMATE, indentation_from_estimate_m
+from tactile_drake.base.vector3 import cross
 from tactile_drake.control.contour_following import (
     contact_normal_in_joint_space,
     force_correction_rate,
@@ -64,8 +64,8 @@ from tactile_drake.control.contour_following import (
     tangential_rate,
     toward_target_rate,
 )
-from tactile_drake.base.vector3 import cross
 from tactile_drake.control.joint_impedance import stiffness_for_class
+from tactile_drake.perception.contact_estimation import ESTIMATE, indentation_from_estimate_m
 
 # The stages, in the order a run passes them (blocked: the upper arm met the object).
 FREE, BACK_OFF, PROBE, FOLLOW, REACHED, FAULT, BLOCKED = range(7)

@@ -7,6 +7,7 @@ import dataclasses
 
 import numpy as np
 
+from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.control.redundancy import (
     DIAGNOSTICS_SIZE,
     IDIC,
@@ -15,7 +16,6 @@ from tactile_drake.control.redundancy import (
     WEIGHTINGS,
     impedance_command,
 )
-from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.control.rigid_arm_model import PlanarArmModel
 
 

@@ -11,6 +11,12 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
 from tactile_drake.arms.wam import ACTIVE_JOINTS
+from tactile_drake.control.minimum_impedance_controller import JointPdGravity, JointReference
+from tactile_drake.control.wam_dynamics import BASE_PARAMETER_NAMES, WamModel
+from tactile_drake.core.simulation import SETTLE_S, collect_log, simulate
+from tactile_drake.core.station import Station, entry_in
+from tactile_drake.core.wam_station import add_wam_plant, connect_actuation, set_wam_start
+from tactile_drake.identification.coulomb_ramp import CoulombRamp, breakaway_torque_nm
 from tactile_drake.identification.regression import (
     MeasurementNoise,
     coulomb_from_ramps,
@@ -19,12 +25,6 @@ from tactile_drake.identification.regression import (
     least_squares,
     stacked_regression,
 )
-from tactile_drake.control.minimum_impedance_controller import JointPdGravity, JointReference
-from tactile_drake.control.wam_dynamics import BASE_PARAMETER_NAMES, WamModel
-from tactile_drake.core.simulation import SETTLE_S, collect_log, simulate
-from tactile_drake.core.station import Station, entry_in
-from tactile_drake.core.wam_station import add_wam_plant, connect_actuation, set_wam_start
-from tactile_drake.identification.coulomb_ramp import CoulombRamp, breakaway_torque_nm
 
 # The stiff joint PD that holds joints during the ramps and drives the excitation, per controlled
 # joint (N m/rad, N m s/rad).

@@ -6,6 +6,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
+from tactile_drake.base.abstract_state import AppendOnlyRows, ReplacedEntries
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.contact_estimation import (
     ESTIMATE,
@@ -15,7 +16,6 @@ from tactile_drake.perception.contact_estimation import (
     locate_forearm_contact,
     samples_above_upper_level,
 )
-from tactile_drake.base.abstract_state import AppendOnlyRows, ReplacedEntries
 from tactile_drake.world.contact_probe import STIFFNESS_WINDOW_N
 from tactile_drake.world.materials import DANGER_THRESHOLD_N_PER_M
 

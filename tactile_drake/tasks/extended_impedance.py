@@ -28,6 +28,10 @@ from tactile_drake.arms.planar3 import (
 )
 from tactile_drake.arms.rigid import rigid_arm
 from tactile_drake.base.plotting import pyplot
+from tactile_drake.control.extended_impedance_controller import (
+    ExtendedImpedanceController,
+    ImpedanceGains,
+)
 from tactile_drake.control.redundancy import (
     DIAGNOSTICS,
     INERTIA,
@@ -40,15 +44,11 @@ from tactile_drake.control.redundancy import (
     static_contact_force_n,
 )
 from tactile_drake.control.rigid_arm_model import PlanarArmModel
+from tactile_drake.control.tip_trajectory_source import TipTrajectorySource
+from tactile_drake.control.trajectories import CircleThenDwell
 from tactile_drake.core.scenario import ExtendedImpedanceSpec, Scenario
 from tactile_drake.core.scoring import at_first, base_summary, true_force_n
 from tactile_drake.core.station import Station, built_station, log_ports
-from tactile_drake.control.extended_impedance_controller import (
-    ExtendedImpedanceController,
-    ImpedanceGains,
-)
-from tactile_drake.control.tip_trajectory_source import TipTrajectorySource
-from tactile_drake.control.trajectories import CircleThenDwell
 from tactile_drake.hardware.direct_drive_encoders import JointEncoders
 from tactile_drake.hardware.force_torque_sensor import WristForceTorqueSensor
 from tactile_drake.tasks import Task

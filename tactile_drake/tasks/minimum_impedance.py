@@ -15,11 +15,6 @@ from scipy.signal import butter, lfilter
 from tactile_drake.arms.parse import arm_model_plant
 from tactile_drake.arms.wam import ACTIVE_JOINTS, COULOMB_FRICTION_NM, VISCOUS_FRICTION_NM_S_PER_RAD
 from tactile_drake.base.plotting import pyplot
-from tactile_drake.control.minimum_impedance_law import FrictionModel, ImpedanceGains, inverse_kinematics_rad
-from tactile_drake.core.scenario import Scenario
-from tactile_drake.core.scoring import at_first, base_summary, true_force_n
-from tactile_drake.core.station import Station, built_station, log_ports
-from tactile_drake.identification.regression import relative_errors
 from tactile_drake.control.minimum_impedance_controller import (
     COMPONENTS,
     JointPdGravity,
@@ -27,7 +22,7 @@ from tactile_drake.control.minimum_impedance_controller import (
     MinimumImpedanceController,
     task_space_reference,
 )
-from tactile_drake.tasks import Task
+from tactile_drake.control.minimum_impedance_law import FrictionModel, ImpedanceGains, inverse_kinematics_rad
 from tactile_drake.control.wam_dynamics import (
     BASE_PARAMETER_NAMES,
     GRAVITY_PARAMETERS,
@@ -40,8 +35,13 @@ from tactile_drake.control.wam_dynamics import (
     true_base_parameters,
 )
 from tactile_drake.control.wam_trajectories import Probing, Quadrant, Sinusoid
+from tactile_drake.core.scenario import Scenario
+from tactile_drake.core.scoring import at_first, base_summary, true_force_n
+from tactile_drake.core.station import Station, built_station, log_ports
 from tactile_drake.core.wam_station import add_wam_plant, connect_actuation, set_wam_start
+from tactile_drake.identification.regression import relative_errors
 from tactile_drake.identification.wam_experiments import identify
+from tactile_drake.tasks import Task
 
 # The seed's Fig. 3a: RMS over one period (8 s) after t = 8 s, the run starting from rest at
 # t = -2 s, so over run time 10-18 s.

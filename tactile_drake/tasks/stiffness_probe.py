@@ -13,6 +13,7 @@ from pydrake.systems.framework import DiagramBuilder
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.arms.tsetserukou import TSETSERUKOU
 from tactile_drake.base.plotting import pyplot
+from tactile_drake.control.probe_controller import FAULT, ProbeController, sinusoid_reference
 from tactile_drake.core.scenario import Scenario, SensorSpec
 from tactile_drake.core.scoring import at_first, common_contact_summary, fault_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
 from tactile_drake.core.station import (
@@ -28,7 +29,6 @@ from tactile_drake.core.station import (
     measuring_torque_sigma_nm,
     set_resting_start,
 )
-from tactile_drake.control.probe_controller import FAULT, ProbeController, sinusoid_reference
 from tactile_drake.perception.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
 from tactile_drake.perception.line_contact_location import POINT, unpack_points
 from tactile_drake.tasks import Task

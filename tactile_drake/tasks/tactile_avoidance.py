@@ -8,7 +8,27 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 
 from tactile_drake.arms.elastic import ElasticArm
+from tactile_drake.base.plotting import pyplot
+from tactile_drake.control.contour_following import planar_inverse_kinematics
+from tactile_drake.control.contour_stages import BACK_OFF, BLOCKED, FAULT, FOLLOW, PROBE, REACHED, STAGE_NAMES
+from tactile_drake.control.contour_tracker import ContourTracker, ContourTrackerParams
+from tactile_drake.control.joint_impedance_controller import JointImpedanceController
+from tactile_drake.core.scenario import AvoidanceSpec, Scenario
+from tactile_drake.core.scoring import common_contact_summary, fault_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
+from tactile_drake.core.station import (
+    Station,
+    add_elastic_arm_plant,
+    add_fault_monitor,
+    add_line_locator,
+    add_observers,
+    entry_in,
+    fault_logs,
+    finish,
+    measuring_torque_sigma_nm,
+    set_resting_start,
+)
 from tactile_drake.perception.arm_model import ArmModel
+from tactile_drake.perception.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
 from tactile_drake.perception.contour import (
     IN_PLANE,
     XZ,
@@ -22,29 +42,9 @@ from tactile_drake.perception.contour import (
     touch_times_s,
     touches,
 )
-from tactile_drake.base.plotting import pyplot
-from tactile_drake.control.contour_following import planar_inverse_kinematics
-from tactile_drake.core.scenario import AvoidanceSpec, Scenario
-from tactile_drake.core.scoring import common_contact_summary, fault_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
-from tactile_drake.world.outline import true_outlines_xz, true_vertices_xz
-from tactile_drake.core.station import (
-    Station,
-    add_elastic_arm_plant,
-    add_fault_monitor,
-    add_line_locator,
-    add_observers,
-    entry_in,
-    fault_logs,
-    finish,
-    measuring_torque_sigma_nm,
-    set_resting_start,
-)
-from tactile_drake.control.contour_stages import BACK_OFF, BLOCKED, FAULT, FOLLOW, PROBE, REACHED, STAGE_NAMES
-from tactile_drake.control.contour_tracker import ContourTracker, ContourTrackerParams
-from tactile_drake.control.joint_impedance_controller import JointImpedanceController
-from tactile_drake.perception.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
 from tactile_drake.perception.line_contact_location import PAIR_TURN_RAD, POINT
 from tactile_drake.tasks import Task
+from tactile_drake.world.outline import true_outlines_xz, true_vertices_xz
 
 
 def target_angles_rad(arm: ElasticArm, avoidance: AvoidanceSpec) -> np.ndarray:
