@@ -38,7 +38,9 @@ blocked   the first contact was on the upper arm (`on_upper_arm`: its flag stays
           `upper_arm_confirm_s` of backing off, and the elbow feels none of it): the upper
           arm's joints turn the way the object pushes them until the flag has been down for
           `back_off_clear_s`, then hold. In the arm's plane the shoulder alone carries
-          the upper arm, so there is no way round the object: the target is blocked.
+          the upper arm, so there is no way round the object: the target is blocked;
+led_away  while following, the desired angles came `lead_away_rad` further from the target than
+          the nearest they came: the outline leads away from the target; hold there.
 
 A contact after the stiffness is known goes straight to `follow`. A stage entered from free takes
 its first step in the same tick (`stage_step`); one entered from any other stage, in the next.
