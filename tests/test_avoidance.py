@@ -234,10 +234,10 @@ def test_a_long_reach_in_free_space_raises_no_phantom_contact(tmp_path):
 def test_a_log_the_target_leaves_at_once_is_brushed_past(tmp_path):
     """A log (radius 80 mm, 8.7 kN/m, 1.6 k_r at the contact) placed where the target's way leaves
     it within 3 degrees of the forearm's turn after the probe (a draw of the robustness study).
-    The force loop holds it at the set force while it is in the way: the motion along it was not
-    paced by the force, |F| fell from 2.9 to 0.2 N within 0.5 s (mean 0.8 N), and the torque
-    ratio of so faint a contact put it anywhere on the forearm. Then the target: brushed past,
-    no outline to trace, a success."""
+    The force loop holds it while it is in the way. Before the contact's place was judged by the
+    force read at the place kept, |F| fell from 2.9 to 0.2 N within 0.5 s (mean 0.8 N): the
+    torque ratio of so faint a contact put it anywhere on the forearm, and the loop pushed along
+    a wrong normal. Then the target: brushed past, no outline to trace, a success."""
     scenario = load_scenario(SCENARIOS / "avoid_cylinder.yaml")
     log = scenario.objects[0]
     log.size_m = [0.0795, log.size_m[1]]

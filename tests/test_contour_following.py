@@ -151,14 +151,3 @@ def test_planar_inverse_kinematics_inverts_the_seed_kinematics():
     with pytest.raises(ValueError, match="out of reach"):
         planar_inverse_kinematics(0.6, 0.0, L1, L2)
 
-
-def test_force_paced_rate():
-    """The motion along the outline times F / F_set, at most 1: half at 1 N of 2, none at 0,
-    all of it at and above the set value."""
-    from tactile_drake.control.contour_following import force_paced_rate
-
-    rate = np.array([0.1, 0.0, 0.0, -0.2])
-    np.testing.assert_allclose(force_paced_rate(rate, 1.0, 2.0), 0.5 * rate)
-    np.testing.assert_allclose(force_paced_rate(rate, 0.0, 2.0), 0.0 * rate)
-    np.testing.assert_allclose(force_paced_rate(rate, 2.0, 2.0), rate)
-    np.testing.assert_allclose(force_paced_rate(rate, 3.5, 2.0), rate)

@@ -390,13 +390,12 @@ def test_spikes_of_force_in_free_space_do_not_hold_the_following():
     assert step.stage == FOLLOW and step.state.since_s == 2.1
 
 
-def test_a_faint_contact_keeps_its_place_and_slows_the_motion_along_the_outline():
+def test_a_faint_contact_keeps_its_place():
     """Following with the object on the far side (push -n: g = J(0.1)^T (-n) = (0.25, 0, 0, 0.1),
     and the target's way, (-10, 0, 0, 20) deg, presses into it: the force loop holds). The torques
     of 0.2 N at the kept 0.1 m, (0.05, 0, 0, 0.02) Nm, are a few times the sensors' noise; the
     estimator reads them as 1.2 N at 0.03 m. The place is judged by |F| read at the kept place,
-    0.02 / 0.1 = 0.2 N, under the release fraction's 0.4 N: the place and direction are kept, and
-    the motion along the outline is paced by 0.2 / 2 = 0.1 of the speed."""
+    0.02 / 0.1 = 0.2 N, under the release fraction's 0.4 N: the place and direction are kept."""
     following = start(since_s=2.0, follow_start_s=1.9, probe_end_s=1.9, force_lagged_n=2.0, distance_m=0.1, push=-SIDE_NORMAL)
     now = reading(t=2.01, contact=True, force_n=1.2, distance_m=0.03, push=-SIDE_NORMAL, estimate=known_estimate(), external=(0.05, 0.0, 0.0, 0.02))
     step = follow_step(following, now, PARAMS, T)
@@ -405,7 +404,6 @@ def test_a_faint_contact_keeps_its_place_and_slows_the_motion_along_the_outline(
     np.testing.assert_allclose(step.state.push, -SIDE_NORMAL)
     assert step.force_n == pytest.approx(0.2, rel=1e-12)
     assert step.state.holding == 1.0
-    assert np.linalg.norm(step.wanted_rad_per_s) == pytest.approx(0.1 * PARAMS.speed_rad_per_s, rel=1e-9)
 
 
 def test_an_outline_that_leads_away_from_the_target_ends_led_away():

@@ -55,19 +55,6 @@ def tangential_rate(rate, normal, heading=None):
     return along * speed / size
 
 
-def force_paced_rate(rate, force_n, setpoint_n):
-    """The motion along the outline paced by the force that holds the arm on it: `rate` times
-    F / F_set, at most 1. The outline of a convex object falls away from the forearm's tangent as
-    the arm moves along it, by s^2 / (2 R) after a travel s along a radius R; the force loop
-    presses back only at its own pace (`force_correction_rate`). Where the motion outruns it, the
-    force falls, and with it the torques by which the contact is placed; slowing as the force
-    falls lets the loop catch up, and a contact that is lost stops the motion along it (on a log
-    at 1.6 k_r, moving on at full speed, |F| had fallen from 2.9 N to 0.2 N within 0.5 s)."""
-    if setpoint_n <= 0.0:
-        return np.asarray(rate, dtype=float).copy()
-    return np.asarray(rate, dtype=float) * min(1.0, max(0.0, force_n / setpoint_n))
-
-
 def along_surface_rate(rate, normal):
     """`rate` less its part along g = J_c^T n, whichever way it points, and scaled back to its
     speed: to first order a motion that neither presses the contact in nor lifts it off

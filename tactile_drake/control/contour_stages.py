@@ -58,7 +58,6 @@ from tactile_drake.control.contour_following import (
     contact_normal_in_joint_space,
     force_correction_rate,
     force_from_joint_torque_n,
-    force_paced_rate,
     low_pass_direction,
     on_upper_arm,
     press_sign,
@@ -453,8 +452,7 @@ def along_outline(state: TrackerState, reading: TrackerReading, params: ContourT
     direction where the torques cannot tell them (the torque ratio near square, or |F| read at
     the kept place, `kept_place_force` when the caller has it, too small for the place to stand
     out of the sensors' errors), `force_integral_n_s` the force loop's integral of its error;
-    `heading` (or None) is the motion along the outline so far. While holding, the motion along
-    the outline is paced by |F| (`force_paced_rate`).
+    `heading` (or None) is the motion along the outline so far.
 
     Returns (the rate along the outline, the force loop's rate, |F| in N, those fields' new
     values, and `holding`, as a dict)."""
@@ -487,8 +485,7 @@ def along_outline(state: TrackerState, reading: TrackerReading, params: ContourT
         integral = 0.0
     holding = toward @ g <= 0.0
     kept = {"distance_m": float(distance), "push": np.array(push, dtype=float), "force_integral_n_s": integral, "holding": float(holding)}
-    along = tangential_rate(toward, g, heading)
-    return (force_paced_rate(along, force, p.force_setpoint_n) if holding else along), correction, force, kept
+    return tangential_rate(toward, g, heading), correction, force, kept
 
 
 def kept_place_force_n(state: TrackerState, reading: TrackerReading, params: ContourTrackerParams) -> float:
