@@ -66,11 +66,20 @@ def test_line_intersection_hand_worked():
     assert line_intersection([0, 0, 0], [1, 0, 0], [0, 1, 0], [2, 0, 0]) is None
 
 
+def surface_point_from_lines(line_a, line_b, length_m):
+    """Where two surface lines meet (a window of just those two, whatever their turn)."""
+    if line_a is None or line_b is None:
+        return None
+    from tactile_drake.perception.line_contact_location import surface_point_from_window
+
+    return surface_point_from_window([line_a, line_b], length_m, pair_turn_rad=0.0, window_turn_rad=np.pi)
+
+
 def test_surface_point_from_lines_rolling_round_a_post():
     """A forearm (radius 0.03) rolling round a post of radius 0.04 centred at c: its axis lines
     are tangent to the circle of radius 0.07; two of them 1 degree apart meet near the tangent
     points, and the surface point lies on the post (0.04 from c) within 0.1 mm."""
-    from tactile_drake.perception.line_contact_location import surface_line, surface_point_from_lines
+    from tactile_drake.perception.line_contact_location import surface_line
 
     c = np.array([0.2, 0.0, -0.4])
     lines = []
@@ -93,7 +102,7 @@ def test_surface_lines_corrected_for_indentation():
     lines are tangent to circles 0.065 and 0.068 from the centre, so their intersection is off by
     centimetres; moved onto the undeformed surface by radius less indentation, both are tangent to
     the post (0.04) and meet on it."""
-    from tactile_drake.perception.line_contact_location import surface_line, surface_point_from_lines
+    from tactile_drake.perception.line_contact_location import surface_line
 
     c = np.array([0.2, 0.0, -0.4])
     lines, raw = [], []
@@ -221,7 +230,6 @@ def test_offset_noise_over_the_turn_between_paired_lines():
     """Why points come from the lines of a window of turn: two lines through a vertex, the second
     moved 0.5 mm along its normal (the indentation's jitter), meet 0.5 mm / sin(turn) along the
     first from the vertex: 57.3 mm for 0.5 degrees, 14.3 mm for 2."""
-    from tactile_drake.perception.line_contact_location import surface_point_from_lines
 
     for turn_deg, along_mm in ((0.5, 57.3), (2.0, 14.33)):
         point = surface_point_from_lines(_line_through(VERTEX, 0.0), _line_through(VERTEX, turn_deg, 0.0005), length_m=0.241)
@@ -269,7 +277,7 @@ def test_window_of_lines_over_a_vertex_averages_the_jitter():
     point (16 lines over 8 degrees) lies within a few millimetres of the vertex, where pairs 2
     degrees apart scatter by about 20 mm (41 sigma); lines spanning less than the pair's turn give
     no point, and lines that turn about the elbow (a press) meet at the joint: none."""
-    from tactile_drake.perception.line_contact_location import surface_point_from_lines, surface_point_from_window
+    from tactile_drake.perception.line_contact_location import surface_point_from_window
 
     rng = np.random.default_rng(3)
     window_errors, pair_errors = [], []

@@ -5,7 +5,7 @@ which the line contact locator (`line_contact_locator.py`) hands its points and 
 
 import numpy as np
 
-from tactile_drake.perception.contact_localization import line_intersection, meeting_point_of_lines
+from tactile_drake.perception.contact_localization import meeting_point_of_lines
 
 # Each point is where the lines of the last WINDOW_TURN_RAD of the forearm's turn meet best
 # (`meeting_point_of_lines`), once they span at least PAIR_TURN_RAD: the error along the line is
@@ -69,25 +69,6 @@ def surface_point_from_window(lines: list, length_m, pair_turn_rad: float = PAIR
         return None
     point, _ = met
     if not MIN_DISTANCE_FROM_JOINT_M <= (point - origin) @ axis <= length_m:
-        return None
-    return point
-
-
-def surface_point_from_lines(line_a, line_b, length_m, max_gap_m=0.005):
-    """Seed 000 III-C: while the forearm moves along an object, its successive lines meet at the
-    contact (the forearm rolls round it). `line_a` and `line_b` are `surface_line`s, each starting
-    at the elbow's foot: where they meet is a point of the object's surface. None for lines that
-    do not meet (skew by more than `max_gap_m`) or meet off the forearm."""
-    if line_a is None or line_b is None:
-        return None
-    (origin_a, axis_a), (origin_b, axis_b) = line_a, line_b
-    met = line_intersection(origin_a, axis_a, origin_b, axis_b)
-    if met is None or met[1] > max_gap_m:
-        return None
-    point, _ = met
-    # Lines that turn about the elbow (the forearm swinging free or pressing, not moving along
-    # an object) meet at the joint: that is no contact.
-    if not MIN_DISTANCE_FROM_JOINT_M <= (point - origin_b) @ axis_b <= length_m:
         return None
     return point
 
