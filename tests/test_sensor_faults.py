@@ -31,6 +31,7 @@ from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.fault_detection import (
     detect_step,
     detection_limits,
+    held_drive_nm,
     initial_state,
     motor_residual_step,
     repeat_probability,
@@ -309,8 +310,10 @@ def test_faults_only_where_a_monitor_watches():
 
 def test_an_encoder_that_stops_while_the_motor_is_commanded_to_move_is_named():
     """The elbow's count stays (as a resting arm's does) while from 0.5 s its command ramps at
-    15 N m/s (the probe's 3 deg/s against the 300 N m/rad motor loop): past 16 counts' worth
-    (0.151 N m, plus eight deviations of noise, 0.018) after 11 ms."""
+    15 N m/s (the probe's 3 deg/s against the 300 N m/rad motor loop), the reading steady: the
+    net drive passes what friction holds a still rotor against (0.15 N m, the rated
+    non-linearity 0.1125 and eight deviations of noise 0.018: 0.28 N m) after 19 ms, and the
+    count has stayed 20 samples by 20 ms."""
 
     def readings():
         for t, angles, torque, command in _healthy_readings(1.0):
@@ -318,7 +321,28 @@ def test_an_encoder_that_stops_while_the_motor_is_commanded_to_move_is_named():
             yield t, angles, torque, command + ELBOW * moving
 
     t, seen = _first_fault(readings())
-    assert seen == ("encoder_stop", 3) and 0.5 < t <= 0.5 + 0.025
+    assert seen == ("encoder_stop", 3) and 0.5 + 0.018 < t <= 0.5 + 0.025
+
+
+def test_a_still_rotor_held_by_friction_raises_nothing_while_its_command_swings():
+    """A forearm chattering on a wall: the shoulder's spring torque and the loop's command swing
+    together by 1.2 N m at 20 Hz while the rotor, its net drive within the 0.3 N m friction,
+    stays on one count. The command changes by four times what turns a free rotor 16 counts;
+    the rotor does not turn, and no encoder stop is named."""
+    shoulder = np.array([1.0, 0.0, 0.0, 0.0])
+
+    def readings():
+        for t, angles, torque, command in _healthy_readings(1.0):
+            swing = 0.6 * math.sin(2.0 * math.pi * 20.0 * t)
+            held = 0.25 * math.sin(2.0 * math.pi * 7.0 * t)  # within the friction's 0.3 N m
+            yield t, angles, quantize(torque + shoulder * swing, PARAMS.resolution_nm), command + shoulder * (swing + held)
+
+    assert _first_fault(readings()) is None
+
+
+def test_the_drive_friction_holds_a_still_rotor_against():
+    """The shoulder: 0.3 N m of friction, 0.3125 of non-linearity, 8 x 0.00625 of noise."""
+    assert held_drive_nm(PARAMS)[0] == pytest.approx(0.3 + 0.3125 + 0.05)
 
 
 def test_an_encoder_that_stops_on_a_turning_motor_is_named():

@@ -1,5 +1,6 @@
 """Joint friction (seed 001 eq. 3.2), for the controller's feed-forward, and the elastoplastic
-stick-slip law that the plant applies (joint_stiction.py). Plain functions of numbers.
+stick-slip law that the plant applies (joint_stiction.py); and the smoothed Coulomb friction of
+the elastic arm's motor drives (motor_drive.py). Plain functions of numbers.
 
 Eq. 3.2 as printed reads, for |qd| <= delta, D = V qd + (S/delta)(sign(qd) qd^2/delta + 2 qd):
 at qd = delta that is V delta + 3 S, against V delta + S just outside the band, a jump of 2 S.
@@ -46,3 +47,11 @@ def stick_slip_torque_nm(z_next_rad, slipping, qd_rad_per_s, bristle_stiffness_n
     (a presliding displacement, no creep)."""
     damping = np.where(slipping, 0.0, np.asarray(bristle_damping_nm_s_per_rad) * np.asarray(qd_rad_per_s))
     return -np.asarray(bristle_stiffness_nm_per_rad) * np.asarray(z_next_rad) - damping
+
+
+def coulomb_friction_nm(velocity_rad_per_s, friction_nm, regularization_rad_per_s):
+    """-tau_c tanh(omega / omega_s): Coulomb friction, smoothed so a 1 ms explicit step is stable
+    (slope tau_c / omega_s times the step over the rotor inertia stays well below 2)."""
+    return -np.asarray(friction_nm) * np.tanh(
+        np.asarray(velocity_rad_per_s) / regularization_rad_per_s
+    )

@@ -4,14 +4,7 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from tactile_drake.arms.elastic import ElasticArm
-
-
-def coulomb_friction_nm(velocity_rad_per_s, friction_nm, regularization_rad_per_s):
-    """-tau_c tanh(omega / omega_s): Coulomb friction, smoothed so a 1 ms explicit step is stable
-    (slope tau_c / omega_s times the step over the rotor inertia stays well below 2)."""
-    return -np.asarray(friction_nm) * np.tanh(
-        np.asarray(velocity_rad_per_s) / regularization_rad_per_s
-    )
+from tactile_drake.hardware.friction import coulomb_friction_nm
 
 
 class MotorDrive(LeafSystem):

@@ -18,9 +18,13 @@ Two kinds of evidence:
   measured torque follows whatever the reading leaves out. Healthy, it stays within the sensor's
   rated non-linearity and the friction model's error; a bias drift, a zero reading under load or
   a sensor stuck while the load changes takes it out. An encoder whose count stays while the
-  motor loop's command changes by what would turn a healthy motor many counts has stopped (the
-  motor was commanded to move; it moved, unseen); so has one whose turning motor's count stops
-  while the residual leaves its bound.
+  motor loop's command changes by what would turn a free rotor many counts, and the net drive on
+  the rotor (command less measured torque) is beyond what friction can hold, has stopped (the
+  motor was commanded to move; so driven it accelerates: it turned, unseen); so has one whose
+  turning motor's count stops while the residual leaves its bound. The command's change alone
+  is no evidence: a healthy rotor held by its friction sees its command swing with the spring's
+  torque (a forearm chattering on a wall: 1 N m at the shoulder, the rotor still); nor is the
+  drive alone: a torque reading's fault unbalances it on a still rotor whose command is steady.
 """
 
 import dataclasses
@@ -28,7 +32,7 @@ import math
 
 import numpy as np
 
-from tactile_drake.hardware.motor_drive import coulomb_friction_nm
+from tactile_drake.hardware.friction import coulomb_friction_nm
 
 
 @dataclasses.dataclass(frozen=True)
@@ -63,9 +67,9 @@ class FaultDetectionParams:
     residual_friction_share: float = 0.5  # the friction model's error, a share of the Coulomb friction
     residual_margin_nm: np.ndarray = None  # added to the bound: noise and timing (default 10 sigma)
     frozen_samples: int = 20  # an encoder count unchanged this long ...
-    # ... while the command changed by the motor loop's stiffness times this many counts (and
-    # eight deviations of the torque's noise): in the shipped runs a still motor's command
-    # moves by a third of it at most.
+    # ... while the command has changed by the motor loop's stiffness times this many counts
+    # (and eight deviations of the torque's noise), and the net drive on the rotor has been
+    # beyond what friction holds (`held_drive_nm`) the last `confirm_samples`.
     frozen_command_counts: float = 16.0
     # A motor that turned this many counts a sample cannot keep one count `confirm_samples`
     # running: if it does while the residual is out of its bound, its encoder stopped.
@@ -136,8 +140,20 @@ class DetectionLimits:
     noisy_nm2: np.ndarray  # ... and over which the noise is beyond its rating
     rail_nm: np.ndarray  # |reading| at the rail
     zero_gravity_nm: np.ndarray  # the least gravity torque under which a zero reading is wrong
-    commanded_nm: np.ndarray  # a command change that would turn a healthy motor (encoder_stop)
+    commanded_nm: np.ndarray  # a command change that would turn a free rotor (encoder_stop) ...
+    held_drive_nm: np.ndarray  # ... and the most net drive friction holds a still rotor against
     moving_rad_per_s: float  # a motor's rate at which its count changes every sample (encoder_stop)
+
+
+def held_drive_nm(params: FaultDetectionParams) -> np.ndarray:
+    """The most net drive |tau_command - tau_measured| a healthy rotor at rest can have, per
+    joint. At rest J_m theta_m'' = 0 = tau_command - tau_spring - friction, so the drive is the
+    friction's, at most its Coulomb level tau_c; the reading is off the spring's torque by at
+    most its rated non-linearity; and eight deviations of noise. Above it the rotor accelerates:
+    an excess of 0.1 N m turns the elbow's rotor (0.005 kg m^2) one count (31 urad) in 2 ms.
+    (The residual's bound adds a share of tau_c for the friction model's error, an error that
+    integrates over the rotor's motion; a still rotor's drive meets the Coulomb level itself.)"""
+    return np.asarray(params.coulomb_friction_nm) + params.nonlinearity_nm + 8.0 * params.noise_nm
 
 
 def detection_limits(params: FaultDetectionParams) -> DetectionLimits:
@@ -154,6 +170,7 @@ def detection_limits(params: FaultDetectionParams) -> DetectionLimits:
         rail_nm=params.saturation_fraction * params.full_scale_nm,
         zero_gravity_nm=params.zero_min_gravity_steps * np.maximum(params.resolution_nm, params.noise_nm),
         commanded_nm=params.motor_stiffness_nm_per_rad * params.frozen_command_counts * params.encoder_resolution_rad + 8.0 * params.noise_nm,
+        held_drive_nm=held_drive_nm(params),
         moving_rad_per_s=params.moving_counts_per_sample * params.encoder_resolution_rad / params.period_s,
     )
 
@@ -164,13 +181,14 @@ STATE_SIZES = {
     "residual": "n", "integral": "n", "initial_momentum": "n",
     "previous_angles": "n", "previous_torque": "n", "previous2_torque": "n",
     # How many samples running each joint's reading has repeated, read zero, sat at the rail,
-    # and its encoder's count stayed: RUNS rows of n.
+    # its encoder's count stayed, and stayed while commanded to move under a net drive friction
+    # cannot hold: RUNS rows of n.
     "runs": "runs", "frozen_command": "n", "moving_rate": "n",
     "repeat_share": "n", "second_difference_mean": "n", "samples": 1,
 }
 
-RUNS = ("repeat", "zero", "rail", "frozen")
-REPEAT, ZERO, RAIL, FROZEN = range(len(RUNS))
+RUNS = ("repeat", "zero", "rail", "frozen", "driven")
+REPEAT, ZERO, RAIL, FROZEN, DRIVEN = range(len(RUNS))
 
 # The kinds `detect_step` names, in the order it tries them at each joint.
 DETECTED_ORDER = ("saturation", "zero", "stuck", "noise", "encoder_stop", "dropped", "bias_drift")
@@ -211,9 +229,12 @@ def detect_step(state: dict, angles_rad, torque_nm, command_nm, gravity_nm, para
     )
     repeated = torque == state["previous_torque"]
     frozen = angles == state["previous_angles"]
-    holds = np.concatenate([repeated, torque == 0.0, np.abs(torque) >= limits.rail_nm, frozen])
-    state["runs"] = run_lengths(state["runs"], holds)
     state["frozen_command"] = np.where(frozen, state["frozen_command"], command)
+    drive = np.clip(command, -params.motor_torque_limit_nm, params.motor_torque_limit_nm) - torque
+    commanded = np.abs(command - state["frozen_command"]) > limits.commanded_nm
+    driven = frozen & commanded & (np.abs(drive) > limits.held_drive_nm)
+    holds = np.concatenate([repeated, torque == 0.0, np.abs(torque) >= limits.rail_nm, frozen, driven])
+    state["runs"] = run_lengths(state["runs"], holds)
     state["moving_rate"] = np.where(frozen, state["moving_rate"], np.abs(rate))  # before the count stayed
     state["repeat_share"] += (T / params.repeat_time_constant_s) * (repeated - state["repeat_share"])
     # Each sample's square is capped at 100 times the healthy mean: an impact's kink is one large
@@ -225,10 +246,10 @@ def detect_step(state: dict, angles_rad, torque_nm, command_nm, gravity_nm, para
     state["samples"][0] += 1
     if state["samples"][0] * T < params.warmup_s:
         return None
-    return _diagnose(state, command, gravity_nm, params, limits)
+    return _diagnose(state, gravity_nm, params, limits)
 
 
-def _diagnose(state, command, gravity_nm, params: FaultDetectionParams, limits: DetectionLimits):
+def _diagnose(state, gravity_nm, params: FaultDetectionParams, limits: DetectionLimits):
     """(kind, joint) of the first joint with a fault's evidence, or None (see `detect_step`)."""
     implausible = np.abs(state["residual"]) > limits.residual_bound_nm
     runs = state["runs"].reshape(len(RUNS), -1)
@@ -239,11 +260,12 @@ def _diagnose(state, command, gravity_nm, params: FaultDetectionParams, limits: 
         runs[ZERO] >= np.minimum(confirmed, params.zero_samples),
         limits.signatures & (runs[REPEAT] >= np.minimum(confirmed, params.stuck_samples)),
         state["second_difference_mean"] > limits.noisy_nm2,
-        # The count stays while the command has changed by what would turn a healthy motor
-        # `frozen_command_counts` counts: the motor was commanded to move, and moved unseen. Or
-        # it stays, a motor that was turning fast, while the residual leaves its bound: the
-        # motor turns on, unseen (a reading's fault leaves a turning motor's count moving).
-        ((runs[FROZEN] >= params.frozen_samples) & (np.abs(command - state["frozen_command"]) > limits.commanded_nm))
+        # The count stays while the command has changed by what would turn a free rotor
+        # `frozen_command_counts` counts and the net drive is more than friction holds: the
+        # motor was commanded to move, and turned, unseen. Or it stays, a motor that was turning
+        # fast, while the residual leaves its bound: the motor turns on, unseen (a reading's
+        # fault leaves a turning motor's count moving).
+        ((runs[FROZEN] >= params.frozen_samples) & (runs[DRIVEN] >= params.confirm_samples))
         | (implausible & (runs[FROZEN] >= params.confirm_samples) & (state["moving_rate"] >= limits.moving_rad_per_s)),
         # Lost samples repeat in short runs (ten running at a loss of half of them: 1 in 1000);
         # a longer run is a stuck sensor's, named above once it is long enough.
