@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 
 from tactile_drake.control.redundancy import DIAGNOSTICS
-from tactile_drake.core.scenario import load_scenario
+from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.core.scoring import json_ready
 from tactile_drake.runs.runner import run
 from tactile_drake.world.truth import TRUTH
@@ -41,7 +41,7 @@ JSON_KEYS = (
 
 
 def with_spec(scenario, **changes):
-    return dataclasses.replace(scenario, extended_impedance=dataclasses.replace(scenario.extended_impedance, **changes))
+    return dataclasses.replace(scenario, spec=dataclasses.replace(scenario.spec, **changes))
 
 
 def cases(scenario, hydroelastic: bool) -> dict:
@@ -50,11 +50,11 @@ def cases(scenario, hydroelastic: bool) -> dict:
         "idic": scenario,
         "w_identity": with_spec(scenario, controller="general", weighting="identity"),
         "operational_space": with_spec(scenario, controller="operational_space"),
-        "idic_half_step": dataclasses.replace(scenario, time_step_s=scenario.time_step_s / 2),
+        "idic_half_step": scenario.with_plant_config(time_step=scenario.plant_config.time_step / 2),
         "idic_1khz": with_spec(scenario, control_period_s=0.001),
     }
     if hydroelastic:
-        found["idic_hydroelastic"] = with_spec(scenario, contact_model="hydroelastic")
+        found["idic_hydroelastic"] = scenario.with_plant_config(contact_model="hydroelastic_with_fallback")
     return found
 
 

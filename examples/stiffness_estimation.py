@@ -12,7 +12,7 @@ import argparse
 import copy
 from pathlib import Path
 
-from tactile_drake.core.scenario import load_scenario
+from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.runs.runner import run
 from tactile_drake.tasks.stiffness_probe import plot_stiffness_study
 from tactile_drake.world.materials import TABLE_II_STIFFNESS_N_PER_M

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from pydrake.geometry import Meshcat, MeshcatParams
 
-from tactile_drake.core.scenario import load_scenario
+from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.runs.runner import run
 
 HERE = Path(__file__).resolve().parent

@@ -42,7 +42,7 @@ def _cmd_run(args) -> int:
 
 
 def _run(args) -> int:
-    from tactile_drake.core.scenario import load_scenario
+    from tactile_drake.tasks.scenario_file import load_scenario
     from tactile_drake.core.simulation import STOP_REQUEST
     from tactile_drake.runs.runner import run
 
@@ -192,7 +192,7 @@ def _cmd_bench(args) -> int:
 def _bench_observers(args) -> int:
     from tactile_drake.base.paths import examples_dir
     from tactile_drake.bench.bench_observers import observer_benchmark, write_observer_benchmark
-    from tactile_drake.core.scenario import load_scenario
+    from tactile_drake.tasks.scenario_file import load_scenario
 
     contact = load_scenario(examples_dir() / "scenarios" / "stiffness_probe_wood.yaml")
     rows = observer_benchmark(tuple(args.speeds), contact)

@@ -16,7 +16,7 @@ def press_run(tmp_path_factory):
     """The demo scenario run once, with its Meshcat recording saved as HTML."""
     from pydrake.geometry import Meshcat, MeshcatParams
 
-    from tactile_drake.core.scenario import load_scenario
+    from tactile_drake.tasks.scenario_file import load_scenario
     from tactile_drake.runs.runner import run
 
     out = tmp_path_factory.mktemp("press")

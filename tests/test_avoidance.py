@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from tactile_drake.core.scenario import load_scenario
+from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.core.scoring import SUMMARY_KEYS
 from tactile_drake.runs.runner import run
 from tactile_drake.world.object_spec import CustomMaterial

@@ -193,7 +193,7 @@ def test_locator_keeps_the_first_touch_and_the_release_after_sliding(model):
     from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource
     from pydrake.trajectories import PiecewisePolynomial
 
-    from tactile_drake.perception.line_contact_location import TOUCH_LINE, TOUCH_LINE_SIZE
+    from tactile_drake.perception.line_contact_location import TOUCH_LINE
     from tactile_drake.perception.line_contact_locator import LineContactLocator
 
     def angles_at(t):
@@ -216,7 +216,7 @@ def test_locator_keeps_the_first_touch_and_the_release_after_sliding(model):
     simulator = Simulator(diagram)
     simulator.AdvanceTo(1.0)
     context = locator.GetMyContextFromRoot(simulator.get_context())
-    first, release = locator.GetOutputPort("touch_lines").Eval(context).reshape(2, TOUCH_LINE_SIZE)
+    first, release = locator.GetOutputPort("touch_lines").Eval(context).reshape(2, TOUCH_LINE.size)
     for row, time_s, force_n in ((first, 0.1, 0.2), (release, 0.599, 0.2)):
         assert row[TOUCH_LINE["valid"]] == 1.0
         assert row[TOUCH_LINE["time_s"]] == pytest.approx(time_s, abs=1.5e-3)

@@ -17,18 +17,8 @@ import sys
 import numpy as np
 import pytest
 
+from tactile_drake.control.contour_params import ContourTrackerParams
 from tactile_drake.control.contour_stages import (
-    BACK_OFF,
-    BLOCKED,
-    FAULT,
-    FOLLOW,
-    FREE,
-    PROBE,
-    REACHED,
-    ContourTrackerParams,
-    StepResult,
-    TrackerReading,
-    TrackerState,
     back_off_step,
     blocked_step,
     finish_tick,
@@ -37,6 +27,18 @@ from tactile_drake.control.contour_stages import (
     probe_step,
     stage_step,
     tracker_tick,
+)
+from tactile_drake.control.contour_state import (
+    BACK_OFF,
+    BLOCKED,
+    FAULT,
+    FOLLOW,
+    FREE,
+    PROBE,
+    REACHED,
+    StepResult,
+    TrackerReading,
+    TrackerState,
 )
 from tactile_drake.perception.contact_estimation import ESTIMATE, ESTIMATE_FIELDS
 
@@ -50,6 +52,7 @@ PARAMS = ContourTrackerParams(
     approach_speed_rad_per_s=np.radians(10.0),
     force_setpoint_n=2.0,
     nominal_stiffness_nm_per_rad=NOMINAL,
+    probe_joint=3,  # the elbow of the hand-built arm below
 )
 T = 0.001
 
@@ -410,7 +413,7 @@ def test_an_outline_that_leads_away_from_the_target_ends_led_away():
     """Following in touch, the nearest the desired angles came to the target 0.1 rad: with them
     now 0.1 + 0.3 rad from it (under 0.1 + 20 degrees), still following, the nearest kept; at
     0.1 + 0.4 rad (over), led_away, which holds (no rate) and ends the task."""
-    from tactile_drake.control.contour_stages import LED_AWAY, task_finished
+    from tactile_drake.control.contour_state import LED_AWAY, task_finished
 
     away = TARGET + np.array([0.0, 0.0, 0.0, 1.0])
     for distance_rad, stage in ((0.4, FOLLOW), (0.5, LED_AWAY)):

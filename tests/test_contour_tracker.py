@@ -6,8 +6,10 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from tactile_drake.control.contour_stages import BACK_OFF, BLOCKED, FAULT, FOLLOW, FREE, REACHED
-from tactile_drake.control.contour_tracker import ContourTracker, ContourTrackerParams
+from tactile_drake.arms.tsetserukou import TSETSERUKOU
+from tactile_drake.control.contour_params import ContourTrackerParams
+from tactile_drake.control.contour_state import BACK_OFF, BLOCKED, FAULT, FOLLOW, FREE, REACHED
+from tactile_drake.control.contour_tracker import ContourTracker
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
 
@@ -23,6 +25,7 @@ def run_tracker(duration_s, contact=0.0, external=(0.0, 0.0, 0.0, 0.0), estimate
         approach_speed_rad_per_s=np.radians(10.0),
         force_setpoint_n=2.0,
         nominal_stiffness_nm_per_rad=np.array([60.0, 60.0, 30.0, 30.0]),
+        probe_joint=TSETSERUKOU.pressing_joint,
     )
     builder = DiagramBuilder()
     tracker = builder.AddSystem(ContourTracker(ArmModel("tsetserukou"), START, params))
@@ -123,10 +126,11 @@ def test_the_system_keeps_every_field_of_the_stage_machines_state():
     back-off's turn and peak, say) reaches the next tick."""
     import dataclasses
 
-    from tactile_drake.control.contour_stages import TrackerState
+    from tactile_drake.control.contour_state import TrackerState
 
     tracker = ContourTracker(ArmModel("tsetserukou"), START, ContourTrackerParams(
         target_rad=TARGET, moving_joints=np.array([1.0, 0.0, 0.0, 1.0]), speed_rad_per_s=0.3,
         approach_speed_rad_per_s=0.1, force_setpoint_n=2.0, nominal_stiffness_nm_per_rad=np.array([60.0, 60.0, 30.0, 30.0]),
+        probe_joint=TSETSERUKOU.pressing_joint,
     ))
     assert {field.name for field in dataclasses.fields(TrackerState)} <= set(tracker._blocks)

@@ -3,7 +3,7 @@
 import pytest
 
 from tactile_drake.base.paths import models_dir
-from tactile_drake.core.scenario import load_scenario
+from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.runs.diagrams import build_station, graphviz_string, shipped_scenarios
 
 DIAGRAMS = models_dir().parent / "diagrams"

@@ -24,6 +24,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
+from tactile_drake.arms import arm_description
 from tactile_drake.arms.parse import add_arm
 from tactile_drake.arms.planar3 import SENSOR_JOINT, TIP_BODY, TIP_SPHERE_RADIUS_M
 from tactile_drake.base.paths import examples_dir
@@ -33,7 +34,8 @@ from tactile_drake.control.extended_impedance_controller import (
 )
 from tactile_drake.control.redundancy import DIAGNOSTICS, impedance_command
 from tactile_drake.control.rigid_arm_model import P_TIP_S, PlanarArmModel
-from tactile_drake.core.scenario import ScenarioError, load_scenario, load_scenario_text
+from tactile_drake.core.scenario import ScenarioError
+from tactile_drake.tasks.scenario_file import load_scenario, load_scenario_text
 from tactile_drake.core.scoring import SUMMARY_KEYS
 from tactile_drake.hardware.force_torque_sensor import WristForceTorqueSensor
 from tactile_drake.runs.runner import run
@@ -45,7 +47,6 @@ from tactile_drake.world.wall_contact import (
     calibrated_wall_modulus_pa,
     hydroelastic_force_n,
     hydroelastic_stiffness_n_per_m,
-    plant_config,
 )
 
 SCENARIO = examples_dir() / "scenarios" / "extended_impedance_wall.yaml"
@@ -54,7 +55,7 @@ K_E = 2.0e5
 
 def with_spec(scenario, **changes):
     """The scenario with its extended_impedance section changed."""
-    return dataclasses.replace(scenario, extended_impedance=dataclasses.replace(scenario.extended_impedance, **changes))
+    return dataclasses.replace(scenario, spec=dataclasses.replace(scenario.spec, **changes))
 
 
 @pytest.fixture(scope="session")
@@ -77,7 +78,7 @@ def pressed_ball(approximation: str, push_n: float = 56.0):
     """A 1 kg ball of the tip's radius on a damped prismatic joint along x, pushed with `push_n`
     into the wall, its surface at x = 0; settled. Returns (penetration, contact force), m, N."""
     builder = DiagramBuilder()
-    config = plant_config(4e-5, POINT)
+    config = arm_description("planar3").default_plant_config()
     config.discrete_contact_approximation = approximation
     plant, _ = AddMultibodyPlant(config, builder)
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, 0.0])
@@ -127,7 +128,7 @@ def test_wrist_sensor_reads_the_force_the_tip_exerts():
     tau = -J^T F: the sensor reads -F (the tip's force on what pushes it) plus the tip's weight,
     in its own frame, and the moment of that about its origin."""
     builder = DiagramBuilder()
-    plant, _ = AddMultibodyPlant(plant_config(4e-5, POINT), builder)
+    plant, _ = AddMultibodyPlant(arm_description("planar3").default_plant_config(), builder)
     instance = add_arm(plant, "planar3")
     plant.Finalize()
     q = np.array([-1.615, 2.111, 1.444])
@@ -186,11 +187,13 @@ def test_controller_system_runs_the_law_on_its_inputs(law, weighting):
 
 def test_idic_needs_w_equal_h():
     with pytest.raises(ScenarioError, match="extended_impedance.weighting"):
-        load_scenario_text("arm: planar3\ntask: extended_impedance\nduration_s: 9\ntime_step_s: 0.00004\nextended_impedance: {weighting: identity}")
+        load_scenario_text("arm: planar3\ntask: extended_impedance\nduration_s: 9\nextended_impedance: {weighting: identity}")
     with pytest.raises(ScenarioError, match="^arm: the extended_impedance task runs on planar3"):
-        load_scenario_text("task: extended_impedance\nduration_s: 9\ntime_step_s: 0.00004")
-    with pytest.raises(ScenarioError, match="extended_impedance.contact_model"):
-        load_scenario_text("arm: planar3\ntask: extended_impedance\nduration_s: 9\ntime_step_s: 0.00004\nextended_impedance: {contact_model: soft}")
+        load_scenario_text("task: extended_impedance\nduration_s: 9")
+    with pytest.raises(ScenarioError, match="^plant_config.contact_model: the wall's contact is point"):
+        load_scenario_text("arm: planar3\ntask: extended_impedance\nduration_s: 9\nplant_config: {contact_model: soft}")
+    with pytest.raises(ScenarioError, match="^plant_config.time_step: the plant must step at least 10 times"):
+        load_scenario_text("arm: planar3\ntask: extended_impedance\nduration_s: 9\nplant_config: {time_step: 0.001}")
 
 
 # --- The task end to end (default tier: the IDIC and the W = I runs) --------------------------
@@ -257,7 +260,7 @@ def test_plot_and_true_tip(idic_run, tmp_path):
 @pytest.mark.full
 def test_halving_the_plant_step_leaves_the_steady_force(idic_run, tmp_path):
     scenario = load_scenario(SCENARIO)
-    halved = run(dataclasses.replace(scenario, time_step_s=scenario.time_step_s / 2), tmp_path, progress=False, plots=False)
+    halved = run(scenario.with_plant_config(time_step=scenario.plant_config.time_step / 2), tmp_path, progress=False, plots=False)
     change = abs(halved.summary["steady_force_n"] - idic_run.summary["steady_force_n"]) / idic_run.summary["steady_force_n"]
     assert change <= 0.01
     assert halved.summary["free_rms_error_m"] == pytest.approx(idic_run.summary["free_rms_error_m"], rel=0.2)
@@ -276,7 +279,7 @@ def test_w_equal_h_jump_is_the_sample_and_hold(idic_run, tmp_path):
 def test_hydroelastic_wall_moves_the_steady_force_little(idic_run, tmp_path):
     """The hydroelastic wall (F ~ delta^2, dF/d delta = K_e at 56 N): twice the penetration at
     the dwell, the steady force within 3 % of the formula and within 1 % of point contact's."""
-    hydro = run(with_spec(load_scenario(SCENARIO), contact_model="hydroelastic"), tmp_path, progress=False, plots=False)
+    hydro = run(load_scenario(SCENARIO).with_plant_config(contact_model="hydroelastic_with_fallback"), tmp_path, progress=False, plots=False)
     s, point = hydro.summary, idic_run.summary
     assert s["status"] == "ok" and s["free_rms_error_m"] <= 0.2e-3
     assert abs(s["steady_force_n"] - s["steady_force_formula_n"]) <= 0.03 * s["steady_force_formula_n"]

@@ -10,8 +10,9 @@ after the stop, about 9 s in. The rest of the kinds run in the full tier."""
 import numpy as np
 import pytest
 
-from tactile_drake.control.contour_stages import FAULT
-from tactile_drake.core.scenario import FaultSpec, load_scenario
+from tactile_drake.control.contour_state import FAULT
+from tactile_drake.core.scenario import FaultSpec
+from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.core.scoring import true_force_n
 from tactile_drake.runs.runner import run
 

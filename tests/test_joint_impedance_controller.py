@@ -11,7 +11,7 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from tactile_drake.control.joint_impedance import stiffness_for_class
 from tactile_drake.control.joint_impedance_controller import JointImpedanceController
-from tactile_drake.core.scenario import load_scenario
+from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.core.station import add_elastic_arm_plant, add_observers, set_resting_start
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.world.truth import TRUTH

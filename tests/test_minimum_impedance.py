@@ -15,7 +15,8 @@ from tactile_drake.arms.parse import add_arm
 from tactile_drake.control.minimum_impedance_law import FrictionModel, ImpedanceGains, inverse_kinematics_rad, minimum_impedance_torque_nm
 from tactile_drake.control.wam_dynamics import WamGeometry, WamModel, regressor, tip_bias_acceleration, tip_jacobian, tip_position_m, true_base_parameters
 from tactile_drake.control.wam_trajectories import Probing, Quadrant
-from tactile_drake.core.scenario import ScenarioError, load_scenario, load_scenario_text
+from tactile_drake.core.scenario import ScenarioError
+from tactile_drake.tasks.scenario_file import load_scenario, load_scenario_text
 from tactile_drake.hardware.friction import friction_torque_nm
 from tactile_drake.hardware.joint_stiction import JointStiction
 from tactile_drake.identification.regression import coulomb_from_ramps, least_squares, stacked_regression
@@ -264,7 +265,7 @@ def test_sinusoid_tracks_within_millimetres_at_five_newtons_per_metre(identified
 def _probe(tmp_path, name, **changes):
     scenario = load_scenario(SCENARIOS / "wam_probing.yaml")
     for key, value in changes.items():
-        setattr(scenario.minimum_impedance, key, value)
+        setattr(scenario.spec, key, value)
     return run(scenario, tmp_path / name, progress=False, plots=False).summary
 
 
@@ -283,7 +284,7 @@ def test_probing_impact_is_independent_of_k_and_far_below_stiff_control(identifi
 @pytest.mark.parametrize("controller", full_tier_except(("inverse_dynamics", "joint_pd")))
 def test_stiff_controllers_track_free_space_and_push_hard(identified, tmp_path, controller):
     sinusoid = load_scenario(SCENARIOS / "wam_sinusoid.yaml")
-    sinusoid.minimum_impedance.controller = controller
+    sinusoid.spec.controller = controller
     # Millimetres, not better than minimum impedance at 5 N/m: neither compensates Coulomb
     # friction (the stock controller has none), which stiff gains only shrink (5.3 and 3.5 mm).
     assert run(sinusoid, tmp_path / "s", progress=False, plots=False).summary["rms_tracking_error_m"] < 0.01
@@ -298,6 +299,6 @@ def test_sinusoid_error_falls_as_k_rises(identified, tmp_path):
     errors = []
     for k in (5.0, 25.0, 125.0):
         scenario = copy.deepcopy(base)
-        scenario.minimum_impedance.stiffness_n_per_m = k
+        scenario.spec.stiffness_n_per_m = k
         errors.append(run(scenario, tmp_path / f"k{k:g}", progress=False, plots=False).summary["rms_tracking_error_m"])
     assert errors[0] > errors[1] > errors[2]

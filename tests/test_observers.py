@@ -4,7 +4,8 @@ tests/test_stiffness_probe.py."""
 import numpy as np
 import pytest
 
-from tactile_drake.perception.contact_detection import hysteresis_flags, link_angles_from_spring, lowpass_gain
+from tactile_drake.base.filters import low_pass_gain
+from tactile_drake.perception.contact_detection import hysteresis_flags, link_angles_from_spring
 from tactile_drake.perception.gravity_observer import gravity_external_torque_nm
 from tactile_drake.perception.momentum_observer import momentum_residual_step
 
@@ -25,8 +26,8 @@ def test_hysteresis():
 
 
 def test_lowpass_gain_is_the_exact_discretisation():
-    assert lowpass_gain(0.001, 0.01) == pytest.approx(1 - np.exp(-0.1))
-    assert lowpass_gain(0.001, 0.0) == 1.0
+    assert low_pass_gain(0.001, 0.01) == pytest.approx(1 - np.exp(-0.1))
+    assert low_pass_gain(0.001, 0.0) == 1.0
 
 
 def test_momentum_residual_tracks_a_step_push_on_a_mass():

@@ -7,7 +7,7 @@ import pytest
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import Simulator
 
-from tactile_drake.core.scenario import load_scenario_text
+from tactile_drake.tasks.scenario_file import load_scenario_text
 from tactile_drake.core.scoring import SUMMARY_KEYS, true_force_n
 from tactile_drake.core.simulation import collect_log
 from tactile_drake.perception.arm_model import ArmModel

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from tactile_drake.base.files import write_atomically
-from tactile_drake.core.scenario import ScenarioError, load_scenario
+from tactile_drake.core.scenario import ScenarioError
+from tactile_drake.tasks.scenario_file import load_scenario
 
 from conftest import ROOT
 
@@ -51,7 +52,7 @@ def test_files_that_are_not_scenarios_end_in_one_line(tmp_path, content, message
     ("task: tactile_avoidance\navoidance: {target_tip_m: [0.5, 0, -0.4]}", "avoidance.target_tip_m"),
 ])
 def test_values_the_types_allow_but_the_arm_cannot(text, key):
-    from tactile_drake.core.scenario import load_scenario_text
+    from tactile_drake.tasks.scenario_file import load_scenario_text
 
     with pytest.raises(ScenarioError, match=key):
         load_scenario_text(text)

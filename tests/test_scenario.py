@@ -6,7 +6,8 @@ import sys
 
 import pytest
 
-from tactile_drake.core.scenario import ScenarioError, load_scenario_text
+from tactile_drake.core.scenario import ScenarioError
+from tactile_drake.tasks.scenario_file import load_scenario_text
 from tactile_drake.core.scoring import SUMMARY_KEYS
 
 GOOD_OBJECT = "{name: block, shape: box, size_m: [0.1, 0.1, 0.1], position_m: [0.12, 0, -0.385], material: sponge}"
@@ -32,7 +33,10 @@ def _cli(*args, cwd=None):
         ("task: tactile_avoidance\navoidance: {target_angles_deg: [0, 0, 0]}", "avoidance.target_angles_deg"),
         ("task: tactile_avoidance\navoidance: {target_angles_deg: [0, 0, 0, 90], inertia_kg_m2: [0.1, 0, 0.1, 0.1]}", "avoidance.inertia_kg_m2"),
         ("task: tactile_avoidance\navoidance: {target_tip_m: [0.3, 0.1, -0.2]}", "avoidance.target_tip_m"),
-        ("arm: planar3\ntask: extended_impedance\nduration_s: 9\ntime_step_s: 0.00004\nextended_impedance: {controller: pid}", "extended_impedance.controller"),
+        ("arm: planar3\ntask: extended_impedance\nduration_s: 9\nextended_impedance: {controller: pid}", "extended_impedance.controller"),
+        ("plant_config: {time_step: 0}", "plant_config.time_step"),
+        ("plant_config: {time_stepp: 0.001}", "plant_config.time_stepp"),
+        ("simulator_config: {target_realtime_rate: fast}", "simulator_config.target_realtime_rate"),
     ],
 )
 def test_bad_input_names_the_key(tmp_path, text, key):
@@ -45,6 +49,35 @@ def test_bad_input_names_the_key(tmp_path, text, key):
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and key in lines[0] and "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        # The old form: the plant's step at the top level, the planar wall's contact in its section.
+        ("time_step_s: 0.002", "time_step_s: moved to plant_config.time_step"),
+        ("arm: planar3\ntask: extended_impedance\nduration_s: 9\nextended_impedance: {contact_model: point}", "extended_impedance.contact_model: moved to plant_config.contact_model"),
+        # Another task's section in a scenario.
+        ("task: press\nprobe: {safety_torque_nm: 2.0}", "probe: the stiffness_probe task's section, in a scenario of the press task"),
+        ("task: tactile_avoidance\navoidance: {target_angles_deg: [0, 0, 0, 90]}\npress: {}", "press: the press task's section, in a scenario of the tactile_avoidance task"),
+    ],
+)
+def test_an_old_form_or_a_stray_section_is_a_one_line_error(text, message):
+    with pytest.raises(ScenarioError) as error:
+        load_scenario_text(text)
+    assert str(error.value).startswith(message) and "\n" not in str(error.value)
+
+
+def test_the_plant_config_takes_the_arms_defaults_under_what_the_file_gives():
+    """Unset fields are the arm's (1 ms, hydroelastic with fallback, SAP on the elastic arm; the
+    planar arm's 40 us point contact, lagged); a field the file sets replaces only itself."""
+    elastic = load_scenario_text("task: press")
+    assert (elastic.plant_config.time_step, elastic.plant_config.contact_model, elastic.plant_config.discrete_contact_approximation) == (0.001, "hydroelastic_with_fallback", "sap")
+    finer = load_scenario_text("task: press\nplant_config: {time_step: 0.0005}")
+    assert (finer.plant_config.time_step, finer.plant_config.discrete_contact_approximation) == (0.0005, "sap")
+    planar = load_scenario_text("arm: planar3\ntask: extended_impedance\nduration_s: 9")
+    assert (planar.plant_config.time_step, planar.plant_config.contact_model, planar.plant_config.discrete_contact_approximation) == (4e-5, "point", "lagged")
+    assert load_scenario_text("simulator_config: {target_realtime_rate: 1.0}").simulator_config.target_realtime_rate == 1.0
 
 
 def test_press_on_custom_material_from_the_schema_alone(tmp_path):

@@ -11,7 +11,8 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from tactile_drake.core.scenario import ScenarioError, load_scenario_text
+from tactile_drake.core.scenario import ScenarioError
+from tactile_drake.tasks.scenario_file import load_scenario_text
 
 from conftest import ROOT
 

@@ -14,7 +14,8 @@ from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain, Random
 from pydrake.trajectories import PiecewisePolynomial
 
 from tactile_drake.arms.tsetserukou import TSETSERUKOU_JOINTS
-from tactile_drake.core.scenario import FaultSpec, ScenarioError, load_scenario_text
+from tactile_drake.core.scenario import FaultSpec, ScenarioError
+from tactile_drake.tasks.scenario_file import load_scenario_text
 from tactile_drake.hardware.sensor_fault_injector import SensorFaults
 from tactile_drake.hardware.sensor_faults import (
     dropped,

@@ -170,7 +170,7 @@ def test_points_of_a_pivot_are_the_vertex():
     tangent to both lines are no pivot; nor is a vertex from the cluster. The touch times come
     from the log's touch lines."""
     from tactile_drake.perception.contour import pivot_window_s, points_over_vertex, touch_times_s
-    from tactile_drake.perception.line_contact_location import TOUCH_LINE, TOUCH_LINE_SIZE
+    from tactile_drake.perception.line_contact_location import TOUCH_LINE
 
     vertex = np.array([0.3, -0.3])
     lines = [(vertex - 0.2 * u, u) for u in (np.array([np.cos(a), np.sin(a)]) for a in np.radians([-15.0, 15.0]))]
@@ -188,7 +188,7 @@ def test_points_of_a_pivot_are_the_vertex():
     rounded = np.column_stack([[2.0, 3.0, 4.0], centre[0] + 0.01 * np.cos(a), np.zeros(3), centre[1] + 0.01 * np.sin(a)])
     assert pivot_window_s(rounded, "touch_lines", lines, (2.0, 4.0)) is None
 
-    rows = np.zeros((2, TOUCH_LINE_SIZE))
+    rows = np.zeros((2, TOUCH_LINE.size))
     rows[:, TOUCH_LINE["time_s"]] = [7.3, 20.6]
     assert touch_times_s({"touch_lines": rows.ravel()}) is None  # neither line valid yet
     rows[:, TOUCH_LINE["valid"]] = 1.0

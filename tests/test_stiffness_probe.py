@@ -4,7 +4,7 @@ for each material (seed 000 III-B), with k_r from the arm's model at the contact
 import numpy as np
 import pytest
 
-from tactile_drake.core.scenario import load_scenario
+from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.core.scoring import SUMMARY_KEYS
 from tactile_drake.runs.runner import run
 
@@ -86,7 +86,7 @@ def test_slide_along_the_post_finds_the_contact_where_the_lines_meet(tmp_path, m
     scenario = load_scenario(PROBE)
     scenario.objects[0].material = material
     scenario.duration_s = 10.0
-    scenario.probe.slide_velocity_deg_per_s = [1.5, 0.0, 0.0, 0.0]
+    scenario.spec.slide_velocity_deg_per_s = [1.5, 0.0, 0.0, 0.0]
     summary = run(scenario, tmp_path, progress=False, plots=False).summary
     assert len(summary["contact_points_lines_m"]) >= 4
     assert summary["contact_point_lines_error_max_m"] <= 0.005

@@ -1,6 +1,8 @@
 """The package's shape: its layers (the table LAYERS) and no import against them, the task and
-arm registries, no import cycle, no reach into another module's private names, and no per-task
-branch in the runner."""
+arm registries, no import cycle, no reach into another module's private names, no per-task
+branch in the runner, no module over 400 lines; and the one convention for signals: a vector's
+fields named by its producer's SignalLayout (no index dictionaries), every output port of our
+systems declaring what its value depends on."""
 
 import ast
 import pkgutil
@@ -11,8 +13,11 @@ import pytest
 import tactile_drake
 import tactile_drake.tasks
 from tactile_drake.arms import ARMS, arm_description
-from tactile_drake.core.scenario import ScenarioError, load_scenario_text
-from tactile_drake.tasks import TASK_NAMES, task
+from tactile_drake.base.signal_layout import SignalLayout
+from tactile_drake.core.scenario import ScenarioError
+from tactile_drake.runs.diagrams import build_station, shipped_scenarios
+from tactile_drake.tasks import TASK_NAMES, all_tasks, task
+from tactile_drake.tasks.scenario_file import load_scenario, load_scenario_text
 
 PACKAGE = Path(tactile_drake.__file__).parent
 
@@ -183,12 +188,19 @@ def test_no_module_imports_private_names():
 
 
 def test_every_task_module_is_registered_under_its_name():
+    """tasks/ holds a module per task, each task's helpers named for it (`<task>_spec.py`,
+    `tactile_avoidance_plots.py`), and the scenario file's reader."""
     modules = {m.name for m in pkgutil.iter_modules(tactile_drake.tasks.__path__)}
-    assert modules == set(TASK_NAMES)
+    assert set(TASK_NAMES) <= modules
+    helpers = modules - set(TASK_NAMES) - {"scenario_file"}
+    assert all(any(m.startswith(name + "_") for name in TASK_NAMES) for m in helpers), sorted(helpers)
     for name in TASK_NAMES:
         found = task(name)
         assert found.name == name and found.arms
         assert all(arm in ARMS for arm in found.arms)
+        assert f"{name}_spec" in modules and found.spec_type.__module__ == f"tactile_drake.tasks.{name}_spec"
+    sections = [t.section for t in all_tasks()]
+    assert len(set(sections)) == len(sections)
     with pytest.raises(ValueError, match="available: press"):
         task("juggling")
 
@@ -217,7 +229,86 @@ def test_per_joint_lists_are_checked_against_the_arms_joint_count():
         load_scenario_text("arm: wam3000")
 
 
-def test_only_the_tasks_own_section_is_checked():
-    """A probe scenario is not held to the press section's rules."""
-    scenario = load_scenario_text("task: stiffness_probe\npress: {start_angles_deg: [0]}")
-    assert scenario.task == "stiffness_probe"
+def test_a_scenario_holds_its_own_tasks_section_only():
+    """A probe scenario with a press section is refused, naming both (not held to the press
+    section's rules, nor silently ignoring it)."""
+    with pytest.raises(ScenarioError, match=r"^press: the press task's section, in a scenario of the stiffness_probe task"):
+        load_scenario_text("task: stiffness_probe\npress: {start_angles_deg: [0]}")
+    assert load_scenario_text("task: stiffness_probe").task == "stiffness_probe"
+
+
+def test_no_module_is_over_400_lines():
+    long = {str(p.relative_to(PACKAGE)): n for p in PACKAGE.rglob("*.py") if (n := len(p.read_text().splitlines())) > 400}
+    assert long == {}
+
+
+def index_dictionaries(source: str) -> list:
+    """Module-level names bound to a dict literal of two or more entries whose values are all
+    integers or slice(...) calls: a signal's layout written by hand."""
+    found = []
+    for node in ast.parse(source).body:
+        if isinstance(node, ast.Assign) and isinstance(node.value, ast.Dict) and len(node.value.values) >= 2:
+            values = node.value.values
+            ints = [v.value for v in values if isinstance(v, ast.Constant) and type(v.value) is int]
+            slices = [v for v in values if isinstance(v, ast.Call) and getattr(v.func, "id", None) == "slice"]
+            # Indices: all entries ints or slices, the ints distinct from 0 (not a table of sizes).
+            if len(ints) + len(slices) == len(values) and (slices or (len(set(ints)) == len(ints) and min(ints) == 0)):
+                found.extend(t.id for t in node.targets if isinstance(t, ast.Name))
+    return found
+
+
+def test_signals_are_laid_out_by_their_producers_signal_layout():
+    """No module writes a vector's indices as a dictionary; the check finds one that does."""
+    found = {str(p.relative_to(PACKAGE)): names for p in PACKAGE.rglob("*.py") if (names := index_dictionaries(p.read_text()))}
+    assert found == {}
+    source = 'POINT = {"time_s": 0, "position_m": slice(1, 4)}\nFLAGS = {"a": 0, "b": 1}\nLIMITS = {"a": 1.5, "b": 2}\nSIZES = {"box": 3, "table": 3}'
+    assert index_dictionaries(source) == ["POINT", "FLAGS"]
+
+
+def test_a_signal_layout_indexes_its_fields_in_order():
+    layout = SignalLayout("time_s", ("position_m", 3), "force_n")
+    assert layout.size == 5 and list(layout) == ["time_s", "position_m", "force_n"]
+    assert layout["position_m"] == slice(1, 4) and layout["force_n"] == 4
+    assert layout.pack(force_n=2.0, position_m=[1.0, 2.0, 3.0]).tolist() == [0.0, 1.0, 2.0, 3.0, 2.0]
+    with pytest.raises(KeyError, match="the fields are time_s, position_m, force_n"):
+        layout["speed"]
+    with pytest.raises(ValueError, match="named twice"):
+        SignalLayout("a", ("a", 2))
+
+
+def ports_without_prerequisites(diagram) -> list:
+    """'system.port' of every output port of our LeafSystems (a tactile_drake class) in `diagram`
+    whose value is declared to depend on everything (Drake's default, all_sources)."""
+    found = []
+    for system in diagram.GetSystems():
+        if not type(system).__module__.startswith("tactile_drake."):
+            continue
+        for i in range(system.num_output_ports()):
+            port = system.get_output_port(i)
+            if hasattr(port, "cache_entry") and port.cache_entry().has_default_prerequisites():
+                found.append(f"{system.get_name()}.{port.get_name()}")
+    return found
+
+
+@pytest.mark.parametrize("name", sorted(shipped_scenarios()))
+def test_every_output_port_declares_its_prerequisites(name):
+    """Each output of our systems names what it is computed from (`prerequisites_of_calc`): its
+    state, or the inputs it reads; so that Drake neither recomputes it for an unrelated change
+    nor, for a state output, sees a false loop through a feedthrough."""
+    assert ports_without_prerequisites(build_station(load_scenario(shipped_scenarios()[name])).diagram) == []
+
+
+def test_a_port_without_prerequisites_is_found():
+    from pydrake.systems.framework import DiagramBuilder, LeafSystem
+
+    class Bare(LeafSystem):
+        __module__ = "tactile_drake.tests_only"
+
+        def __init__(self):
+            super().__init__()
+            self.DeclareVectorOutputPort("y", 1, lambda context, output: output.SetAtIndex(0, 1.0))
+            self.DeclareVectorOutputPort("z", 1, lambda context, output: output.SetAtIndex(0, 1.0), prerequisites_of_calc={self.nothing_ticket()})
+
+    builder = DiagramBuilder()
+    builder.AddNamedSystem("bare", Bare())
+    assert ports_without_prerequisites(builder.Build()) == ["bare.y"]

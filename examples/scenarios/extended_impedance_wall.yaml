@@ -7,11 +7,13 @@ arm: planar3
 task: extended_impedance
 duration_s: 9.0
 seed: 0
-time_step_s: 0.00004
+plant_config:                          # the planar arm's defaults, written out
+  time_step: 0.00004                   # s
+  contact_model: point                 # the seed's linear spring; hydroelastic: a compliant wall
+  discrete_contact_approximation: lagged
 extended_impedance:
   controller: idic
   weighting: inertia
-  contact_model: point
   contact_stiffness_n_per_m: 200000.0
   wall_x_m: 0.65
   control_period_s: 0.004

@@ -8,6 +8,7 @@ per-joint lists against `num_joints`.
 import dataclasses
 
 import numpy as np
+from pydrake.multibody.plant import MultibodyPlantConfig
 
 # The sensors an arm can carry.
 JOINT_TORQUE = "joint_torque"  # one torque sensor per joint (seed 000)
@@ -59,6 +60,19 @@ class ArmDescription:
     # on the last link in, the elbow); None for a rigid arm, whose task holds its own gains.
     default_gains: MotorLoopGains | None = None
     pressing_joint: int | None = None
+    # The plant a scenario of this arm gets where its `plant_config` does not say otherwise: the
+    # discrete step (s), the contact model and the discrete solver's approximation.
+    time_step_s: float = 0.001
+    contact_model: str = "hydroelastic_with_fallback"
+    discrete_contact_approximation: str = "sap"
+
+    def default_plant_config(self) -> MultibodyPlantConfig:
+        """A fresh MultibodyPlantConfig with this arm's plant defaults."""
+        return MultibodyPlantConfig(
+            time_step=self.time_step_s,
+            contact_model=self.contact_model,
+            discrete_contact_approximation=self.discrete_contact_approximation,
+        )
 
     @property
     def num_joints(self) -> int:

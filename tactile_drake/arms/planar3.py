@@ -30,6 +30,12 @@ PLANAR3 = ArmDescription(
     elastic=None,
     contact_links=(TIP_BODY,),
     sensors=(WRIST_FORCE_TORQUE,),
+    # The plant steps a hundred times per 4 ms control period; the seed's wall is a point
+    # contact, and the lagged approximation makes it an exact undamped spring
+    # (world/wall_contact.py).
+    time_step_s=0.00004,
+    contact_model="point",
+    discrete_contact_approximation="lagged",
 )
 
 

@@ -42,6 +42,10 @@ TSETSERUKOU_GAINS = MotorLoopGains(
     motor_damping_nm_s_per_rad=np.array([4.8, 4.8, 1.7, 1.7]),
 )
 
+# The joints the planar tasks move, which swing the arm in its x-z plane: joint 1 (the shoulder
+# roll) and joint 4 (the elbow).
+SHOULDER, ELBOW = 0, 3
+
 TSETSERUKOU = ArmDescription(
     name="tsetserukou",
     model_url="package://tactile_drake/tsetserukou/tsetserukou_arm.sdf",
@@ -52,7 +56,7 @@ TSETSERUKOU = ArmDescription(
     contact_links=("upper_arm", "forearm"),
     sensors=(JOINT_TORQUE,),
     default_gains=TSETSERUKOU_GAINS,
-    pressing_joint=3,
+    pressing_joint=ELBOW,
 )
 
 
@@ -65,7 +69,7 @@ def forearm_contact_stiffness_n_per_m(link_angles_rad, distance_from_elbow_m, pa
     d + L1 cos(theta_4) (the elbow's projection on the forearm's direction).
     """
     d = distance_from_elbow_m
-    lever_1 = d + params.upper_arm_length_m * np.cos(link_angles_rad[3])
+    lever_1 = d + params.upper_arm_length_m * np.cos(link_angles_rad[ELBOW])
     k = params.spring_stiffness_nm_per_rad
-    compliance = lever_1**2 / k[0] + d**2 / k[3]
+    compliance = lever_1**2 / k[SHOULDER] + d**2 / k[ELBOW]
     return 1.0 / compliance

@@ -8,7 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tactile_drake.core.scenario import load_scenario_text
+from tactile_drake.base.plotting import pyplot, save_figure
+from tactile_drake.tasks.scenario_file import load_scenario_text
 
 # Free motion at twice the stiffness-probe example's speed: shoulder roll and elbow swing 10
 # degrees with a 10 s period (peak 6.3 deg/s, the probe's 3 deg/s is constant; 0.07 rad/s^2); a
@@ -43,13 +44,13 @@ def observer_benchmark(speed_factors=(1, 2, 3, 4), contact_scenario=None, progre
     rows = []
     for f in speed_factors:
         free = load_scenario_text(FREE_MOTION)
-        free.probe.period_s = 10.0 / f
+        free.spec.period_s = 10.0 / f
         station = build_stiffness_probe(free)
         _, _, context = simulate(station, free.duration_s, free.seed, progress=False)
         log = collect_log(station, context)
         row = {
             "speed_factor": f,
-            "peak_speed_deg_per_s": 10.0 * 2 * np.pi / free.probe.period_s,
+            "peak_speed_deg_per_s": 10.0 * 2 * np.pi / free.spec.period_s,
             "false_detections_gravity": _rising_edges(log["contact_flags"]),
             "false_detections_momentum": _rising_edges(log["momentum_contact_flags"]),
             "max_free_error_gravity_nm": float(np.abs(log["external_torque_nm"]).max()),
@@ -57,8 +58,8 @@ def observer_benchmark(speed_factors=(1, 2, 3, 4), contact_scenario=None, progre
         }
         if contact_scenario is not None:
             probe = copy.deepcopy(contact_scenario)
-            probe.probe.velocity_deg_per_s = [v * f for v in probe.probe.velocity_deg_per_s]
-            probe.probe.arm_stiffness_scale = probe.probe.arm_stiffness_scale or 1.0
+            probe.spec.velocity_deg_per_s = [v * f for v in probe.spec.velocity_deg_per_s]
+            probe.spec.arm_stiffness_scale = probe.spec.arm_stiffness_scale or 1.0
             station = build_stiffness_probe(probe)
             _, _, context = simulate(station, probe.duration_s, probe.seed, progress=False)
             log = collect_log(station, context)
@@ -81,7 +82,7 @@ def write_observer_benchmark(rows, out_dir) -> Path:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -103,8 +104,5 @@ def write_observer_benchmark(rows, out_dir) -> Path:
     axes[1].set_xlabel("probe speed factor")
     axes[1].set_ylabel("detection latency [ms]")
     axes[1].legend()
-    fig.tight_layout()
-    path = out / "bench_observers.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    path = save_figure(fig, out / "bench_observers.png", dpi=100)
     return path

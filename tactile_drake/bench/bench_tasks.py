@@ -25,7 +25,8 @@ from pydrake.systems.analysis import Simulator
 
 from tactile_drake.bench.bench_floor import python_floor
 from tactile_drake.bench.stock_stand_in import stand_in
-from tactile_drake.core.scenario import Scenario, load_scenario
+from tactile_drake.core.scenario import Scenario
+from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.core.simulation import collect_log, simulate
 from tactile_drake.runs.diagrams import build_station, shipped_scenarios
 from tactile_drake.runs.runner import run

@@ -33,7 +33,7 @@ def stand_in(scenario: Scenario, station, log: dict, extra=None):
 
 def _wam_plant(builder, scenario: Scenario):
     """(plant, RigidArm) of the minimum-impedance task: the WAM and its objects, no stiction."""
-    plant, _, arm, _ = add_wam_and_objects(builder, scenario.time_step_s, scenario.objects, scenario.contact_resolution_scale)
+    plant, _, arm, _ = add_wam_and_objects(builder, scenario.plant_config, scenario.objects, scenario.contact_resolution_scale)
     return plant, arm
 
 

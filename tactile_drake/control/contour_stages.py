@@ -1,10 +1,12 @@
 """The stage machine of tactile obstacle avoidance (seed 000 section IV, Figs. 8-9), as plain code:
 one function per stage, from what a tick reads (`TrackerReading`) and what the stages keep between
 ticks (`TrackerState`) to what the tick decides, its transition explicit (`StepResult.stage`);
-`finish_tick` is what every stage shares. The system that reads the ports and holds the state is
-`tactile_drake.control.contour_tracker.ContourTracker`; nothing here reads a plant or a port: the
-arm model's results that a stage needs come in the reading, as callables evaluated only where a
-stage uses them.
+`finish_tick` is what every stage shares. The stages, their names and the machine's data are
+`tactile_drake.control.contour_state`, its parameters `tactile_drake.control.contour_params`, and
+the motion math that the stages call `tactile_drake.control.contour_motion`. The system that reads
+the ports and holds the state is `tactile_drake.control.contour_tracker.ContourTracker`; nothing
+here reads a plant or a port: the arm model's results that a stage needs come in the reading, as
+callables evaluated only where a stage uses them.
 
 The arm reaches for a target, and when it meets an unknown obstacle, follows its outline at a
 constant contact force until the target is free. Stages:
@@ -48,264 +50,41 @@ The stages see the observer's link angles, contact flag and external torques and
 outputs only.
 """
 
-import dataclasses
-from typing import Callable
-
 import numpy as np
 
-from tactile_drake.base.vector3 import cross
-from tactile_drake.control.contour_following import (
-    contact_normal_in_joint_space,
-    force_correction_rate,
-    force_from_joint_torque_n,
-    low_pass_direction,
-    on_upper_arm,
-    press_sign,
-    series_contact_stiffness_n_per_m,
-    tangential_rate,
-    toward_target_rate,
+from tactile_drake.base.filters import euler_low_pass_gain, low_pass_step
+from tactile_drake.control.contour_following import on_upper_arm, press_sign, toward_target_rate
+from tactile_drake.control.contour_motion import (
+    along_outline,
+    class_stiffness_nm_per_rad,
+    elbow_press_rate,
+    kept_place_force_n,
+    probe_settled,
+    side_normal_in_joint_space,
+    upper_arm_joints,
 )
-from tactile_drake.control.joint_impedance import stiffness_for_class
-from tactile_drake.perception.contact_estimation import ESTIMATE, indentation_from_estimate_m
-
-# The stages, in the order a run passes them (blocked: the upper arm met the object; led_away:
-# the outline led the arm away from its target).
-FREE, BACK_OFF, PROBE, FOLLOW, REACHED, FAULT, BLOCKED, LED_AWAY = range(8)
-STAGE_NAMES = ("free", "back_off", "probe", "follow", "reached", "fault", "blocked", "led_away")
-
-
-@dataclasses.dataclass(frozen=True)
-class ContourTrackerParams:
-    """How the tracker moves (all angles in radians)."""
-
-    target_rad: np.ndarray  # link angles to reach, per joint
-    moving_joints: np.ndarray  # 1 for the joints that move (others hold their start), per joint
-    speed_rad_per_s: float  # joint-space speed of the following and of the free motion after it
-    approach_speed_rad_per_s: float  # joint-space speed of the free motion until the first contact
-    force_setpoint_n: float  # |F| held while following the outline
-    nominal_stiffness_nm_per_rad: np.ndarray  # joint impedance before and against safe objects
-    start_s: float = 0.1  # hold still this long first (the observers tare)
-    start_ramp_s: float = 0.5  # then ease the free motion's speed in over this long
-    probe_speed_rad_per_s: float = np.radians(3.0)  # the stiffness probe's elbow speed (seed Fig. 3)
-    # The estimator measures once the probing joint's rate is within this fraction of the probe
-    # speed (`probe_settled`).
-    probe_settle_fraction: float = 0.1
-    probe_joint: int = 3  # the joint that probes (the elbow)
-    # The impedance while probing: stiff, so that the arm's compliance is its springs' and motor
-    # loops' (the estimator's k_r model), Nm/rad.
-    probe_stiffness_nm_per_rad: float = 5000.0
-    # The desired angles' rate follows each stage's rate through a first-order lag of this time
-    # constant: an elastic-joint arm rings on its springs after a step in velocity.
-    rate_time_constant_s: float = 0.1
-    back_off_clear_s: float = 0.3  # after the first contact, back off this long past its release
-    release_s: float = 0.1  # the contact lost this long ends the following
-    # While following, the contact is lost where |F| falls below this fraction of the set value:
-    # after a large motion the sensors' non-linearity leaves offsets of a few hundredths of a
-    # newton-metre that can hold the observer's flag up in free space.
-    release_force_fraction: float = 0.2
-    force_time_constant_s: float = 0.3  # of the force loop, against the estimated stiffness
-    max_correction_rate_rad_per_s: float = 0.2
-    # Where the forearm stands within this of square to the upper arm (|cos| of their angle),
-    # tau_1 / tau_4 hardly depends on the contact's place: the last distance found is kept.
-    min_localization_cos: float = 0.4
-    stiffness_blend_s: float = 0.5  # after the probe, the stiffness moves to the class's over this long
-    # After following this long the direction of travel along the outline is kept (a bug
-    # algorithm's heading): where the target lies straight through the object, the arm goes on.
-    heading_after_s: float = 0.5
-    # The contact's direction, read from the torques, goes through a first-order lag of this
-    # time constant: the torques carry the arm's own inertial torques too, and fed straight into
-    # the directions of motion and of the force loop they close a loop that rings at 4-7 Hz
-    # against a stiff surface under a sliding tip. An outline turns the direction far slower.
-    normal_time_constant_s: float = 0.1
-    # Contact points are gathered while |F| is within this fraction of the set value (a point
-    # from two lines at different indentations is off along the line) ...
-    steady_force_fraction: float = 0.2
-    # ... or while the indentation at |F| is within this of the one at the set value, by the
-    # estimate's contact law: against a stiff object a force off its set value hardly moves the
-    # surface, and the pair of lines 2 degrees apart (PAIR_TURN_RAD) that makes a point moves by
-    # this over sin(2 deg), 2.9 mm.
-    steady_indentation_m: float = 1e-4
-    # A contact flag held without a break for this long while backing off with the elbow, the
-    # elbow's external torque under this share of the upper arm's joints' (both integrated over
-    # that time), is on the upper arm: backing off relieves a forearm contact, and its flag
-    # drops or flickers as the force fades (a forearm contact on sponge in the reach into a box,
-    # flickering, had its elbow's integral cancel out).
-    upper_arm_confirm_s: float = 0.3
-    # Backing off relieves the contact: an impact's force peaks within the lag's 0.1 s, while the
-    # elbow turns out by well under a degree. Where, once the elbow has turned out by this much,
-    # the force is over both its peak until then and `back_off_force_rise_n`, the elbow presses
-    # in instead (a first touch whose torques misled `press_sign`): its way turns round, once.
-    back_off_check_rad: float = np.radians(1.5)
-    back_off_force_rise_n: float = 1.0
-    upper_arm_torque_ratio: float = 0.05
-    safety_torque_nm: float = 2.5  # a larger external torque at any joint stops the arm (fault) ...
-    safety_time_s: float = 0.02  # ... when it lasts this long (an impact's spike does not)
-    # In the fault stage (the safety limit, or the fault monitor's flag) the arm holds where it is
-    # with this share of the nominal joint stiffness: it gives way, and pushes nothing further.
-    fault_stiffness_ratio: float = 0.1
-    target_tolerance_rad: float = 0.01  # desired and measured angles this near the target: reached
-    # Following ends in led_away where the desired angles have come this much further from the
-    # target (joint-space norm) than the nearest they came while following: the outline leads
-    # away from the target, which a bug algorithm's kept heading would follow round for ever.
-    lead_away_rad: float = np.radians(20.0)
-
-
-def task_finished(stage: int, since_s: float, time_s: float, clear_s: float) -> bool:
-    """Whether the avoidance is over: reached, fault-stopped, led away, or blocked with the flag
-    down for `clear_s` (since `since_s`, -1 while it is up), the upper arm turned off the object."""
-    return stage in (REACHED, FAULT, LED_AWAY) or (stage == BLOCKED and since_s >= 0 and time_s - since_s >= clear_s)
-
-
-@dataclasses.dataclass
-class TrackerState:
-    """What the stages keep between ticks, besides the stage itself. A step returns a new one
-    (`replace`) and changes neither the one it was given nor its arrays."""
-
-    desired_rad: np.ndarray  # theta_d for the joint impedance: the integral of the rates
-    rate_rad_per_s: np.ndarray  # the desired angles' rate (the stages' rate through the lag)
-    stiffness_nm_per_rad: np.ndarray  # K for the joint impedance
-    torque_integral_nm_s: np.ndarray  # back_off: the external torques integrated since `held_since_s`
-    push: np.ndarray  # follow: the direction of the force on the arm it uses (through its lag)
-    # The stage's timer, its meaning the stage's: back_off and blocked, when the flag last dropped
-    # (-1 while it is up); probe, when it began; follow, when the arm last touched.
-    since_s: float = 0.0
-    press_sign: float = 0.0  # the elbow's way into the object (+1 or -1), from the first contact
-    held_since_s: float = 0.0  # back_off: when the flag came up (again)
-    probe_end_s: float = 0.0  # when the probe ended (the stiffness blends from there)
-    follow_start_s: float = 0.0  # when the following began (the heading is kept from a while after)
-    # follow: the contact's distance from the elbow that it uses (0 before the first), m
-    distance_m: float = 0.0
-    force_integral_n_s: float = 0.0  # follow: the force loop's integral of its error
-    over_limit_s: float = 0.0  # how long the external torque has been over the safety limit
-    back_off_turned_rad: float = 0.0  # back_off: how far the elbow has turned out
-    back_off_peak_n: float = 0.0  # back_off: the largest |F| over its first back_off_check_rad
-    back_off_turns: float = 0.0  # back_off: how often its way has turned round (at most once)
-    holding: float = 0.0  # follow: 1 while the force loop holds |F| on the object (the target beyond it)
-    # follow: |F| through the contact direction's lag (normal_time_constant_s), for the release
-    force_lagged_n: float = 0.0
-    indentation_m: float = 0.0  # how far the surface is pressed in (0 before the estimate)
-    # follow: the nearest the desired angles came to the target while following (0: not yet)
-    closest_to_target_rad: float = 0.0
-
-    @classmethod
-    def at_start(cls, start_angles_rad, nominal_stiffness_nm_per_rad) -> "TrackerState":
-        """At rest at the start angles, with the nominal stiffness, nothing touched yet."""
-        desired = np.array(start_angles_rad, dtype=float)
-        n = len(desired)
-        stiffness = np.broadcast_to(np.asarray(nominal_stiffness_nm_per_rad, dtype=float), (n,)).copy()
-        return cls(desired, np.zeros(n), stiffness, np.zeros(n), np.zeros(3))
-
-    def replace(self, **changes) -> "TrackerState":
-        """A copy with these fields changed: `dataclasses.replace` without its per-field work
-        (which costs two to four times as much, and a tick replaces the state two or three times)."""
-        if not changes.keys() <= _STATE_FIELDS:
-            raise TypeError(f"TrackerState has no field {sorted(changes.keys() - _STATE_FIELDS)}")
-        copy = object.__new__(TrackerState)
-        copy.__dict__.update(self.__dict__, **changes)
-        return copy
-
-
-_STATE_FIELDS = frozenset(field.name for field in dataclasses.fields(TrackerState))
-
-
-@dataclasses.dataclass
-class TrackerReading:
-    """What one tick reads from the tracker's ports, once, and the arm model at those link angles.
-
-    The model's results are callables, evaluated only by a stage that needs them (a look-up costs
-    more than the rest of a tick): a unit test gives them as plain numbers."""
-
-    time_s: float
-    link_rad: np.ndarray  # the observer's link angles
-    external_torque_nm: np.ndarray  # the observer's external torques
-    estimate: np.ndarray  # the contact estimator's ESTIMATE vector
-    contact: bool  # the observer's contact flag
-    force_n: float  # the estimator's running |F|, N
-    push_direction: np.ndarray  # the estimator's running direction of the force on the arm
-    contact_distance_m: float  # the estimator's running contact distance from the elbow
-    fault: bool  # the fault monitor's flag (a sensor has failed)
-    forearm_line_m: Callable[[], tuple]  # () -> the forearm's axis in the world: (elbow, tip) positions
-    forearm_jacobian: Callable[[float], np.ndarray]  # d (m from the elbow) -> that axis point's J (3 x n)
-
-    @property
-    def known(self) -> bool:
-        """The object's stiffness is measured (the estimate is done)."""
-        return bool(self.estimate[ESTIMATE["done"]])
-
-
-@dataclasses.dataclass
-class StepResult:
-    """What one stage's step decided: the next stage (its own to stay), the kept values after
-    the step, and the rates and force that the shared tail (`finish_tick`) turns into outputs."""
-
-    stage: int
-    state: TrackerState
-    wanted_rad_per_s: np.ndarray  # the stage's rate of the desired angles (through the lag)
-    correction_rad_per_s: np.ndarray  # the force loop's rate (outside the lag)
-    force_n: float  # |F|: the estimator's, or the following's own reading
-
-
-@dataclasses.dataclass
-class TickResult:
-    """A whole tick's outcome: the stage and the kept values to hold, and the outputs that are
-    not among them (the desired angles, stiffness, indentation and contact distance are)."""
-
-    stage: int
-    state: TrackerState
-    measure: bool  # probing (for the estimator)
-    following: bool  # following the outline in contact at a steady force (for the shape gatherer)
-    force_n: float  # the force magnitude the tracker holds, N
-    finished: bool  # the task is over (`task_finished`)
-
-
-def probe_settled(rate_rad_per_s, wanted_rad_per_s, params: ContourTrackerParams) -> bool:
-    """Whether the probing joint's rate has settled on the probe's (within
-    `probe_settle_fraction` of the probe speed): the probe starts from the back-off's way out at
-    the set speed, and while the rate lag turns the elbow round its inertial torques, 0.02 Nm and
-    more, are read as external (the gravity observer does not model accelerations). A contact's
-    torque levels are the window's forces times the lever, 0.026 Nm at 3 N on a lever of 9 mm: a
-    stop read as a contact near the elbow had passed them, and its estimate (4 MN/m) then left
-    the force loop too slow to let go of a stiff table (11 N)."""
-    j = params.probe_joint
-    return bool(abs(float(rate_rad_per_s[j]) - float(wanted_rad_per_s[j])) <= params.probe_settle_fraction * params.probe_speed_rad_per_s)
-
-
-def lag_fraction(period_s: float, time_constant_s: float) -> float:
-    """How far one step of a first-order lag moves toward its input: the period over the time
-    constant, at most 1; 1 (no lag) for a time constant of 0."""
-    return min(1.0, period_s / time_constant_s) if time_constant_s > 0 else 1.0
+from tactile_drake.control.contour_params import ContourTrackerParams
+from tactile_drake.control.contour_state import (
+    BACK_OFF,
+    BLOCKED,
+    FAULT,
+    FOLLOW,
+    FREE,
+    LED_AWAY,
+    PROBE,
+    REACHED,
+    StepResult,
+    TickResult,
+    TrackerReading,
+    TrackerState,
+    task_finished,
+)
+from tactile_drake.perception.contact_estimation import indentation_from_estimate_m
 
 
 def touching(reading: TrackerReading, params: ContourTrackerParams) -> bool:
     """The flag up, with |F| over the release fraction of the set value."""
     return reading.contact and reading.force_n >= params.release_force_fraction * params.force_setpoint_n
-
-
-def class_stiffness_nm_per_rad(params: ContourTrackerParams, estimate, seconds_since_probe: float) -> np.ndarray:
-    """The class's stiffness (`stiffness_for_class`), reached from the probe's by a geometric
-    blend over `stiffness_blend_s`."""
-    target = stiffness_for_class(params.nominal_stiffness_nm_per_rad, bool(estimate[ESTIMATE["dangerous"]]))
-    blend = np.clip(seconds_since_probe / params.stiffness_blend_s, 0.0, 1.0) if params.stiffness_blend_s > 0 else 1.0
-    return params.probe_stiffness_nm_per_rad ** (1.0 - blend) * target**blend
-
-
-def side_normal_in_joint_space(elbow_m, tip_m, forearm_jacobian: Callable[[float], np.ndarray]) -> np.ndarray:
-    """g = J_c^T n at the middle of the forearm, n its side's normal in the arm's plane (y x axis)."""
-    normal = cross([0.0, 1.0, 0.0], tip_m - elbow_m)
-    J = forearm_jacobian(0.5 * np.linalg.norm(tip_m - elbow_m))
-    return contact_normal_in_joint_space(J, normal / np.linalg.norm(normal))
-
-
-def upper_arm_joints(params: ContourTrackerParams, num_joints: int) -> np.ndarray:
-    """1 for the joints that carry the upper arm: those before the elbow that move."""
-    return np.asarray(params.moving_joints, dtype=float) * (np.arange(num_joints) < params.probe_joint)
-
-
-def elbow_press_rate(state: TrackerState, params: ContourTrackerParams) -> np.ndarray:
-    """The elbow's unit rate that presses into the object (`press_sign`)."""
-    elbow = np.zeros(len(state.desired_rad))
-    elbow[params.probe_joint] = state.press_sign
-    return elbow
 
 
 def released_for_s(contact: bool, since_s: float, time_s: float):
@@ -316,6 +95,7 @@ def released_for_s(contact: bool, since_s: float, time_s: float):
     if since_s < 0:
         since_s = time_s
     return since_s, time_s - since_s
+
 
 
 def _result(stage: int, state: TrackerState, reading: TrackerReading, wanted_rad_per_s=None) -> StepResult:
@@ -426,7 +206,7 @@ def follow_step(state: TrackerState, reading: TrackerReading, params: ContourTra
     # |F| as the force loop reads it, off the elbow at the contact kept so far: the estimator's
     # |F| fits every joint, the shoulder's ringing too.
     force = kept_place_force_n(state, reading, p) if reading.contact else 0.0
-    lagged = state.force_lagged_n + lag_fraction(T, p.normal_time_constant_s) * (force - state.force_lagged_n)
+    lagged = low_pass_step(state.force_lagged_n, force, euler_low_pass_gain(T, p.normal_time_constant_s))
     state = state.replace(force_lagged_n=lagged)
     is_touching = reading.contact and lagged >= p.release_force_fraction * p.force_setpoint_n
     if reading.contact and (is_touching or t - state.since_s < p.release_s):
@@ -441,65 +221,6 @@ def follow_step(state: TrackerState, reading: TrackerReading, params: ContourTra
     stage = FREE if t - state.since_s >= p.release_s else FOLLOW
     return _result(stage, state.replace(stiffness_nm_per_rad=stiffness), reading)
 
-
-def along_outline(state: TrackerState, reading: TrackerReading, params: ContourTrackerParams, T: float, stiffness_nm_per_rad, heading=None, kept_place_force=None):
-    """One step of following the outline (seed 000 IV; tactile_drake.control.contour_following): the
-    target's rate with its part into the object removed, and the force loop's rate along the
-    contact's joint-space normal g = J_c^T n while the target lies beyond the object, from |F| read
-    off the elbow's torque at the contact distance (the estimator's |F| where its lever is too
-    short), against the object's stiffness in series with the joint stiffness
-    `stiffness_nm_per_rad`. The state's `distance_m` and `push` keep the contact's place and
-    direction where the torques cannot tell them (the torque ratio near square, or |F| read at
-    the kept place, `kept_place_force` when the caller has it, too small for the place to stand
-    out of the sensors' errors), `force_integral_n_s` the force loop's integral of its error;
-    `heading` (or None) is the motion along the outline so far.
-
-    Returns (the rate along the outline, the force loop's rate, |F| in N, those fields' new
-    values, and `holding`, as a dict)."""
-    p = params
-    force = reading.force_n
-    distance = reading.contact_distance_m
-    push = reading.push_direction
-    if p.normal_time_constant_s > 0 and np.linalg.norm(state.push) > 0:
-        push = low_pass_direction(state.push, push, T / p.normal_time_constant_s)
-    known_place = state.distance_m > 0
-    if known_place and abs(np.cos(reading.link_rad[p.probe_joint])) < p.min_localization_cos:
-        distance = state.distance_m
-    if kept_place_force is None:
-        kept_place_force = kept_place_force_n(state, reading, p)
-    if known_place and kept_place_force < p.release_force_fraction * p.force_setpoint_n:
-        distance, push = state.distance_m, state.push
-    g = contact_normal_in_joint_space(reading.forearm_jacobian(distance), push) * p.moving_joints
-    elbow_force = force_from_joint_torque_n(reading.external_torque_nm, g, p.probe_joint)
-    force = force if elbow_force is None else elbow_force
-    toward = toward_target_rate(state.desired_rad, p.target_rad, p.speed_rad_per_s)
-    correction = np.zeros_like(state.desired_rad)
-    integral = state.force_integral_n_s
-    if toward @ g <= 0.0:  # the target lies beyond the object: hold the force on it
-        k = series_contact_stiffness_n_per_m(reading.estimate[ESTIMATE["object_stiffness_n_per_m"]], g, stiffness_nm_per_rad)
-        correction = force_correction_rate(force, p.force_setpoint_n, g, k, p.force_time_constant_s, p.max_correction_rate_rad_per_s, integral)
-        if np.linalg.norm(correction) < p.max_correction_rate_rad_per_s:  # no wind-up while clipped
-            bound = 4.0 * p.force_time_constant_s * p.force_setpoint_n  # its term at most F_set
-            integral = float(np.clip(integral + T * (force - p.force_setpoint_n), -bound, bound))
-    else:
-        integral = 0.0
-    holding = toward @ g <= 0.0
-    kept = {"distance_m": float(distance), "push": np.array(push, dtype=float), "force_integral_n_s": integral, "holding": float(holding)}
-    return tangential_rate(toward, g, heading), correction, force, kept
-
-
-def kept_place_force_n(state: TrackerState, reading: TrackerReading, params: ContourTrackerParams) -> float:
-    """|F| read off the elbow's torque at the contact's place and direction kept so far (the
-    force loop's reading, `force_from_joint_torque_n`), or the estimator's |F| where none is kept
-    or the lever is too short. Whether the torques are too small to place the contact anew is
-    judged by it, not by the estimator's |F|: that one comes with its own place, and from torques
-    a few times their noise the torque ratio puts the place anywhere along the forearm (0.03 to
-    0.24 m within 0.2 s, at 0.25 N on a log), and |F| = tau_4 / lever with it, 0.8-1.6 N."""
-    if state.distance_m <= 0 or np.linalg.norm(state.push) == 0:
-        return reading.force_n
-    g = contact_normal_in_joint_space(reading.forearm_jacobian(state.distance_m), state.push) * params.moving_joints
-    force = force_from_joint_torque_n(reading.external_torque_nm, g, params.probe_joint)
-    return reading.force_n if force is None else force
 
 
 # The stages that step (reached and fault hold).
@@ -534,7 +255,7 @@ def finish_tick(stage_before: int, step: StepResult, reading: TrackerReading, pa
         np.abs(reading.link_rad - p.target_rad) < p.target_tolerance_rad
     ):
         stage = REACHED
-    rate = state.rate_rad_per_s + lag_fraction(T, p.rate_time_constant_s) * (step.wanted_rad_per_s - state.rate_rad_per_s)
+    rate = low_pass_step(state.rate_rad_per_s, step.wanted_rad_per_s, euler_low_pass_gain(T, p.rate_time_constant_s))
     force = step.force_n if reading.contact and stage in (PROBE, FOLLOW) else 0.0
     over_limit = 0.0
     if np.max(np.abs(reading.external_torque_nm)) > p.safety_torque_nm:

@@ -4,7 +4,9 @@ ports and the state around `tactile_drake.control.contour_stages`, whose functio
 import dataclasses
 
 from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
-from tactile_drake.control.contour_stages import FREE, ContourTrackerParams, TrackerReading, TrackerState, tracker_tick
+from tactile_drake.control.contour_params import ContourTrackerParams
+from tactile_drake.control.contour_stages import tracker_tick
+from tactile_drake.control.contour_state import FREE, TrackerReading, TrackerState
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.contact_estimation import ESTIMATE_FIELDS
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.control.redundancy import (
-    DIAGNOSTICS_SIZE,
+    DIAGNOSTICS,
     IDIC,
     INERTIA,
     LAWS,
@@ -69,7 +69,7 @@ class ExtendedImpedanceController(DiscreteBlocksSystem):
         self._v_port = self.DeclareVectorInputPort("joint_velocities_rad_per_s", n)
         self._force_port = self.DeclareVectorInputPort("force_S_n", 3)
         self._desired_port = self.DeclareVectorInputPort("tip_desired", 6)
-        self._declare_blocks({"torque": n, "diagnostics": DIAGNOSTICS_SIZE})
+        self._declare_blocks({"torque": n, "diagnostics": DIAGNOSTICS.size})
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
         # The first sample at initialization too, so that the held torque and the diagnostics
         # are the law's from t = 0 on.

@@ -6,9 +6,8 @@ import numpy as np
 
 from tactile_drake.arms.description import MotorLoopGains
 from tactile_drake.arms.elastic import ElasticArm
-from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.control.joint_impedance import discrete_critically_damped_impedance, impedance_step
-from tactile_drake.control.motor_loops import motor_pd_torque_nm, safe_hold_torque_nm
+from tactile_drake.control.motor_loop_controller import MotorLoopController
 
 
 def motor_reference_for_link(link_reference_rad, gravity_torque_nm, spring_stiffness):
@@ -20,7 +19,7 @@ def motor_reference_for_link(link_reference_rad, gravity_torque_nm, spring_stiff
     return np.asarray(link_reference_rad) + np.asarray(gravity_torque_nm) / spring_stiffness
 
 
-class JointImpedanceController(DiscreteBlocksSystem):
+class JointImpedanceController(MotorLoopController):
     """A critically damped impedance per joint, J dd(dtheta) + D d(dtheta) + K dtheta = tau_ext
     (eq. 10), discretised exactly (eqs. 12-14), turns the external torque into the compliant
     reference theta_c = theta_d + dtheta; a motor position loop (collocated) with gravity
@@ -84,14 +83,7 @@ class JointImpedanceController(DiscreteBlocksSystem):
             deflection[i], rate[i] = impedance_step([deflection[i], rate[i]], external[i], A_d, B_d)
         compliant = desired + deflection
         motor_reference = motor_reference_for_link(compliant, gravity, self._k_s)
-        command = motor_pd_torque_nm(
-            motor_reference,
-            self._angles_port.Eval(context),
-            self._rates_port.Eval(context),
-            self._gains.motor_stiffness_nm_per_rad,
-            self._gains.motor_damping_nm_s_per_rad,
-            gravity,
-        )
+        command = self._motor_command(context, motor_reference, gravity)
         self._write_blocks(discrete_state, {"deflection": deflection, "rate": rate, "compliant": compliant, "command": command})
 
     def _safe_stop(self, context, discrete_state, x, stiffness, gravity):
@@ -99,7 +91,5 @@ class JointImpedanceController(DiscreteBlocksSystem):
         angles = self._angles_port.Eval(context)
         if not x["holding"][0]:
             x.update(hold=angles, holding=1.0)
-        command = safe_hold_torque_nm(
-            x["hold"], angles, self._rates_port.Eval(context), stiffness, self._gains.motor_damping_nm_s_per_rad, gravity
-        )
+        command = self._safe_hold_command(context, x["hold"], angles, stiffness, gravity)
         self._write_blocks(discrete_state, {"hold": x["hold"], "holding": x["holding"], "command": command})

@@ -33,8 +33,8 @@ class MinimumImpedanceController(LeafSystem):
         self._rates = self.DeclareVectorInputPort("joint_velocities_rad_per_s", 4)
         size = 3 * len(COMPONENTS)
         self._components = declare_array_cache(self, "components", size, self._calc_components, [self.all_input_ports_ticket(), self.time_ticket()])
-        self.DeclareVectorOutputPort("actuation_nm", 4, self._calc_actuation)
-        self.DeclareVectorOutputPort("torque_components_nm", size, self._calc_component_output)
+        self.DeclareVectorOutputPort("actuation_nm", 4, self._calc_actuation, {self._components.ticket()})
+        self.DeclareVectorOutputPort("torque_components_nm", size, self._calc_component_output, {self._components.ticket()})
 
     def _calc_components(self, context, value):
         q, qd = self._angles.Eval(context), self._rates.Eval(context)
@@ -65,8 +65,8 @@ class JointReference(LeafSystem):
         super().__init__()
         self._reference = reference
         self._cache = declare_array_cache(self, "reference", 12, self._calc, [self.time_ticket()])
-        self.DeclareVectorOutputPort("desired_state", 8, lambda c, out: out.SetFromVector(self._cache.Eval(c)[:8]))
-        self.DeclareVectorOutputPort("desired_acceleration", 4, lambda c, out: out.SetFromVector(self._cache.Eval(c)[8:]))
+        self.DeclareVectorOutputPort("desired_state", 8, lambda c, out: out.SetFromVector(self._cache.Eval(c)[:8]), {self._cache.ticket()})
+        self.DeclareVectorOutputPort("desired_acceleration", 4, lambda c, out: out.SetFromVector(self._cache.Eval(c)[8:]), {self._cache.ticket()})
 
     def _calc(self, context, value):
         q_d, qd_d, qdd_d = self._reference(context.get_time())
@@ -100,7 +100,7 @@ class JointPdGravity(LeafSystem):
         self._angles = self.DeclareVectorInputPort("joint_angles_rad", 4)
         self._rates = self.DeclareVectorInputPort("joint_velocities_rad_per_s", 4)
         self._desired = self.DeclareVectorInputPort("desired_state", 8)
-        self.DeclareVectorOutputPort("actuation_nm", 4, self._calc)
+        self.DeclareVectorOutputPort("actuation_nm", 4, self._calc, {self.all_input_ports_ticket()})
 
     def _calc(self, context, output):
         q, qd, desired = self._angles.Eval(context), self._rates.Eval(context), self._desired.Eval(context)

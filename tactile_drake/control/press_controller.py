@@ -4,8 +4,8 @@ import numpy as np
 
 from tactile_drake.arms.description import MotorLoopGains
 from tactile_drake.arms.elastic import ElasticArm
-from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
-from tactile_drake.control.motor_loops import FAULT_STIFFNESS_RATIO, motor_pd_torque_nm, press_reference_rate, safe_hold_torque_nm
+from tactile_drake.control.motor_loop_controller import MotorLoopController
+from tactile_drake.control.motor_loops import FAULT_STIFFNESS_RATIO, press_reference_rate
 
 APPROACH, PRESS, FAULT = 0, 1, 2
 STAGE_NAMES = ("approach", "press", "fault")
@@ -17,7 +17,7 @@ def smooth_start(time_s, ramp_s):
     return 0.5 * (1.0 - np.cos(np.pi * min(time_s / ramp_s, 1.0))) if ramp_s > 0 else 1.0
 
 
-class PressController(DiscreteBlocksSystem):
+class PressController(MotorLoopController):
     """Moves the arm's motor references at a constant joint velocity until the external torque at
     the pressing joint (from an observer) opposes the motion by more than a threshold, then
     regulates it to the set force times the nominal contact lever (the force's distance from the
@@ -96,10 +96,8 @@ class PressController(DiscreteBlocksSystem):
         angles = self._angles_port.Eval(context)
         if stage == FAULT or self._fault_port.Eval(context)[0]:
             hold = reference if stage == FAULT else angles
-            command = safe_hold_torque_nm(
-                hold, angles, self._rates_port.Eval(context), FAULT_STIFFNESS_RATIO * self._gains.motor_stiffness_nm_per_rad,
-                self._gains.motor_damping_nm_s_per_rad, self._gravity_port.Eval(context),
-            )
+            stiffness = FAULT_STIFFNESS_RATIO * self._gains.motor_stiffness_nm_per_rad
+            command = self._safe_hold_command(context, hold, angles, stiffness, self._gravity_port.Eval(context))
             self._write_blocks(discrete_state, {"reference": hold, "stage": FAULT, "command": command})
             return
         # The object resists the motion: its push on the link opposes the direction of motion.
@@ -117,12 +115,5 @@ class PressController(DiscreteBlocksSystem):
                 self._gains.force_gain_rad_per_nm_s,
                 self._gains.max_press_rate_rad_per_s,
             )
-        command = motor_pd_torque_nm(
-            reference,
-            angles,
-            self._rates_port.Eval(context),
-            self._gains.motor_stiffness_nm_per_rad,
-            self._gains.motor_damping_nm_s_per_rad,
-            self._gravity_port.Eval(context),
-        )
+        command = self._motor_command(context, reference, self._gravity_port.Eval(context), angles)
         self._write_blocks(discrete_state, {"reference": reference, "stage": stage, "command": command})

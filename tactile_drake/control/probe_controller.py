@@ -7,9 +7,9 @@ import numpy as np
 
 from tactile_drake.arms.description import MotorLoopGains
 from tactile_drake.arms.elastic import ElasticArm
-from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.control.contour_following import along_surface_rate, contact_normal_in_joint_space
-from tactile_drake.control.motor_loops import FAULT_STIFFNESS_RATIO, motor_pd_torque_nm, press_reference_rate, safe_hold_torque_nm
+from tactile_drake.control.motor_loop_controller import MotorLoopController
+from tactile_drake.control.motor_loops import FAULT_STIFFNESS_RATIO, press_reference_rate
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.contact_estimation import ESTIMATE, ESTIMATE_FIELDS
 
@@ -41,7 +41,7 @@ def sinusoid_reference(time_s, start_rad, amplitude_rad, period_s):
     return start + amplitude * ease * np.sin(2.0 * np.pi * time_s / period_s)
 
 
-class ProbeController(DiscreteBlocksSystem):
+class ProbeController(MotorLoopController):
     """Drives the motor references along a given motion (constant joint velocities after a
     smooth start, for the probe) until the contact estimator reports its estimate, or the
     external torque of any joint passes a safety limit; then holds them. The motor loops add the
@@ -75,7 +75,8 @@ class ProbeController(DiscreteBlocksSystem):
             with g = J_c^T n at the estimated contact, over the moving and the pressing
             joints), while the pressing joint trims the force to `slide_force_n` (seed 000
             III-C: the forearm rolls along the object); None holds still.
-        press_joint: the joint that presses (for the slide's force loop).
+        press_joint: the joint that presses (for the slide's force loop); None takes the arm's
+            (`ArmDescription.pressing_joint`, the elbow).
         arm_model: the model of the arm to evaluate (the station's shared one); None makes one.
     """
 
@@ -93,10 +94,11 @@ class ProbeController(DiscreteBlocksSystem):
         reference=None,
         slide_velocity_rad_per_s=None,
         slide_force_n: float = 2.0,
-        press_joint: int = 3,
+        press_joint: int | None = None,
     ):
         super().__init__()
         n = arm.num_joints
+        press_joint = arm.description.pressing_joint if press_joint is None else press_joint
         self._reference = reference or functools.partial(
             constant_velocity_reference, start_rad=np.asarray(start_angles_rad, dtype=float),
             velocity_rad_per_s=np.asarray(velocity_rad_per_s, dtype=float), ramp_s=ramp_s,
@@ -168,14 +170,7 @@ class ProbeController(DiscreteBlocksSystem):
             )
             if abs(resisting - setpoint) <= STEADY_FRACTION * setpoint:
                 band_since = x["band_since"][0] if x["band_since"][0] >= 0 else context.get_time()
-        command = motor_pd_torque_nm(
-            reference,
-            self._angles_port.Eval(context),
-            self._rates_port.Eval(context),
-            self._gains.motor_stiffness_nm_per_rad,
-            self._gains.motor_damping_nm_s_per_rad,
-            self._gravity_port.Eval(context),
-        )
+        command = self._motor_command(context, reference, self._gravity_port.Eval(context))
         steady = float(0.0 <= band_since <= context.get_time() - STEADY_DWELL_S)
         self._write_blocks(
             discrete_state, {"reference": reference, "phase": float(phase), "command": command, "steady": steady, "band_since": band_since}
@@ -185,8 +180,6 @@ class ProbeController(DiscreteBlocksSystem):
         """The motors held where they were at the first faulty tick, softly (`safe_hold_torque_nm`)."""
         angles = self._angles_port.Eval(context)
         hold = x["reference"] if phase == FAULT else angles
-        command = safe_hold_torque_nm(
-            hold, angles, self._rates_port.Eval(context), FAULT_STIFFNESS_RATIO * self._gains.motor_stiffness_nm_per_rad,
-            self._gains.motor_damping_nm_s_per_rad, self._gravity_port.Eval(context),
-        )
+        stiffness = FAULT_STIFFNESS_RATIO * self._gains.motor_stiffness_nm_per_rad
+        command = self._safe_hold_command(context, hold, angles, stiffness, self._gravity_port.Eval(context))
         self._write_blocks(discrete_state, {"reference": hold, "phase": float(FAULT), "command": command, "steady": 0.0, "band_since": -1.0})

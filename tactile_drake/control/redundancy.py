@@ -25,6 +25,7 @@ arm: V is the unit vector along the generalised cross product of J's rows (see
 
 import numpy as np
 
+from tactile_drake.base.signal_layout import SignalLayout
 from tactile_drake.base.vector3 import cross
 
 # --- Kinematic decomposition (seed 002, section 3.1) -------------------------------------------
@@ -296,19 +297,18 @@ WEIGHTINGS = (INERTIA, IDENTITY)
 # The entries of `impedance_command`'s diagnostics, by name. The null velocities are in unit-V
 # coordinates (rad/s): x_N' = J_N q' with J_N of W = H and of W = I; `null_velocity_error` is
 # x_Nd' - x_N' with the controller's own W (W = H for the operational-space law, which has none).
-DIAGNOSTICS = {
-    "tip_m": slice(0, 2),
-    "tip_velocity_m_per_s": slice(2, 4),
-    "null_velocity_inertia_rad_per_s": 4,
-    "null_velocity_identity_rad_per_s": 5,
-    "null_velocity_desired_rad_per_s": 6,
-    "null_velocity_error_rad_per_s": 7,
-    "manipulability_m2": 8,
-    "inertial_coupling": 9,
-    "force_W_n": slice(10, 12),
-    "null_inertia_kg_m2": 12,
-}
-DIAGNOSTICS_SIZE = 13
+DIAGNOSTICS = SignalLayout(
+    ("tip_m", 2),
+    ("tip_velocity_m_per_s", 2),
+    "null_velocity_inertia_rad_per_s",
+    "null_velocity_identity_rad_per_s",
+    "null_velocity_desired_rad_per_s",
+    "null_velocity_error_rad_per_s",
+    "manipulability_m2",
+    "inertial_coupling",
+    ("force_W_n", 2),
+    "null_inertia_kg_m2",
+)
 
 
 def impedance_command(terms, q_dot, x_d, xd_d, xdd_d, f_W, law: str, weighting: str, alpha, B_d, K_d, kappa, beta_N):
@@ -350,7 +350,7 @@ def impedance_command(terms, q_dot, x_d, xd_d, xdd_d, f_W, law: str, weighting: 
     else:
         raise ValueError(f"unknown law {law!r}; expected one of {', '.join(LAWS)}")
     J_N_inertia = J_N if weighting == INERTIA else null_jacobian(V, H)
-    diagnostics = np.zeros(DIAGNOSTICS_SIZE)
+    diagnostics = np.zeros(DIAGNOSTICS.size)
     diagnostics[DIAGNOSTICS["tip_m"]] = terms.tip_m
     diagnostics[DIAGNOSTICS["tip_velocity_m_per_s"]] = terms.tip_velocity_m_per_s
     diagnostics[DIAGNOSTICS["null_velocity_inertia_rad_per_s"]] = (J_N_inertia @ q_dot)[0]

@@ -8,6 +8,14 @@ import numpy as np
 from tactile_drake.control.trajectories import quintic_time_scaling
 
 
+def rest_then_cycles(time_s: float, rest_s: float, cycle_s: float):
+    """Where a target that rests at its start for `rest_s`, then repeats a cycle of `cycle_s`,
+    is at `time_s`: None while it rests, then (the cycle's index, the time into it)."""
+    if time_s < rest_s:
+        return None
+    return divmod(time_s - rest_s, cycle_s)
+
+
 @dataclasses.dataclass(frozen=True)
 class Sinusoid:
     """Seed Fig. 3a: x(t) = centre + amplitude sin(2 pi t / period), y and z held; t is the
@@ -60,9 +68,10 @@ class Quadrant:
         C, v = np.asarray(self.corner_m, float), self.speed_m_per_s
         ex, ez = np.array([1.0, 0, 0]), np.array([0, 0, 1.0])
         zero = np.zeros(3)
-        if time_s < self.rest_s:
+        phase = rest_then_cycles(time_s, self.rest_s, self.loop_s)
+        if phase is None:
             return C, zero, zero
-        t = (time_s - self.rest_s) % self.loop_s
+        t = phase[1]
         t_line = self.a_m / v
         if t < t_line:
             return C + v * t * ex, v * ex, zero
@@ -103,9 +112,10 @@ class Probing:
         start = np.asarray(self.start_m, float)
         radial = np.array([start[0], start[1], 0.0]) / np.hypot(start[0], start[1])
         down = np.array([0.0, 0.0, -1.0])
-        if time_s < self.rest_s:
+        phase = rest_then_cycles(time_s, self.rest_s, self.cycle_s)
+        if phase is None:
             return start, np.zeros(3), np.zeros(3)
-        k, t = divmod(time_s - self.rest_s, self.cycle_s)
+        k, t = phase
         base = start + k * self.step_m * radial
         for length, duration, direction in ((self.depth_m, self.down_s, down), (self.depth_m, self.up_s, -down), (self.step_m, self.step_s, radial)):
             if t < duration:

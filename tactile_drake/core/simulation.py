@@ -6,10 +6,10 @@ import time
 
 import numpy as np
 from pydrake.common import RandomGenerator
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import EventStatus
 
-from tactile_drake.base.progress import ProgressBar
+from tactile_drake.base.progress import simulated_time_bar
 from tactile_drake.core.station import Station
 
 
@@ -58,7 +58,7 @@ def divergence(state, num_positions: int, max_speed_rad_per_s: float = MAX_JOINT
     return None
 
 
-def simulate(station: Station, duration_s: float, seed: int, progress: bool = True, settle_s: float = SETTLE_S):
+def simulate(station: Station, duration_s: float, seed: int, progress: bool = True, settle_s: float = SETTLE_S, simulator_config: SimulatorConfig | None = None):
     """Simulates from the station's default state, the noise seeded by `seed`, for `duration_s`
     at most: a monitor ends the run `settle_s` after the station's task is over (its `finished`
     test first holds), or as soon as the plant's state is not finite or not physical
@@ -69,11 +69,13 @@ def simulate(station: Station, duration_s: float, seed: int, progress: bool = Tr
     signal). The context's time is where the run ended.
     """
     simulator = Simulator(station.diagram)
+    if simulator_config is not None:  # the scenario's (its real-time rate, say)
+        ApplySimulatorConfig(simulator_config, simulator)
     context = simulator.get_mutable_context()
     station.diagram.SetRandomContext(context, RandomGenerator(seed))
     if station.visualizer is not None:
         station.visualizer.StartRecording(False)
-    bar = ProgressBar(duration_s) if progress else None
+    bar = simulated_time_bar(duration_s) if progress else None
     plant_context = station.plant.GetMyContextFromRoot(context)
     monitor = _Monitor(station, plant_context, settle_s, bar, duration_s)
     simulator.set_monitor(monitor)
@@ -89,8 +91,8 @@ def simulate(station: Station, duration_s: float, seed: int, progress: bool = Tr
         status = "diverged"
         print(f"\nsimulation stopped: {str(e).splitlines()[0]}")
     finally:
-        if bar:
-            bar.update(context.get_time())
+        if bar is not None:
+            bar.update(context.get_time() - bar.n)
             bar.close()
     wall_s = time.perf_counter() - start
     if station.visualizer is not None:
@@ -118,7 +120,7 @@ class _Monitor:
     def __call__(self, root_context):
         t = root_context.get_time()
         if self._bar is not None and t >= self._next_bar_s:
-            self._bar.update(t)
+            self._bar.update(t - self._bar.n)
             self._next_bar_s = t + self._bar_step_s
         if STOP_REQUEST.is_set():
             self.status = "interrupted"

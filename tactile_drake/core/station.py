@@ -9,7 +9,7 @@ import typing
 import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.geometry import ProximityProperties, RoleAssign
-from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+from pydrake.multibody.plant import AddMultibodyPlant
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, RandomSource
 
@@ -80,15 +80,10 @@ class ArmParts:
 
 
 def add_elastic_plant(builder: DiagramBuilder, scenario: Scenario):
-    """The plant alone (SAP, hydroelastic contact): the elastic arm and the scenario's objects,
-    finalized. Returns (plant, scene_graph, ElasticArm, objects); the task's diagram and the
+    """The plant alone (`scenario.plant_config`; the arm's default: SAP, hydroelastic contact):
+    the elastic arm and the scenario's objects, finalized. Returns (plant, scene_graph, ElasticArm, objects); the task's diagram and the
     bench's stock stand-in (`bench/stock_stand_in.py`) both build on it."""
-    config = MultibodyPlantConfig(
-        time_step=scenario.time_step_s,
-        contact_model="hydroelastic_with_fallback",
-        discrete_contact_approximation="sap",
-    )
-    plant, scene_graph = AddMultibodyPlant(config, builder)
+    plant, scene_graph = AddMultibodyPlant(scenario.plant_config, builder)
     instance = add_arm(plant, scenario.arm)
     scale_resolution_hints(plant, scene_graph, instance, scenario.contact_resolution_scale)
     objects = [add_object(plant, spec, scenario.contact_resolution_scale) for spec in scenario.objects]
@@ -286,6 +281,29 @@ def set_resting_start(parts: ArmParts, link_angles_rad) -> np.ndarray:
         plant.GetJointByName(name, arm.model_instance).set_default_angle(link_angles_rad[i])
         plant.GetJointByName(name + "_motor", arm.model_instance).set_default_angle(motor_angles[i])
     return motor_angles
+
+
+@dataclasses.dataclass
+class ElasticTaskStart:
+    """What every task on the elastic arm begins with (`start_elastic_task`)."""
+
+    builder: DiagramBuilder
+    parts: ArmParts
+    link_start_rad: np.ndarray  # the links' angles at t = 0
+    motor_start_rad: np.ndarray  # the motors', ahead by the springs' deflection under gravity
+    gravity_observer: object  # GravityObserver
+    momentum_observer: object  # MomentumObserver
+
+
+def start_elastic_task(scenario: Scenario) -> ElasticTaskStart:
+    """A builder with the elastic arm's plant, its sensors and the two observers, the arm at
+    rest at its task section's `start_angles_deg`."""
+    builder = DiagramBuilder()
+    parts = add_elastic_arm_plant(builder, scenario)
+    link_start = np.radians(scenario.spec.start_angles_deg)
+    motor_start = set_resting_start(parts, link_start)
+    gravity_observer, momentum_observer = add_observers(builder, scenario, parts)
+    return ElasticTaskStart(builder, parts, link_start, motor_start, gravity_observer, momentum_observer)
 
 
 def add_line_locator(builder, name: str, model: ArmModel, period_s: float, link_angles, contact, push_direction, min_turn_rad=MIN_TURN_RAD, pair_turn_rad=PAIR_TURN_RAD):

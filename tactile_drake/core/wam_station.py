@@ -8,6 +8,7 @@ from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.primitives import ConstantVectorSource
 
+from tactile_drake.arms import arm_description
 from tactile_drake.arms.parse import add_arm
 from tactile_drake.arms.rigid import RigidArm, rigid_arm
 from tactile_drake.arms.wam import ACTIVE_JOINTS, COULOMB_FRICTION_NM
@@ -44,11 +45,18 @@ class WamParts:
     truth: ContactTruth  # for the logs and scores only
 
 
-def add_wam_and_objects(builder, time_step_s: float, object_specs=(), resolution_scale: float = 1.0):
-    """The plant alone (SAP, hydroelastic contact): the WAM, its roll held by its PD actuator at
-    zero, and the objects, finalized. Returns (plant, scene_graph, RigidArm, objects)."""
-    config = MultibodyPlantConfig(time_step=time_step_s, contact_model="hydroelastic_with_fallback", discrete_contact_approximation="sap")
-    plant, scene_graph = AddMultibodyPlant(config, builder)
+def wam_plant_config(time_step_s: float) -> MultibodyPlantConfig:
+    """The WAM's default plant (its `ArmDescription`: SAP, hydroelastic contact) stepping every
+    `time_step_s`: for runs that have no scenario, such as the identification's experiments."""
+    config = arm_description("wam").default_plant_config()
+    config.time_step = time_step_s
+    return config
+
+
+def add_wam_and_objects(builder, plant_config: MultibodyPlantConfig, object_specs=(), resolution_scale: float = 1.0):
+    """The plant alone (`plant_config`): the WAM, its roll held by its PD actuator at zero, and
+    the objects, finalized. Returns (plant, scene_graph, RigidArm, objects)."""
+    plant, scene_graph = AddMultibodyPlant(plant_config, builder)
     instance = add_arm(plant, "wam")
     roll = plant.GetJointActuatorByName(plant.GetJointByName("shoulder_roll", instance).name(), instance)
     roll.set_controller_gains(ROLL_HOLD_GAINS)
@@ -61,16 +69,16 @@ def add_wam_and_objects(builder, time_step_s: float, object_specs=(), resolution
     return plant, scene_graph, rigid_arm(plant, instance), objects
 
 
-def add_wam_plant(builder, time_step_s: float, object_specs=(), resolution_scale: float = 1.0, stiction: bool = True,
+def add_wam_plant(builder, plant_config: MultibodyPlantConfig, object_specs=(), resolution_scale: float = 1.0, stiction: bool = True,
                   encoder_resolution_rad: float = ENCODER_RESOLUTION_RAD, sensor_period_s: float = 0.001) -> WamParts:
-    """The plant (SAP, hydroelastic contact) with the WAM, the objects, the joints' Coulomb
+    """The plant (`plant_config`) with the WAM, the objects, the joints' Coulomb
     friction with stiction (or none), the encoders and the contact truth; the actuation input is
     left for the controller."""
-    plant, scene_graph, arm, objects = add_wam_and_objects(builder, time_step_s, object_specs, resolution_scale)
+    plant, scene_graph, arm, objects = add_wam_and_objects(builder, plant_config, object_specs, resolution_scale)
     state = plant.get_state_output_port()
     friction = None
     if stiction:
-        friction = builder.AddNamedSystem("joint_stiction", JointStiction(arm.num_positions, arm.v[ACTIVE_JOINTS], COULOMB_FRICTION_NM, time_step_s, BRISTLE_STIFFNESS_NM_PER_RAD, BRISTLE_DAMPING_NM_S_PER_RAD, arm.num_velocities))
+        friction = builder.AddNamedSystem("joint_stiction", JointStiction(arm.num_positions, arm.v[ACTIVE_JOINTS], COULOMB_FRICTION_NM, plant_config.time_step, BRISTLE_STIFFNESS_NM_PER_RAD, BRISTLE_DAMPING_NM_S_PER_RAD, arm.num_velocities))
         builder.Connect(state, friction.GetInputPort("plant_state"))
         builder.Connect(friction.GetOutputPort("generalized_force_nm"), plant.get_applied_generalized_force_input_port())
     encoders = builder.AddNamedSystem("encoders", IncrementalEncoders(arm.num_positions, arm.num_velocities, arm.q, encoder_resolution_rad, sensor_period_s))

@@ -34,8 +34,9 @@ class WristForceTorqueSensor(LeafSystem):
             "reaction_forces", plant.get_reaction_forces_output_port().Allocate()
         )
         self._noise_port = self.DeclareVectorInputPort("noise", 6)
-        self.DeclareVectorOutputPort("force_S_n", 3, self._calc_force)
-        self.DeclareVectorOutputPort("torque_S_nm", 3, self._calc_torque)
+        reads = {self._reaction_port.ticket(), self._noise_port.ticket()}
+        self.DeclareVectorOutputPort("force_S_n", 3, self._calc_force, reads)
+        self.DeclareVectorOutputPort("torque_S_nm", 3, self._calc_torque, reads)
 
     def _wrench(self, context) -> np.ndarray:
         F = self._reaction_port.Eval(context)[self._joint]

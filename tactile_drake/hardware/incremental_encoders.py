@@ -4,13 +4,14 @@ rates."""
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
+from tactile_drake.base.filters import low_pass_step
 from tactile_drake.hardware.sensor_model import quantize
 
 
 def filtered_rate_step(rate, angle_now, angle_before, period_s: float, cutoff_hz: float):
-    """One sample of a first-order low-pass on the backward difference of two angle readings."""
-    alpha = 1.0 - np.exp(-2.0 * np.pi * cutoff_hz * period_s)
-    return rate + alpha * ((angle_now - angle_before) / period_s - rate)
+    """One sample of a first-order low-pass (cutoff `cutoff_hz`: a time constant of 1 / (2 pi f))
+    on the backward difference of two angle readings."""
+    return low_pass_step(rate, (angle_now - angle_before) / period_s, 1.0 - np.exp(-2.0 * np.pi * cutoff_hz * period_s))
 
 
 class IncrementalEncoders(LeafSystem):

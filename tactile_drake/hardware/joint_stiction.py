@@ -46,7 +46,7 @@ class JointStiction(LeafSystem):
         # update: [the new deflection z, the friction torque on the stiction joints].
         self._step = declare_array_cache(self, "step", 2 * n, self._calc_step, [self._state_port.ticket(), self.xd_ticket()])
         self.DeclarePeriodicDiscreteUpdateEvent(time_step_s, 0.0, self._update)
-        self.DeclareVectorOutputPort("generalized_force_nm", self._nv, self._calc)
+        self.DeclareVectorOutputPort("generalized_force_nm", self._nv, self._calc, {self._step.ticket()})
         self.DeclareStateOutputPort("bristle_rad", self._bristle)
 
     def _calc_step(self, context, value):

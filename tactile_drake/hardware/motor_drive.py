@@ -28,9 +28,9 @@ class MotorDrive(LeafSystem):
         self._state_port = self.DeclareVectorInputPort(
             "plant_state", arm.num_positions + arm.num_velocities
         )
-        self.DeclareVectorOutputPort("actuation", n, self._calc_actuation)
+        self.DeclareVectorOutputPort("actuation", n, self._calc_actuation, {self._command_port.ticket()})
         self.DeclareVectorOutputPort(
-            "friction_generalized_force", arm.num_velocities, self._calc_friction
+            "friction_generalized_force", arm.num_velocities, self._calc_friction, {self._state_port.ticket()}
         )
 
     def _calc_actuation(self, context, output):

@@ -44,9 +44,12 @@ class SensorFaults(LeafSystem):
         self._held = self.DeclareDiscreteState(2 * n)
         self._n = n
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._hold)
-        self._torque_out = self.DeclareVectorOutputPort("measured_torque_nm", n, self._calc_torque)
-        self._angles_out = self.DeclareVectorOutputPort("motor_angles_rad", n, self._calc_angles)
-        self.DeclareVectorOutputPort("motor_velocities_rad_per_s", n, self._calc_rates)
+        # Each reading passes its input, the held sample or a fault's own value in (the time says
+        # which faults act).
+        held = {self.xd_ticket(), self.time_ticket()}
+        self._torque_out = self.DeclareVectorOutputPort("measured_torque_nm", n, self._calc_torque, {self._torque_in.ticket()} | held)
+        self._angles_out = self.DeclareVectorOutputPort("motor_angles_rad", n, self._calc_angles, {self._angles_in.ticket()} | held)
+        self.DeclareVectorOutputPort("motor_velocities_rad_per_s", n, self._calc_rates, {self._rates_in.ticket()} | held)
 
     def _active(self, t, kinds_in: bool):
         """(index, fault) of the faults acting at `t` on the encoders (`kinds_in`) or the torques."""

@@ -57,8 +57,8 @@ class TorqueSensor(LeafSystem):
             "plant_state", arm.num_positions + arm.num_velocities
         )
         self._noise_port = self.DeclareVectorInputPort("noise", n)
-        self.DeclareVectorOutputPort("measured_torque_nm", n, self._calc_reading)
-        self.DeclareVectorOutputPort("spring_torque_nm", n, self._calc_spring)
+        self.DeclareVectorOutputPort("measured_torque_nm", n, self._calc_reading, {self._state_port.ticket(), self._noise_port.ticket()})
+        self.DeclareVectorOutputPort("spring_torque_nm", n, self._calc_spring, {self._state_port.ticket()})
 
     def _spring(self, context):
         return spring_torque_nm(self._arm, self._state_port.Eval(context))

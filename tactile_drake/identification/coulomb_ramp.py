@@ -39,8 +39,9 @@ class CoulombRamp(LeafSystem):
         # The staircase is a function of time; the latch and the stop are checked every
         # `update_period_s` (the plant's step, which is what samples the torque).
         self.DeclarePeriodicDiscreteUpdateEvent(update_period_s, 0.0, self._update)
-        self.DeclareVectorOutputPort("actuation_nm", 4, self._calc_actuation)
-        self.DeclareVectorOutputPort("ramp", 3, self._calc_ramp)
+        depends = {self._angles.ticket(), self._rates.ticket(), self.xd_ticket(), self.time_ticket()}
+        self.DeclareVectorOutputPort("actuation_nm", 4, self._calc_actuation, depends)
+        self.DeclareVectorOutputPort("ramp", 3, self._calc_ramp, depends)
 
     def _pd(self, context):
         q, qd = self._angles.Eval(context), self._rates.Eval(context)

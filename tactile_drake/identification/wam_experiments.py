@@ -15,7 +15,7 @@ from tactile_drake.control.minimum_impedance_controller import JointPdGravity, J
 from tactile_drake.control.wam_dynamics import BASE_PARAMETER_NAMES, WamModel
 from tactile_drake.core.simulation import SETTLE_S, collect_log, simulate
 from tactile_drake.core.station import Station, entry_in
-from tactile_drake.core.wam_station import add_wam_plant, connect_actuation, set_wam_start
+from tactile_drake.core.wam_station import add_wam_plant, connect_actuation, set_wam_start, wam_plant_config
 from tactile_drake.identification.coulomb_ramp import CoulombRamp, breakaway_torque_nm
 from tactile_drake.identification.regression import (
     MeasurementNoise,
@@ -69,7 +69,7 @@ def run_ramp(joint: int, direction: float, time_step_s: float, duration_s: float
     """One torque ramp on controlled joint `joint` (0 yaw, 1 pitch, 2 elbow), up (+1) or down:
     the torque where it broke away (N m)."""
     builder = DiagramBuilder()
-    parts = add_wam_plant(builder, time_step_s)
+    parts = add_wam_plant(builder, wam_plant_config(time_step_s))
     pose = RAMP_POSES_RAD[joint]
     set_wam_start(parts, pose)
     ramp = builder.AddNamedSystem("coulomb_ramp", CoulombRamp(joint, direction, pose, HOLD_STIFFNESS_NM_PER_RAD, HOLD_DAMPING_NM_S_PER_RAD))
@@ -86,7 +86,7 @@ def run_excitation(time_step_s: float, duration_s: float = EXCITATION_DURATION_S
     """The excitation under the stiff joint PD (with the forearm's weighed gravity only): the
     plant's state, the encoders' readings and the applied torques, every step."""
     builder = DiagramBuilder()
-    parts = add_wam_plant(builder, time_step_s)
+    parts = add_wam_plant(builder, wam_plant_config(time_step_s))
     set_wam_start(parts, excitation_rad(0.0)[0])
     reference = builder.AddNamedSystem("excitation", JointReference(excitation_rad))
     known_only = WamModel(np.zeros(len(BASE_PARAMETER_NAMES)))  # the weighed forearm's part: all that is known beforehand

@@ -16,13 +16,6 @@ def hysteresis_flags(flags, magnitude, on_threshold, off_threshold):
     return np.where(flags, magnitude > off_threshold, magnitude > on_threshold)
 
 
-def lowpass_gain(period_s, time_constant_s):
-    """The gain a of y += a (u - y): the exact discretisation of a first-order lag."""
-    if time_constant_s <= 0:
-        return 1.0
-    return 1.0 - np.exp(-period_s / time_constant_s)
-
-
 # Samples averaged for the tare: the first 50 ms, while the arm still rests (its motion starts
 # with a smooth ramp); one sample alone would leave its noise and quantisation as an offset.
 TARE_SAMPLES = 50

@@ -6,10 +6,11 @@ holds the estimate is `tactile_drake.perception.contact_estimator.ContactEstimat
 reads a plant or a port.
 """
 
-from typing import Callable, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
+from tactile_drake.base.signal_layout import SignalLayout
 from tactile_drake.perception.contact_localization import force_at_point, is_tip_contact, locate_on_link, torque_increment_nm
 from tactile_drake.perception.stiffness import (
     angle_at_torque,
@@ -41,7 +42,7 @@ ESTIMATE_FIELDS = (
     # object_stiffness_n_per_m is then a lower bound (stiffness.object_stiffness_or_bound)
     "stiffness_lower_bound",
 )
-ESTIMATE = {name: i for i, name in enumerate(ESTIMATE_FIELDS)}
+ESTIMATE = SignalLayout(*ESTIMATE_FIELDS)
 
 # The estimate is made once this many samples in a row have passed the upper level.
 SAMPLES_ABOVE_UPPER_LEVEL = 5

@@ -6,7 +6,7 @@ arm's x-z plane; nothing here reads the plant."""
 import numpy as np
 
 from tactile_drake.perception.contact_estimation import indentation_from_estimate_m
-from tactile_drake.perception.line_contact_location import POINT, POINT_SIZE, TOUCH_LINE, TOUCH_LINE_SIZE, surface_line, unpack_points
+from tactile_drake.perception.line_contact_location import POINT, TOUCH_LINE, surface_line, unpack_points
 from tactile_drake.perception.shape import (
     arc_interpolation,
     control_points,
@@ -19,7 +19,7 @@ from tactile_drake.perception.shape import (
 )
 
 # The arm's plane is y = 0: the columns (x, z) of a gathered point, and of a world vector.
-IN_PLANE = [POINT["x_m"], POINT["z_m"]]
+IN_PLANE = [POINT["position_m"].start, POINT["position_m"].start + 2]  # x and z
 XZ = [0, 2]
 # Contact points are averaged into about one control point per this much of the traced outline.
 CONTROL_POINT_SPACING_M = 0.01
@@ -42,7 +42,7 @@ def gathered_points(log: dict) -> np.ndarray:
     """The shape gatherer's points as rows (see the locator's POINT: time, x, y, z)."""
     packed = log.get("line_points")
     if packed is None:
-        return np.zeros((0, POINT_SIZE))
+        return np.zeros((0, POINT.size))
     return unpack_points(packed)
 
 
@@ -51,7 +51,7 @@ def _touch_rows(log: dict):
     packed = log.get("touch_lines")
     if packed is None:
         return None
-    rows = np.asarray(packed, dtype=float).reshape(2, TOUCH_LINE_SIZE)
+    rows = np.asarray(packed, dtype=float).reshape(2, TOUCH_LINE.size)
     return rows if (rows[:, TOUCH_LINE["valid"]] > 0).all() else None
 
 

@@ -4,9 +4,9 @@ import dataclasses
 
 import numpy as np
 
-from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
+from tactile_drake.base.filters import low_pass_gain, low_pass_step
 from tactile_drake.perception.arm_model import ArmModel
-from tactile_drake.perception.contact_detection import hysteresis_flags, link_angles_from_spring, lowpass_gain, update_tare
+from tactile_drake.perception.joint_torque_observer import JointTorqueObserver
 
 
 @dataclasses.dataclass(frozen=True)
@@ -37,7 +37,7 @@ def gravity_external_torque_nm(measured_torque_nm, gravity_torque_nm, tare_nm):
     return gravity_torque_nm - (np.asarray(measured_torque_nm) - tare_nm)
 
 
-class GravityObserver(DiscreteBlocksSystem):
+class GravityObserver(JointTorqueObserver):
     """Compares the measured joint torques with the model gravity torque (seed 000 eq. 1, from
     the model plant) to give the external torque; raises per-joint contact flags with hysteresis
     and an impact flag on the torque derivative (the seed's Fig. 5(f)). Valid when the arm moves
@@ -58,18 +58,11 @@ class GravityObserver(DiscreteBlocksSystem):
     """
 
     def __init__(self, arm_model: ArmModel, detection: DetectionParams = TSETSERUKOU_DETECTION, period_s: float = 0.001):
-        super().__init__()
-        arm = arm_model.arm
-        n = arm.num_joints
-        self._model = arm_model
-        self._k_s = arm.params.spring_stiffness_nm_per_rad
-        self._detection = detection
-        self._period_s = period_s
-        self._rate_gain = lowpass_gain(period_s, detection.rate_time_constant_s)
-        self._angles_port = self.DeclareVectorInputPort("motor_angles_rad", n)
-        self._torque_port = self.DeclareVectorInputPort("measured_torque_nm", n)
+        super().__init__(arm_model, detection, period_s)
+        n = arm_model.arm.num_joints
+        self._rate_gain = low_pass_gain(period_s, detection.rate_time_constant_s)
         self._declare_blocks(
-            {"external": n, "flags": n, "rate": n, "previous": n, "tare": n, "gravity": n, "link": n, "impact": 1, "tared": 1}
+            {"external": n, "flags": n, "rate": n, "previous": n, "tare": n, "gravity": n, "link": n, "impact": 1, "tare_count": 1}
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
         self._declare_block_output("external_torque_nm", "external")
@@ -81,24 +74,19 @@ class GravityObserver(DiscreteBlocksSystem):
         self._declare_any_output("contact", "flags")
 
     def _update(self, context, discrete_state):
-        d = self._detection
         x = self._read_blocks(context)
-        torque = self._torque_port.Eval(context)
-        link = link_angles_from_spring(self._angles_port.Eval(context), torque, self._k_s)
-        gravity = self._model.torque_nm(link)
-        if x["tared"][0] == 0.0:
+        torque, link, gravity = self._read_sensors(context)
+        if x["tare_count"][0] == 0.0:
             x["previous"] = torque
-        tare, count = update_tare(x["tare"], int(x["tared"][0]), torque - gravity)
-        x.update(tare=tare, tared=float(count))
+        self._update_tare(x, torque - gravity)
         external = gravity_external_torque_nm(torque, gravity, x["tare"])
         raw_rate = (torque - x["previous"]) / self._period_s
-        rate = x["rate"] + self._rate_gain * (raw_rate - x["rate"])
-        flags = hysteresis_flags(x["flags"], external, d.on_threshold_nm, d.off_ratio * d.on_threshold_nm)
+        rate = low_pass_step(x["rate"], raw_rate, self._rate_gain)
         x.update(
             external=external,
-            flags=flags,
+            flags=self._contact_flags(x["flags"], external),
             rate=rate,
-            impact=float(np.any(np.abs(rate) > d.impact_rate_nm_per_s)),
+            impact=float(np.any(np.abs(rate) > self._detection.impact_rate_nm_per_s)),
             previous=torque,
             gravity=gravity,
             link=link,

@@ -5,6 +5,7 @@ which the line contact locator (`line_contact_locator.py`) hands its points and 
 
 import numpy as np
 
+from tactile_drake.base.signal_layout import SignalLayout
 from tactile_drake.perception.contact_localization import meeting_point_of_lines
 
 # Each point is where the lines of the last WINDOW_TURN_RAD of the forearm's turn meet best
@@ -22,16 +23,14 @@ MIN_DISTANCE_FROM_JOINT_M = 0.02
 # A touch line: [valid, t, elbow xyz, axis xyz, force] (1, s, m, -, N).
 # A gathered point's row in the `points` output, after the leading count: time (s) and position
 # (m, world frame).
-POINT = {"time_s": 0, "position_m": slice(1, 4), "x_m": 1, "y_m": 2, "z_m": 3}
-POINT_SIZE = 4
-TOUCH_LINE = {"valid": 0, "time_s": 1, "elbow_m": slice(2, 5), "axis": slice(5, 8), "force_n": 8}
-TOUCH_LINE_SIZE = 9
+POINT = SignalLayout("time_s", ("position_m", 3))
+TOUCH_LINE = SignalLayout("valid", "time_s", ("elbow_m", 3), ("axis", 3), "force_n")
 
 
 def unpack_points(packed) -> np.ndarray:
     """The `points` output as rows (see POINT): the first `count` of its CAPACITY slots."""
     packed = np.asarray(packed, dtype=float)
-    return packed[1:].reshape(-1, POINT_SIZE)[: int(packed[0])]
+    return packed[1:].reshape(-1, POINT.size)[: int(packed[0])]
 
 
 def surface_line(elbow, axis, push_direction, radius_m, indentation_m=0.0):

@@ -11,9 +11,7 @@ from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.line_contact_location import (
     PAIR_TURN_RAD,
     POINT,
-    POINT_SIZE,
     TOUCH_LINE,
-    TOUCH_LINE_SIZE,
     WINDOW_TURN_RAD,
     surface_line,
     surface_point_from_window,
@@ -76,15 +74,15 @@ class LineContactLocator(LeafSystem):
         self._distance_port = self.DeclareVectorInputPort("contact_distance_m", 1)
         self._length = arm_model.arm.params.forearm_length_m
         self._force_port = self.DeclareVectorInputPort("contact_force_n", 1)
-        empty_touch = np.zeros(TOUCH_LINE_SIZE)
+        empty_touch = np.zeros(TOUCH_LINE.size)
         self.DeclareAbstractState(
             AbstractValue.Make(
-                ReplacedEntries(lines=[], points=AppendOnlyRows(CAPACITY, POINT_SIZE), first_touch=empty_touch, release=empty_touch, touching=empty_touch, slid=False)
+                ReplacedEntries(lines=[], points=AppendOnlyRows(CAPACITY, POINT.size), first_touch=empty_touch, release=empty_touch, touching=empty_touch, slid=False)
             )
         )
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
-        self.DeclareVectorOutputPort("points", 1 + POINT_SIZE * CAPACITY, self._calc_points, {self.all_state_ticket()})
-        self.DeclareVectorOutputPort("touch_lines", 2 * TOUCH_LINE_SIZE, self._calc_touch_lines, {self.all_state_ticket()})
+        self.DeclareVectorOutputPort("points", 1 + POINT.size * CAPACITY, self._calc_points, {self.all_state_ticket()})
+        self.DeclareVectorOutputPort("touch_lines", 2 * TOUCH_LINE.size, self._calc_touch_lines, {self.all_state_ticket()})
 
     def _update(self, context, state):
         memory = ReplacedEntries(context.get_abstract_state(0).get_value())
@@ -132,9 +130,9 @@ class LineContactLocator(LeafSystem):
     def _calc_points(self, context, output):
         memory = context.get_abstract_state(0).get_value()
         points = memory["points"]
-        packed = np.zeros(1 + POINT_SIZE * CAPACITY)
+        packed = np.zeros(1 + POINT.size * CAPACITY)
         packed[0] = len(points)
-        packed[1 : 1 + POINT_SIZE * len(points)] = points.rows().ravel()
+        packed[1 : 1 + POINT.size * len(points)] = points.rows().ravel()
         output.SetFromVector(packed)
 
     def _calc_touch_lines(self, context, output):
@@ -160,5 +158,5 @@ def _track_touch(memory: dict, line, sliding: bool):
             release = memory["touching"].copy()
             release[TOUCH_LINE["force_n"]] = memory["first_touch"][TOUCH_LINE["force_n"]]
             memory["release"] = release
-        memory.update(touching=np.zeros(TOUCH_LINE_SIZE), slid=False)
+        memory.update(touching=np.zeros(TOUCH_LINE.size), slid=False)
 

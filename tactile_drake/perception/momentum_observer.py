@@ -2,10 +2,10 @@
 
 import numpy as np
 
-from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
+from tactile_drake.base.filters import low_pass_gain, low_pass_step
 from tactile_drake.perception.arm_model import ArmModel
-from tactile_drake.perception.contact_detection import hysteresis_flags, link_angles_from_spring, lowpass_gain, update_tare
 from tactile_drake.perception.gravity_observer import DetectionParams
+from tactile_drake.perception.joint_torque_observer import JointTorqueObserver
 
 # Above the residual's largest error in 10 s of free motion at three times the probe example's
 # speed (0.032, 0.020, 0.005, 0.011 Nm; mostly noise, about K M sigma_v, the momentum's noise
@@ -33,7 +33,7 @@ def momentum_residual_step(residual, integral, momentum, initial_momentum, sprin
     return residual, integral
 
 
-class MomentumObserver(DiscreteBlocksSystem):
+class MomentumObserver(JointTorqueObserver):
     """A generalized-momentum residual observer on the same signals as the gravity observer
     (motor encoders and torque sensors), with the model plant's M(q), C(q, v) v and gravity.
     Link angles are theta_m - tau / k_s; link rates their low-passed difference; C^T v is
@@ -56,17 +56,10 @@ class MomentumObserver(DiscreteBlocksSystem):
         velocity_time_constant_s: float = 0.03,
         period_s: float = 0.001,
     ):
-        super().__init__()
-        arm = arm_model.arm
-        n = arm.num_joints
-        self._model = arm_model
-        self._k_s = arm.params.spring_stiffness_nm_per_rad
-        self._detection = detection
+        super().__init__(arm_model, detection, period_s)
+        n = arm_model.arm.num_joints
         self._gain = gain_per_s
-        self._velocity_gain = lowpass_gain(period_s, velocity_time_constant_s)
-        self._period_s = period_s
-        self._angles_port = self.DeclareVectorInputPort("motor_angles_rad", n)
-        self._torque_port = self.DeclareVectorInputPort("measured_torque_nm", n)
+        self._velocity_gain = low_pass_gain(period_s, velocity_time_constant_s)
         self._declare_blocks(
             {
                 "residual": n,
@@ -87,17 +80,14 @@ class MomentumObserver(DiscreteBlocksSystem):
         self._declare_any_output("contact", "flags")
 
     def _update(self, context, discrete_state):
-        d, n, T = self._detection, len(self._k_s), self._period_s
+        n, T = len(self._k_s), self._period_s
         x = self._read_blocks(context)
-        torque = self._torque_port.Eval(context)
-        link = link_angles_from_spring(self._angles_port.Eval(context), torque, self._k_s)
-        gravity = self._model.torque_nm(link)
+        torque, link, gravity = self._read_sensors(context)
         M = self._model.mass_matrix(link)
         if x["started"][0] == 0.0:
             x.update(link=link, mass_matrix=M.ravel(), started=1.0)
-        tare, count = update_tare(x["tare"], int(x["tare_count"][0]), torque - gravity)
-        x.update(tare=tare, tare_count=float(count))
-        velocity = x["velocity"] + self._velocity_gain * ((link - x["link"]) / T - x["velocity"])
+        self._update_tare(x, torque - gravity)
+        velocity = low_pass_step(x["velocity"], (link - x["link"]) / T, self._velocity_gain)
         M_dot = (M - x["mass_matrix"].reshape(n, n)) / T
         coriolis_transpose_v = M_dot @ velocity - self._model.coriolis_torque_nm(link, velocity)
         momentum = M @ velocity
@@ -112,6 +102,6 @@ class MomentumObserver(DiscreteBlocksSystem):
             self._gain,
             T,
         )
-        flags = hysteresis_flags(x["flags"], residual, d.on_threshold_nm, d.off_ratio * d.on_threshold_nm)
+        flags = self._contact_flags(x["flags"], residual)
         x.update(residual=residual, integral=integral, flags=flags, link=link, velocity=velocity, mass_matrix=M.ravel())
         self._write_blocks(discrete_state, x)

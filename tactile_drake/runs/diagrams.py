@@ -7,7 +7,8 @@ from pathlib import Path
 from pydrake.systems.framework import Diagram
 
 from tactile_drake.base.paths import examples_dir
-from tactile_drake.core.scenario import Scenario, load_scenario
+from tactile_drake.core.scenario import Scenario
+from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.core.station import Station
 from tactile_drake.tasks import all_tasks
 from tactile_drake.tasks import task as find_task

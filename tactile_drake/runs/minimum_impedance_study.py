@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from tactile_drake.base.plotting import pyplot
-from tactile_drake.core.scenario import load_scenario
+from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.identification.wam_experiments import identify
 from tactile_drake.runs.runner import run
 from tactile_drake.tasks.minimum_impedance import COMPONENTS, experiment_target, filtered_force_n, tip_trajectory
@@ -32,7 +32,7 @@ def linear_fit(x, y):
 def _variant(base, **changes):
     scenario = copy.deepcopy(base)
     for key, value in changes.items():
-        setattr(scenario.minimum_impedance, key, value)
+        setattr(scenario.spec, key, value)
     return scenario
 
 
@@ -42,7 +42,7 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print) -> tuple:
     quadrant = load_scenario(scenarios_dir / "wam_quadrant.yaml")
     probing = load_scenario(scenarios_dir / "wam_probing.yaml")
     say("identifying the arm (torque ramps, excitation) ...")
-    found = identify(sinusoid.time_step_s)
+    found = identify(sinusoid.plant_config.time_step)
     runs = {f"sinusoid_k{k:g}": _variant(sinusoid, stiffness_n_per_m=k) for k in SWEEP_STIFFNESS_N_PER_M}
     runs.update(
         sinusoid_noisy_model=_variant(sinusoid, model="identified_noisy"),
@@ -65,7 +65,7 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print) -> tuple:
     low = [k for k in PROBING_STIFFNESS_N_PER_M if k <= 125.0]
     r2_low = linear_fit(low, [impulse[k] for k in low])[2]
     # The stiff controllers against minimum impedance at the shipped scenario's K.
-    ours = s["probing_k{:g}".format(probing.minimum_impedance.stiffness_n_per_m)]["impulse_per_cycle_n_s"]
+    ours = s["probing_k{:g}".format(probing.spec.stiffness_n_per_m)]["impulse_per_cycle_n_s"]
     base = s["sinusoid_k5"]
     figures = {
         "identification_base_max_rel_error": base["identification_base_max_rel_error"],

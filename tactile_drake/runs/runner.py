@@ -42,7 +42,7 @@ def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True
     station = task.build(scenario, meshcat, **options)
     check_start_clear(station)
     check_target_clear(station)
-    status, wall_s, context = simulate(station, scenario.duration_s, scenario.seed, progress)
+    status, wall_s, context = simulate(station, scenario.duration_s, scenario.seed, progress, simulator_config=scenario.simulator_config)
     log = collect_log(station, context)
     end_s = float(context.get_time())
     summary = task.summarize(scenario, station, log, status, end_s / wall_s)

@@ -22,6 +22,7 @@ import typing
 from pathlib import Path
 
 from tactile_drake.base.files import write_atomically
+from tactile_drake.sweeps.run_record import RunRecord, is_finished
 from tactile_drake.sweeps.sweep_spec import Criterion, RunSpec
 
 MANIFEST = "sweep.json"
@@ -43,12 +44,11 @@ class Manifest:
 
 
 @dataclasses.dataclass(frozen=True)
-class RunState:
+class RunState(RunRecord):
+    """What a run's folder says of it (`RunRecord`): its status and the worker's times."""
+
     # pending (not run, or interrupted), error, or the summary's status (ok, diverged, ...).
     status: str
-    summary: typing.Optional[dict]
-    # The one-line error of a failed run.
-    error: typing.Optional[str]
     # The worker's wall and CPU time for the run, seconds (None before it ran).
     wall_s: typing.Optional[float]
     cpu_s: typing.Optional[float] = None
@@ -116,12 +116,12 @@ def run_state(out: Path, run_id: str) -> RunState:
     timing = _read_json(folder / "timing.json") or {}
     wall_s, cpu_s = timing.get("wall_s"), timing.get("cpu_s")
     summary = _read_json(folder / "summary.json")
-    if summary is not None and summary.get("status") != "interrupted":
-        return RunState(str(summary.get("status")), summary, None, wall_s, cpu_s)
+    if is_finished(summary):
+        return RunState(run_id, summary, None, status=str(summary.get("status")), wall_s=wall_s, cpu_s=cpu_s)
     error = _read_json(folder / "error.json")
     if error is not None:
-        return RunState("error", None, error["error"], wall_s, cpu_s)
-    return RunState("pending", None, None, None)
+        return RunState(run_id, None, error["error"], status="error", wall_s=wall_s, cpu_s=cpu_s)
+    return RunState(run_id, None, None, status="pending", wall_s=None)
 
 
 def is_done(out: Path, run_id: str) -> bool:

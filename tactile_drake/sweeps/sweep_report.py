@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tactile_drake.base.plotting import pyplot, save_figure
 from tactile_drake.core.scenario import ScenarioError
 from tactile_drake.sweeps.sweep_folder import MANIFEST, read_manifest
 from tactile_drake.sweeps.sweep_table import RESULTS, cell_value, flatten, read_table
@@ -107,7 +108,7 @@ def _plot_estimate_against_truth(rows: list, out: Path):
     pairs = [(t, e) for t, e in zip(_numbers(rows, TRUTH), _numbers(rows, ESTIMATE)) if isinstance(t, float) and isinstance(e, float) and math.isfinite(e)]
     if len(pairs) < 2:
         return None
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     from matplotlib.ticker import NullFormatter, ScalarFormatter
 
     truth, estimate = np.array(pairs).T
@@ -129,10 +130,7 @@ def _plot_estimate_against_truth(rows: list, out: Path):
     ax.set_ylabel("estimated stiffness [N/m]")
     ax.legend(loc="upper left")
     ax.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
-    path = out / "estimate_vs_truth.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    path = save_figure(fig, out / "estimate_vs_truth.png", dpi=100)
     return path
 
 
@@ -158,24 +156,21 @@ def main_error(errors: list, criteria: list):
 def _plot_error_histogram(error, out: Path):
     if error is None:
         return None
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     _, name, unit, values = error
     fig, ax = plt.subplots(figsize=(5.5, 4))
     ax.hist(values, bins=min(20, max(5, len(values) // 3)), color="C1", edgecolor="k")
     ax.set_xlabel(f"{name} [{unit}]")
     ax.set_ylabel("runs")
-    fig.tight_layout()
-    path = out / "error_histogram.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    path = save_figure(fig, out / "error_histogram.png", dpi=100)
     return path
 
 
 def _plot_success_by_material(rates: dict, what: str, out: Path):
     if not rates:
         return None
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     labels = list(rates)
     fractions = [100 * s / n for s, n in rates.values()]
@@ -187,10 +182,7 @@ def _plot_success_by_material(rates: dict, what: str, out: Path):
     ax.set_xlabel(what)
     ax.set_ylabel("success rate [%]")
     ax.tick_params(axis="x", rotation=20)
-    fig.tight_layout()
-    path = out / "success_by_material.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    path = save_figure(fig, out / "success_by_material.png", dpi=100)
     return path
 
 

@@ -7,7 +7,7 @@ import os
 import typing
 from pathlib import Path
 
-from tactile_drake.base.progress import CountBar
+from tactile_drake.base.progress import run_count_bar
 from tactile_drake.sweeps.sweep_executors import dask_outcomes, pool_outcomes
 from tactile_drake.sweeps.sweep_folder import is_done, record_error, record_summary, write_manifest
 from tactile_drake.sweeps.sweep_spec import check_runs, expand, load_sweep
@@ -57,7 +57,7 @@ def run_sweep(
         return result
     jobs = [(r.run_id, r.scenario_yaml()) for r in todo]
     outcomes = dask_outcomes(jobs, scheduler) if scheduler else pool_outcomes(jobs, workers or os.cpu_count() or 1)
-    bar = CountBar(len(runs), result.skipped) if progress else None
+    bar = run_count_bar(len(runs), result.skipped) if progress else None
     try:
         for outcome in outcomes:
             if outcome.interrupted:
@@ -69,13 +69,15 @@ def run_sweep(
                 record_summary(out, outcome.run_id, outcome.summary, outcome.wall_s, outcome.cpu_s)
             result.ran += 1
             write_tables(out)
-            if bar:
-                bar.update(failed=outcome.error is not None)
+            if bar is not None:
+                if outcome.error is not None:
+                    bar.set_postfix_str(f"{result.failed} failed", refresh=False)
+                bar.update()
     except KeyboardInterrupt:
         result.interrupted = True
     finally:
         outcomes.close()
-        if bar:
+        if bar is not None:
             bar.close()
     write_tables(out)
     return result

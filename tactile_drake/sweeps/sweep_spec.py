@@ -51,7 +51,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from tactile_drake.core.scenario import Scenario, ScenarioError, load_scenario_text
+from tactile_drake.core.scenario import Scenario, ScenarioError
+from tactile_drake.tasks.scenario_file import load_scenario_text
 
 SECTIONS = ("base", "set", "grid", "points", "random", "success")
 DRAW_KINDS = ("uniform", "log_uniform", "integers", "choice", "segment")

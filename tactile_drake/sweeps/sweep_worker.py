@@ -15,6 +15,8 @@ import time
 import traceback
 import typing
 
+from tactile_drake.sweeps.run_record import RunRecord, is_finished
+
 # BLAS and OpenMP thread pools of one: N workers on N cores, not N x cores threads.
 SINGLE_THREAD_ENVIRONMENT = {
     "OMP_NUM_THREADS": "1",
@@ -26,12 +28,11 @@ SINGLE_THREAD_ENVIRONMENT = {
 
 
 @dataclasses.dataclass(frozen=True)
-class RunOutcome:
-    run_id: str
-    # The run's summary.json content; None when it failed or was interrupted.
-    summary: typing.Optional[dict]
-    # The one-line error of a failed run, and its traceback.
-    error: typing.Optional[str]
+class RunOutcome(RunRecord):
+    """A worker's result for one run (`RunRecord`), with the failed run's traceback and the
+    worker's times."""
+
+    # The failed run's traceback.
     traceback: typing.Optional[str]
     # The worker's wall time for the run, and the CPU time its process spent on it (all its
     # threads: above the wall time, the run used more than one core), seconds.
@@ -41,7 +42,7 @@ class RunOutcome:
     @property
     def interrupted(self) -> bool:
         """Stopped by a signal: neither finished nor failed (a rerun runs it)."""
-        return self.error is None and (self.summary is None or self.summary.get("status") == "interrupted")
+        return self.error is None and not is_finished(self.summary)
 
 
 def start_pool_worker() -> None:
@@ -58,7 +59,8 @@ def execute_run(run_id: str, scenario_yaml: str) -> RunOutcome:
     the run's own failure."""
     for name, value in SINGLE_THREAD_ENVIRONMENT.items():
         os.environ.setdefault(name, value)
-    from tactile_drake.core.scenario import ScenarioError, load_scenario_text
+    from tactile_drake.core.scenario import ScenarioError
+    from tactile_drake.tasks.scenario_file import load_scenario_text
     from tactile_drake.core.simulation import STOP_REQUEST
     from tactile_drake.runs.runner import run
 

@@ -1,9 +1,11 @@
 """The task registry: one module per task under `tactile_drake/tasks/`, each defining `TASK`.
 
-A `Task` says how to build the task's diagram from a scenario, how to score a run of it, how to
-plot it, and which arms it runs on. `runs.runner.run` looks the scenario's task up here and has
-no per-task branch. Adding a task means adding one module here, its name to `TASK_NAMES` and
-its section in the scenario (both in `core/scenario.py`), and its tests.
+A `Task` says which section of a scenario is its own and of what spec type, how to build the
+task's diagram from a scenario, how to score a run of it, how to plot it, and which arms it runs
+on. `runs.runner.run` looks the scenario's task up here and has no per-task branch, and
+`scenario_file.load_scenario` reads a file's section with the task's spec type. Adding a task
+means adding its module here with its spec module (`<task>_spec.py`: the section's dataclass and
+its checks), its name to `TASK_NAMES`, and its tests.
 
 The modules are imported when first asked for, so that loading a scenario does not build the
 whole library. A task may import the layers below it, `base` to `identification`; `runs` and
@@ -14,7 +16,8 @@ import dataclasses
 import importlib
 import typing
 
-from tactile_drake.core.scenario import TASK_NAMES
+# The scenario's `task:` values, each a module under tasks/ that the registry loads by this name.
+TASK_NAMES = ("press", "stiffness_probe", "tactile_avoidance", "minimum_impedance", "extended_impedance")
 
 
 def _no_options(scenario) -> dict:
@@ -27,6 +30,10 @@ class Task:
 
     Attributes:
         name: the scenario's `task:` value, and the module's name.
+        section: the scenario's key of the task's own section (`avoidance:`, say).
+        spec_type: the section's dataclass (its fields with their units, its defaults).
+        check_spec: (spec, scenario, num_joints) -> None, or ScenarioError naming the key: what
+            the types alone do not check.
         build: (scenario, meshcat=None, **options) -> Station.
         summarize: (scenario, station, log, status, real_time_factor) -> dict with every key of
             `scoring.SUMMARY_KEYS`.
@@ -35,15 +42,21 @@ class Task:
         shipped_scenario: the file under examples/scenarios/ whose diagram `diagrams/` shows.
         prepare: (scenario) -> the options given to `build` before a run, also written into the
             summary (a calibration, say); none by default.
+        monitors_faults: whether its diagram carries the sensor fault injection and the fault
+            monitor (a scenario's `faults:` are allowed only there).
     """
 
     name: str
+    section: str
+    spec_type: type
+    check_spec: typing.Callable
     build: typing.Callable
     summarize: typing.Callable
     plot: typing.Callable
     arms: tuple
     shipped_scenario: str
     prepare: typing.Callable = _no_options
+    monitors_faults: bool = False
 
 
 def task(name: str) -> Task:

@@ -27,7 +27,7 @@ from tactile_drake.arms.planar3 import (
     TIP_SPHERE_RADIUS_M,
 )
 from tactile_drake.arms.rigid import rigid_arm
-from tactile_drake.base.plotting import pyplot
+from tactile_drake.base.plotting import pyplot, save_figure
 from tactile_drake.control.extended_impedance_controller import (
     ExtendedImpedanceController,
     ImpedanceGains,
@@ -46,18 +46,18 @@ from tactile_drake.control.redundancy import (
 from tactile_drake.control.rigid_arm_model import PlanarArmModel
 from tactile_drake.control.tip_trajectory_source import TipTrajectorySource
 from tactile_drake.control.trajectories import CircleThenDwell
-from tactile_drake.core.scenario import ExtendedImpedanceSpec, Scenario
+from tactile_drake.core.scenario import Scenario
 from tactile_drake.core.scoring import at_first, base_summary, true_force_n
 from tactile_drake.core.station import Station, built_station, log_ports
 from tactile_drake.hardware.direct_drive_encoders import JointEncoders
 from tactile_drake.hardware.force_torque_sensor import WristForceTorqueSensor
 from tactile_drake.tasks import Task
+from tactile_drake.tasks.extended_impedance_spec import ExtendedImpedanceSpec, check_extended_impedance_spec, wall_contact
 from tactile_drake.world.truth import ContactTruth
 from tactile_drake.world.wall_contact import (
     HYDROELASTIC,
     add_wall,
     calibrated_wall_modulus_pa,
-    plant_config,
     set_tip_contact,
 )
 
@@ -93,16 +93,17 @@ def initial_configuration(arm_name: str, guess_deg: tuple, start_m: tuple) -> np
 def add_arm_and_wall(builder, scenario: Scenario):
     """The plant of the task: the arm with its tip's contact geometry and the wall, finalized,
     the arm at the seed's initial configuration. Returns (plant, scene_graph, RigidArm)."""
-    spec = scenario.extended_impedance
-    plant, scene_graph = AddMultibodyPlant(plant_config(scenario.time_step_s, spec.contact_model), builder)
+    spec = scenario.spec
+    plant, scene_graph = AddMultibodyPlant(scenario.plant_config, builder)
+    contact = wall_contact(scenario)
     instance = add_arm(plant, scenario.arm)
     tip = plant.GetBodyByName(TIP_BODY, instance)
     k_e = spec.contact_stiffness_n_per_m
-    modulus = calibrated_wall_modulus_pa(k_e, TIP_SPHERE_RADIUS_M)[0] if spec.contact_model == HYDROELASTIC else None
-    set_tip_contact(plant, scene_graph, tip, spec.contact_model, k_e)
+    modulus = calibrated_wall_modulus_pa(k_e, TIP_SPHERE_RADIUS_M)[0] if contact == HYDROELASTIC else None
+    set_tip_contact(plant, scene_graph, tip, contact, k_e)
     # The tip point is the sphere's centre: it meets the wall at wall_x_m when the sphere's
     # surface touches the wall's.
-    add_wall(plant, spec.wall_x_m + TIP_SPHERE_RADIUS_M, spec.contact_model, k_e, modulus)
+    add_wall(plant, spec.wall_x_m + TIP_SPHERE_RADIUS_M, contact, k_e, modulus)
     plant.Finalize()
     path = seed_path(spec)
     plant.SetDefaultPositions(instance, initial_configuration(scenario.arm, tuple(spec.initial_guess_deg), tuple(path.start_m())))
@@ -117,7 +118,7 @@ def build_extended_impedance(scenario: Scenario, meshcat=None) -> Station:
         scenario: a validated scenario with task `extended_impedance`.
         meshcat: a pydrake Meshcat to draw to, or None.
     """
-    spec = scenario.extended_impedance
+    spec = scenario.spec
     builder = DiagramBuilder()
     plant, scene_graph, arm = add_arm_and_wall(builder, scenario)
     instance = arm.model_instance
@@ -199,7 +200,7 @@ def coupling_jump_prediction(station: Station, log: dict, spec: ExtendedImpedanc
 
 def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
     """The summary: the summary keys (scoring.SUMMARY_KEYS) and the seed's figures (see the example's --json)."""
-    spec = scenario.extended_impedance
+    spec = scenario.spec
     t = log["time_s"]
     diag = log["diagnostics"]
     true_force = true_force_n(log)
@@ -231,8 +232,8 @@ def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict
         # The seed's figures.
         controller=spec.controller,
         weighting=spec.weighting,
-        contact_model=spec.contact_model,
-        time_step_s=scenario.time_step_s,
+        contact_model=wall_contact(scenario),
+        time_step_s=scenario.plant_config.time_step,
         wall_x_m=spec.wall_x_m,
         free_rms_error_m=float(np.sqrt(np.mean(error[free] ** 2))),
         free_max_error_m=float(error[free].max()),
@@ -307,15 +308,15 @@ def plot_extended_impedance(log: dict, summary: dict, out_dir, station: Station)
     ax.set_xlabel("time [s]")
     ax.legend(fontsize=7)
     fig.suptitle(f"extended impedance: {summary.get('controller')}, W = {'H' if summary.get('weighting') == 'inertia' else 'I'}, {summary.get('contact_model')} contact")
-    fig.tight_layout()
-    path = Path(out_dir) / "extended_impedance.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    path = save_figure(fig, Path(out_dir) / "extended_impedance.png", dpi=100)
     return [path]
 
 
 TASK = Task(
     name="extended_impedance",
+    section="extended_impedance",
+    spec_type=ExtendedImpedanceSpec,
+    check_spec=check_extended_impedance_spec,
     build=build_extended_impedance,
     summarize=summarize_extended_impedance,
     plot=plot_extended_impedance,

@@ -42,6 +42,7 @@ from tactile_drake.core.wam_station import add_wam_plant, connect_actuation, set
 from tactile_drake.identification.regression import relative_errors
 from tactile_drake.identification.wam_experiments import identify
 from tactile_drake.tasks import Task
+from tactile_drake.tasks.minimum_impedance_spec import MinimumImpedanceSpec, check_minimum_impedance_spec
 
 # The seed's Fig. 3a: RMS over one period (8 s) after t = 8 s, the run starting from rest at
 # t = -2 s, so over run time 10-18 s.
@@ -54,7 +55,7 @@ LOG_PERIOD_S = 0.001
 
 def experiment_target(scenario: Scenario):
     """The tip target of the scenario's experiment."""
-    spec = scenario.minimum_impedance
+    spec = scenario.spec
     if spec.experiment == "sinusoid":
         return SINUSOID
     if spec.experiment == "quadrant":
@@ -65,9 +66,9 @@ def experiment_target(scenario: Scenario):
 def identification_options(scenario: Scenario) -> dict:
     """The run's options: the identified model (seed 001 section 3.2, run on the simulated arm
     first and cached per process), unless the scenario asks for the true one."""
-    if scenario.minimum_impedance.model == "true":
+    if scenario.spec.model == "true":
         return {}
-    found = identify(scenario.time_step_s)
+    found = identify(scenario.plant_config.time_step)
     return {
         "identified_base_parameters": found.base_parameters.tolist(),
         "identified_base_parameters_noisy": found.base_parameters_noisy.tolist(),
@@ -81,7 +82,7 @@ def controller_model(scenario: Scenario, options: dict):
     """(WamModel, FrictionModel) the controller runs on: identified, identified from noisy
     recordings, or the arm's truth (`model: true`); the seed's table where `options` hold no
     identification."""
-    spec = scenario.minimum_impedance
+    spec = scenario.spec
     if spec.model == "true":
         beta = _truth_of_plant()
         return WamModel(beta), FrictionModel(VISCOUS_FRICTION_NM_S_PER_RAD, COULOMB_FRICTION_NM)
@@ -108,9 +109,9 @@ def build_minimum_impedance(scenario: Scenario, meshcat=None, **options) -> Stat
             first). Without it the controller runs on the seed's published table, a datasheet
             model (as the exported diagrams do: the wiring is the same).
     """
-    spec = scenario.minimum_impedance
+    spec = scenario.spec
     builder = DiagramBuilder()
-    parts = add_wam_plant(builder, scenario.time_step_s, scenario.objects, scenario.contact_resolution_scale, stiction=spec.stiction, sensor_period_s=scenario.sensor.period_s)
+    parts = add_wam_plant(builder, scenario.plant_config, scenario.objects, scenario.contact_resolution_scale, stiction=spec.stiction, sensor_period_s=scenario.sensor.period_s)
     target = experiment_target(scenario)
     geometry = WamGeometry()
     start = inverse_kinematics_rad(target(0.0)[0], geometry)
@@ -211,7 +212,7 @@ def probing_cycle_figures(scenario: Scenario, log: dict, filtered_n, cycle: int 
 def summarize_minimum_impedance(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
     """The summary of a `minimum_impedance` run: the tracking error (free space) or the probing's
     forces, the torque components, and the identified model against the arm's truth."""
-    spec = scenario.minimum_impedance
+    spec = scenario.spec
     summary = base_summary(scenario, status, rtf)
     t = log["time_s"]
     force, filtered = true_force_n(log), filtered_force_n(log)
@@ -239,7 +240,7 @@ def summarize_minimum_impedance(scenario: Scenario, station: Station, log: dict,
         parts = log["torque_components_nm"].reshape(len(t), len(COMPONENTS), 3)
         summary["torque_rms_nm"] = {name: np.sqrt((parts[:, i] ** 2).mean(axis=0)).tolist() for i, name in enumerate(COMPONENTS)}
     if spec.model != "true":
-        summary.update(identification_summary(station, identify(scenario.time_step_s)))
+        summary.update(identification_summary(station, identify(scenario.plant_config.time_step)))
     return summary
 
 
@@ -295,6 +296,9 @@ def plot_minimum_impedance(log: dict, summary: dict, out_dir, station: Station) 
 
 TASK = Task(
     name="minimum_impedance",
+    section="minimum_impedance",
+    spec_type=MinimumImpedanceSpec,
+    check_spec=check_minimum_impedance_spec,
     build=build_minimum_impedance,
     summarize=summarize_minimum_impedance,
     plot=plot_minimum_impedance,

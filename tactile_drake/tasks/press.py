@@ -4,15 +4,39 @@ the torque sensors and the gravity observer). Its diagram, its summary and its p
 from pathlib import Path
 
 import numpy as np
-from pydrake.systems.framework import DiagramBuilder
 
-from tactile_drake.base.plotting import pyplot
+from tactile_drake.base.plotting import pyplot, save_figure
 from tactile_drake.control.press_controller import FAULT, PRESS, PressController
 from tactile_drake.core.scenario import Scenario
 from tactile_drake.core.scoring import at_first, common_contact_summary, fault_summary, true_class, true_force_n, true_stiffness_at
-from tactile_drake.core.station import Station, add_elastic_arm_plant, add_fault_monitor, add_observers, entry_in, fault_logs, finish, set_resting_start
+from tactile_drake.core.station import (
+    Station,
+    add_fault_monitor,
+    entry_in,
+    fault_logs,
+    finish,
+    start_elastic_task,
+)
 from tactile_drake.tasks import Task
+from tactile_drake.tasks.press_spec import PressSpec, check_press_spec
 from tactile_drake.world.truth import TRUTH
+
+
+def press_controller(scenario: Scenario, parts, link_start_rad, motor_start_rad) -> PressController:
+    """The press section's controller for the arm `parts` (core.station.ArmParts) resting at
+    `link_start_rad`, its motors at `motor_start_rad`."""
+    arm, press = parts.arm, scenario.spec
+    return PressController(
+        arm,
+        start_angles_rad=motor_start_rad,
+        approach_velocity_rad_per_s=np.radians(press.approach_velocity_deg_per_s),
+        press_joint=arm.description.pressing_joint,
+        force_setpoint_n=press.force_setpoint_n,
+        contact_lever_m=press.contact_lever_m,
+        contact_threshold_nm=press.contact_threshold_nm,
+        hold_torque_nm=parts.model.torque_nm(link_start_rad),
+        period_s=scenario.sensor.period_s,
+    )
 
 
 def build_press(scenario: Scenario, meshcat=None) -> Station:
@@ -23,27 +47,11 @@ def build_press(scenario: Scenario, meshcat=None) -> Station:
         scenario: a validated scenario with task `press`.
         meshcat: a pydrake Meshcat to draw to, or None.
     """
-    builder = DiagramBuilder()
-    parts = add_elastic_arm_plant(builder, scenario)
-    arm, readings = parts.arm, parts.readings
-    press = scenario.press
-    link_start = np.radians(press.start_angles_deg)
-    motor_start = set_resting_start(parts, link_start)
-    gravity_observer, momentum_observer = add_observers(builder, scenario, parts)
-    controller = builder.AddNamedSystem(
-        "press_controller",
-        PressController(
-            arm,
-            start_angles_rad=motor_start,
-            approach_velocity_rad_per_s=np.radians(press.approach_velocity_deg_per_s),
-            press_joint=arm.description.pressing_joint,
-            force_setpoint_n=press.force_setpoint_n,
-            contact_lever_m=press.contact_lever_m,
-            contact_threshold_nm=press.contact_threshold_nm,
-            hold_torque_nm=parts.model.torque_nm(link_start),
-            period_s=scenario.sensor.period_s,
-        ),
-    )
+    start = start_elastic_task(scenario)
+    builder, parts, link_start, motor_start = start.builder, start.parts, start.link_start_rad, start.motor_start_rad
+    gravity_observer, momentum_observer = start.gravity_observer, start.momentum_observer
+    readings = parts.readings
+    controller = builder.AddNamedSystem("press_controller", press_controller(scenario, parts, link_start, motor_start))
     builder.Connect(readings.motor_angles_rad, controller.GetInputPort("motor_angles_rad"))
     builder.Connect(readings.motor_velocities_rad_per_s, controller.GetInputPort("motor_velocities_rad_per_s"))
     for port in ("external_torque_nm", "model_gravity_torque_nm"):
@@ -74,7 +82,7 @@ def summarize_press(scenario: Scenario, station: Station, log: dict, status: str
     summary.update(
         contact_detected=bool(pressing.any()),
         first_contact_time_s=at_first(t, pressing),
-        contact_force_setpoint_n=scenario.press.force_setpoint_n,
+        contact_force_setpoint_n=scenario.spec.force_setpoint_n,
     )
     if in_contact.any():
         # The hold: the second half of the time spent pressing, once the force has settled.
@@ -117,18 +125,19 @@ def plot_press(log: dict, summary: dict, out_dir, station: Station) -> list:
     ax.set_ylabel("angle [deg]")
     ax.set_xlabel("time [s]")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    path = Path(out_dir) / "press.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    path = save_figure(fig, Path(out_dir) / "press.png", dpi=110)
     return [path]
 
 
 TASK = Task(
     name="press",
+    section="press",
+    spec_type=PressSpec,
+    check_spec=check_press_spec,
     build=build_press,
     summarize=summarize_press,
     plot=plot_press,
     arms=("tsetserukou",),
     shipped_scenario="press_sponge.yaml",
+    monitors_faults=True,
 )

@@ -8,30 +8,28 @@ import functools
 from pathlib import Path
 
 import numpy as np
-from pydrake.systems.framework import DiagramBuilder
 
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.arms.tsetserukou import TSETSERUKOU
-from tactile_drake.base.plotting import pyplot
+from tactile_drake.base.plotting import pyplot, save_figure
 from tactile_drake.control.probe_controller import FAULT, ProbeController, sinusoid_reference
 from tactile_drake.core.scenario import Scenario, SensorSpec
 from tactile_drake.core.scoring import at_first, common_contact_summary, fault_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
 from tactile_drake.core.station import (
     Station,
-    add_elastic_arm_plant,
     add_fault_monitor,
     add_line_locator,
-    add_observers,
     any_finished,
     entry_in,
     fault_logs,
     finish,
     measuring_torque_sigma_nm,
-    set_resting_start,
+    start_elastic_task,
 )
 from tactile_drake.perception.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
 from tactile_drake.perception.line_contact_location import POINT, unpack_points
 from tactile_drake.tasks import Task
+from tactile_drake.tasks.stiffness_probe_spec import ProbeSpec, check_probe_spec
 from tactile_drake.world.truth import TRUTH
 
 # The forearm's turn between two lines of the slide. It rolls slowly over the post, and a change
@@ -63,13 +61,10 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None) -> Station:
     an object; the contact estimator locates the contact and measures the object's stiffness.
     The arm's k_r is its model's at the contact, times `probe.arm_stiffness_scale`: nothing is
     calibrated on the scene's objects, which a real arm does not know."""
-    builder = DiagramBuilder()
-    parts = add_elastic_arm_plant(builder, scenario)
-    arm, readings = parts.arm, parts.readings
-    probe = scenario.probe
-    link_start = np.radians(probe.start_angles_deg)
-    motor_start = set_resting_start(parts, link_start)
-    gravity_observer, momentum_observer = add_observers(builder, scenario, parts)
+    start = start_elastic_task(scenario)
+    builder, parts, link_start, motor_start = start.builder, start.parts, start.link_start_rad, start.motor_start_rad
+    gravity_observer, momentum_observer = start.gravity_observer, start.momentum_observer
+    arm, readings, probe = parts.arm, parts.readings, scenario.spec
     period = scenario.sensor.period_s
     scale = probe.arm_stiffness_scale
     estimator = builder.AddNamedSystem(
@@ -223,10 +218,7 @@ def plot_stiffness_probe(log: dict, summary: dict, out_dir, station: Station) ->
     ax.set_xlabel("time [s]")
     ax.set_ylabel("force [N]")
     ax.legend()
-    fig.tight_layout()
-    path = Path(out_dir) / "stiffness_probe.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    path = save_figure(fig, Path(out_dir) / "stiffness_probe.png", dpi=100)
     return [path]
 
 
@@ -266,18 +258,19 @@ def plot_stiffness_study(logs: dict, summaries: dict, out_dir, j: int = TSETSERU
     ax.set_title("elbow: estimation error in free motion (Fig. 4 b)", fontsize=9)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("torque [Nm]")
-    fig.tight_layout()
-    path = Path(out_dir) / "stiffness_study.png"
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    path = save_figure(fig, Path(out_dir) / "stiffness_study.png", dpi=90)
     return path
 
 
 TASK = Task(
     name="stiffness_probe",
+    section="probe",
+    spec_type=ProbeSpec,
+    check_spec=check_probe_spec,
     build=build_stiffness_probe,
     summarize=summarize_stiffness_probe,
     plot=plot_stiffness_probe,
     arms=("tsetserukou",),
     shipped_scenario="stiffness_probe_wood.yaml",
+    monitors_faults=True,
 )

@@ -1,37 +1,32 @@
 """The `tactile_avoidance` task (seed 000 section IV): reach for a target, meet an unknown obstacle,
 measure it, soften, follow its outline at constant force, reach the target, and come away with
-the obstacle's outline. Its diagram, its summary (the estimates against the truth) and its plots."""
-
-from pathlib import Path
+the obstacle's outline. Its diagram and its summary (the estimates against the truth); how a run
+ended is judged in `tactile_avoidance_outcome.py`, its figures drawn in `tactile_avoidance_plots.py`."""
 
 import numpy as np
-from pydrake.systems.framework import DiagramBuilder
 
 from tactile_drake.arms.elastic import ElasticArm
-from tactile_drake.base.plotting import pyplot
 from tactile_drake.control.contour_following import planar_inverse_kinematics
-from tactile_drake.control.contour_stages import BACK_OFF, BLOCKED, FAULT, FOLLOW, LED_AWAY, PROBE, REACHED, STAGE_NAMES
-from tactile_drake.control.contour_tracker import ContourTracker, ContourTrackerParams
+from tactile_drake.control.contour_state import BACK_OFF, BLOCKED, FAULT, FOLLOW, LED_AWAY, PROBE, REACHED, STAGE_NAMES
+from tactile_drake.control.contour_params import ContourTrackerParams
+from tactile_drake.control.contour_tracker import ContourTracker
 from tactile_drake.control.joint_impedance_controller import JointImpedanceController
-from tactile_drake.core.scenario import AvoidanceSpec, Scenario
+from tactile_drake.core.scenario import Scenario
 from tactile_drake.core.scoring import common_contact_summary, fault_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
 from tactile_drake.core.station import (
     Station,
-    add_elastic_arm_plant,
     add_fault_monitor,
     add_line_locator,
-    add_observers,
     entry_in,
     fault_logs,
     finish,
     measuring_torque_sigma_nm,
-    set_resting_start,
+    start_elastic_task,
 )
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.contact_estimator import ESTIMATE, ContactEstimator, StiffnessProbeParams
 from tactile_drake.perception.contour import (
     IN_PLANE,
-    XZ,
     distance_to_outlines,
     estimate_vertex,
     gathered_points,
@@ -44,6 +39,9 @@ from tactile_drake.perception.contour import (
 )
 from tactile_drake.perception.line_contact_location import PAIR_TURN_RAD, POINT
 from tactile_drake.tasks import Task
+from tactile_drake.tasks.tactile_avoidance_outcome import avoidance_outcome, avoidance_success, holding_turn_deg
+from tactile_drake.tasks.tactile_avoidance_plots import plot_avoidance
+from tactile_drake.tasks.tactile_avoidance_spec import AvoidanceSpec, check_avoidance_spec
 from tactile_drake.world.outline import true_outlines_xz, true_vertices_xz
 
 
@@ -57,85 +55,6 @@ def target_angles_rad(arm: ElasticArm, avoidance: AvoidanceSpec) -> np.ndarray:
         x, z, arm.params.upper_arm_length_m, arm.params.forearm_length_m, avoidance.elbow_sign
     )
     return np.array([theta1, 0.0, 0.0, theta4])
-
-
-# What a successful avoidance keeps to (the robustness study's criteria): the outline found, both
-# the fitted contour and the raw contact points, within this of the true surface ...
-SURFACE_TOLERANCE_M = 0.005
-# ... and a blocked arm holding off the object with no more than the set force and this.
-BLOCKED_HOLD_MARGIN_N = 1.0
-
-
-def avoidance_success(summary: dict):
-    """Whether an avoidance did its job, from its summary: reached after touching, with the
-    fitted contour and the raw points within SURFACE_TOLERANCE_M of the surface; or blocked by
-    its upper arm, or led away by the outline, and holding with no more than the set force and
-    BLOCKED_HOLD_MARGIN_N.
-    None where the arm never touched anything (nothing was avoided); False otherwise.
-
-    A reach that only brushed past the object (`avoidance_outcome`) has no outline to score: it
-    succeeds by reaching; the sweep report counts such runs apart, by their outcome."""
-    outcome = summary["avoidance_outcome"]
-    if outcome == "untouched":
-        return None
-    if outcome == "brushed_past":
-        return True
-    if outcome == "reached":
-        errors = (summary.get("contour_error_max_m"), summary.get("contour_raw_error_max_m"), summary.get("contact_points_error_max_m"))
-        return all(e is not None and e <= SURFACE_TOLERANCE_M for e in errors)
-    if outcome == "blocked" and summary["target_blocked_by"] in ("upper_arm", "contour_leads_away"):
-        return summary["final_contact_force_n"] <= summary["contact_force_setpoint_n"] + BLOCKED_HOLD_MARGIN_N
-    return False
-
-
-def holding_turn_deg(model: ArmModel, link_angles_rad, holding) -> float:
-    """How far the forearm turned, in degrees, over the samples where `holding` (the force loop
-    holding the object): the angles between the forearm's axes at successive such samples."""
-    index = np.flatnonzero(holding)
-    if len(index) < 2:
-        return 0.0
-    index = index[:: max(1, len(index) // 500)]  # every few ms is enough for a turn of degrees
-    axes = []
-    for i in index:
-        elbow, tip = model.forearm_line_m(link_angles_rad[i])
-        axes.append((tip - elbow) / np.linalg.norm(tip - elbow))
-    axes = np.asarray(axes)
-    consecutive = np.diff(index) == np.diff(index).min()  # across a gap in the holding, no turn
-    cosines = np.clip(np.sum(axes[1:] * axes[:-1], axis=1), -1.0, 1.0)
-    return float(np.degrees(np.arccos(cosines[consecutive]).sum()))
-
-
-def avoidance_outcome(stage, fault_detected: bool, target_reached: bool, noticed: bool) -> tuple:
-    """How an avoidance ended, from the tracker's stages (`stage`, one per sample) and what the
-    fault monitor saw: (outcome, what blocked the target or None).
-
-    fault_stop   the fault monitor judged a sensor broken (the tracker then holds, softly);
-    blocked      the target cannot be reached: the first contact was on the upper arm
-                 (`upper_arm`), the outline led the arm away from the target
-                 (`contour_leads_away`: the tracker's led_away stage), or the contact's torque
-                 passed the tracker's safety limit with every sensor healthy (`force_limit`: the
-                 arm stops rather than press on);
-    reached      the target reached after the arm met the obstacle (`noticed`: its contact
-                 flag took the tracker out of free motion);
-    brushed_past reached so, but the force loop held the object over less of the forearm's turn
-                 than the lines of one contact point span (PAIR_TURN_RAD) and no point was made:
-                 the target's way left the object at once, and there is no outline to trace
-                 (the summary sets it from `reached`, `holding_turn_deg` and the points);
-    untouched    the target reached without the arm noticing a contact: the obstacle was not in
-                 the way, or grazed under the detection threshold (`max_contact_force_n` says);
-    not_reached  none of these: the run ended, or timed out, short of the target.
-    """
-    if fault_detected:
-        return "fault_stop", None
-    if (stage == BLOCKED).any():
-        return "blocked", "upper_arm"
-    if (stage == LED_AWAY).any():
-        return "blocked", "contour_leads_away"
-    if (stage == FAULT).any():
-        return "blocked", "force_limit"
-    if target_reached:
-        return ("reached" if noticed else "untouched"), None
-    return "not_reached", None
 
 
 def avoidance_estimator_params(arm: ElasticArm, probe_stiffness_nm_per_rad: float, scale: float, sensor) -> StiffnessProbeParams:
@@ -161,14 +80,11 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         scenario: a validated scenario with task `tactile_avoidance`.
         meshcat: a pydrake Meshcat to draw to, or None.
     """
-    builder = DiagramBuilder()
-    parts = add_elastic_arm_plant(builder, scenario)
-    arm, readings = parts.arm, parts.readings
-    avoidance = scenario.avoidance
+    start = start_elastic_task(scenario)
+    builder, parts, link_start = start.builder, start.parts, start.link_start_rad
+    gravity_observer, momentum_observer = start.gravity_observer, start.momentum_observer
+    arm, readings, avoidance = parts.arm, parts.readings, scenario.spec
     period = scenario.sensor.period_s
-    link_start = np.radians(avoidance.start_angles_deg)
-    set_resting_start(parts, link_start)
-    gravity_observer, momentum_observer = add_observers(builder, scenario, parts)
     target = target_angles_rad(arm, avoidance)
     tracker_params = ContourTrackerParams(
         target_rad=target,
@@ -325,14 +241,14 @@ def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict,
 
     # The target, and how near the tip came to it (truth: the plant's link angles).
     model = ArmModel(station.arm.name)
-    target = target_angles_rad(station.arm, scenario.avoidance)
+    target = target_angles_rad(station.arm, scenario.spec)
     target_tip = model.forearm_line_m(target)[1]
     final_tip = model.forearm_line_m(log["plant_state"][-1][station.arm.link_q])[1]
     error = float(np.linalg.norm(final_tip - target_tip))
     following = (stage == FOLLOW) & (force > 0)
     holding = following & (log["holding"][:, 0] > 0)
     summary["holding_turn_deg"] = holding_turn_deg(model, log["plant_state"][:, station.arm.link_q], holding)
-    reached = bool(error <= scenario.avoidance.target_tolerance_m)
+    reached = bool(error <= scenario.spec.target_tolerance_m)
     noticed = bool(np.isin(stage, (BACK_OFF, PROBE, FOLLOW, BLOCKED, FAULT, LED_AWAY)).any())
     outcome, blocked_by = avoidance_outcome(stage, summary["fault_detected"] is not None, reached, noticed)
     if outcome == "reached" and not len(points) and summary["holding_turn_deg"] < np.degrees(PAIR_TURN_RAD):
@@ -345,7 +261,7 @@ def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict,
         target_blocked_by=blocked_by,
         final_position_error_m=error,
         target_tip_m=target_tip.tolist(),
-        contact_force_setpoint_n=scenario.avoidance.force_setpoint_n,
+        contact_force_setpoint_n=scenario.spec.force_setpoint_n,
         mean_contact_force_n=float(force[following].mean()) if following.any() else None,
         # While the force loop holds it (the let-go, as the target's way leaves the object, apart).
         mean_holding_force_n=float(force[holding].mean()) if holding.any() else None,
@@ -358,106 +274,15 @@ def summarize_tactile_avoidance(scenario: Scenario, station: Station, log: dict,
     return summary
 
 
-def plot_avoidance(log: dict, summary: dict, out_dir, station: Station) -> list:
-    """Seed 000 Fig. 7 b-d: the whole scene, then the contact points and the summary's linear,
-    arc and quadratic B-spline interpolations over the true outlines (one per object); and the
-    contact force over time with the set value, the stages shaded. Writes `contour.png` and
-    `force.png`; returns their paths."""
-    out_dir = Path(out_dir)
-    outlines_xz = true_outlines_xz(station.objects)
-    points = gathered_points(log)[:, IN_PLANE]
-    pivot_s = summary.get("contour_pivot_time_s")
-    curves = {"control": "contour_control_points_m", "linear": "contour_linear_m", "arc": "contour_arc_m", "bspline": "contour_estimated_m"}
-    contour = {kind: np.asarray(summary[key])[:, XZ] for kind, key in curves.items()} if summary.get("contour_estimated_m") else {}
-    plt = pyplot()
-    fig = plt.figure(figsize=(20, 5))
-    scene = fig.add_subplot(1, 4, 1)
-    _plot_scene(scene, log, summary, outlines_xz, points)
-    first = fig.add_subplot(1, 4, 2)
-    axes = [first] + [fig.add_subplot(1, 4, i, sharex=first, sharey=first) for i in (3, 4)]
-    for ax, kind, title in zip(axes, ("linear", "arc", "bspline"), ("linear (Fig. 7 b)", "arc (Fig. 7 c)", "quadratic B-spline, eq. 9 (Fig. 7 d)")):
-        for index, outline in enumerate(outlines_xz):
-            ax.plot(outline[:, 0], outline[:, 1], "k", lw=1, label="true outline" if index == 0 else None)
-        ax.plot(points[:, 0], points[:, 1], ".", color="C7", ms=3, label="contact points")
-        if contour:
-            ax.plot(contour["control"][:, 0], contour["control"][:, 1], "o", color="C1", ms=4, mfc="none", label="control points")
-            ax.plot(contour[kind][:, 0], contour[kind][:, 1], "C3", lw=2, label=kind)
-        for index, (point, axis) in enumerate(summary.get("touch_lines_m") or []):
-            # The first touch's and the release's surface lines, 6 cm either side of where they meet.
-            middle = np.asarray(summary.get("vertex_estimated_m") or point)
-            along = (middle - np.asarray(point)) @ np.asarray(axis)
-            ends = np.asarray(point) + np.outer([along - 0.06, along + 0.06], axis)
-            ax.plot(ends[:, 0], ends[:, 2], "--", color="C2", lw=1, label="first touch, release" if index == 0 else None)
-        vertex = summary.get("vertex_estimated_m")
-        if vertex:
-            ax.plot(vertex[0], vertex[2], "x", color="C2", ms=12, mew=2, label="vertex found")
-        ax.set_title(title)
-        ax.set_xlabel("x [m]")
-        ax.set_aspect("equal")
-        if len(points):
-            span = max(np.ptp(points[:, 0]), np.ptp(points[:, 1]), 0.05)
-            centre = points.mean(axis=0)
-            ax.set_xlim(centre[0] - span, centre[0] + span)
-            ax.set_ylim(centre[1] - span, centre[1] + span)
-    axes[0].legend(fontsize=8)
-    error = summary.get("contour_error_max_m")
-    pivot = f" (those of {pivot_s[0]:.1f}-{pivot_s[1]:.1f} s, a pivot over the vertex, are the vertex)" if pivot_s else ""
-    fig.suptitle(f"contour from the forearm's contact points{pivot}" + (f": B-spline within {1e3 * error:.1f} mm of the surface" if error is not None else ""))
-    fig.tight_layout()
-    contour_path = out_dir / "contour.png"
-    fig.savefig(contour_path, dpi=90)
-    plt.close(fig)
-
-    t = log["time_s"]
-    stage = log["stage"][:, 0].astype(int)
-    fig, ax = plt.subplots(figsize=(10, 4))
-    ax.plot(t, true_force_n(log), "C3", label="contact force (truth)")
-    ax.plot(t, log["contact_force_estimate_n"][:, 0], "C0", lw=0.8, alpha=0.7, label="contact force (estimate)")
-    setpoint = summary.get("contact_force_setpoint_n")
-    if setpoint:
-        ax.axhline(setpoint, color="k", ls="--", lw=1, label="set force")
-    for index, name in enumerate(STAGE_NAMES):
-        on = stage == index
-        if on.any():
-            ax.fill_between(t, 0, 1, where=on, transform=ax.get_xaxis_transform(), alpha=0.08, color=f"C{index}", label=f"stage: {name}")
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("force [N]")
-    ax.legend(fontsize=7, ncol=3)
-    fig.tight_layout()
-    force_path = out_dir / "force.png"
-    fig.savefig(force_path, dpi=90)
-    plt.close(fig)
-    return [contour_path, force_path]
-
-
-def _plot_scene(ax, log, summary, outlines_xz, points):
-    """The whole scene in the arm's plane: every object's outline, the arm at the start and at
-    the end, the tip's path (the plant's angles: truth, for the picture) and the contact points."""
-    model = ArmModel(summary["arm"])
-    angles = log["plant_state"][:, model.arm.link_q]
-    for outline in outlines_xz:
-        ax.fill(outline[:, 0], outline[:, 1], color="0.85", ec="k", lw=1)
-    tips = np.array([model.forearm_line_m(q)[1][XZ] for q in angles[:: max(1, len(angles) // 400)]])
-    ax.plot(tips[:, 0], tips[:, 1], "C0", lw=1, label="tip's path")
-    for q, style, label in ((angles[0], "C7", "arm at the start"), (angles[-1], "C0", "arm at the end")):
-        elbow, tip = model.forearm_line_m(q)
-        ax.plot([0.0, elbow[0], tip[0]], [0.0, elbow[2], tip[2]], style, lw=4, alpha=0.6, solid_capstyle="round", label=label)
-    ax.plot(points[:, 0], points[:, 1], ".", color="C3", ms=3, label="contact points")
-    target = summary.get("target_tip_m")
-    if target:
-        ax.plot(target[0], target[2], "*", color="C2", ms=12, label="target")
-    ax.set_title("the scene")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("z [m]")
-    ax.set_aspect("equal")
-    ax.legend(fontsize=7, loc="upper right")
-
-
 TASK = Task(
     name="tactile_avoidance",
+    section="avoidance",
+    spec_type=AvoidanceSpec,
+    check_spec=check_avoidance_spec,
     build=build_tactile_avoidance,
     summarize=summarize_tactile_avoidance,
     plot=plot_avoidance,
     arms=("tsetserukou",),
     shipped_scenario="avoid_cylinder.yaml",
+    monitors_faults=True,
 )

@@ -7,6 +7,7 @@ import numpy as np
 from pydrake.multibody.plant import ContactResults, MultibodyPlant
 from pydrake.systems.framework import LeafSystem
 
+from tactile_drake.base.signal_layout import SignalLayout
 from tactile_drake.base.vector3 import cross
 from tactile_drake.world.contact_probe import ContactProbe
 from tactile_drake.world.objects import PlacedObject, outward_normal_O
@@ -15,15 +16,7 @@ from tactile_drake.world.objects import PlacedObject, outward_normal_O
 # the contact's centre of pressure (see centre_of_pressure), the mean contact normal pointing into
 # the arm, the number of contacts, and the index of the arm body that carries the largest force
 # (-1 without contact). World frame, newtons and metres.
-TRUTH = {
-    "force_W": slice(0, 3),
-    "force_n": 3,
-    "centre_of_pressure_W": slice(4, 7),
-    "normal_W": slice(7, 10),
-    "contact_count": 10,
-    "body_index": 11,
-}
-TRUTH_SIZE = 12
+TRUTH = SignalLayout(("force_W", 3), "force_n", ("centre_of_pressure_W", 3), ("normal_W", 3), "contact_count", "body_index")
 
 
 class ContactTruth(LeafSystem):
@@ -48,7 +41,7 @@ class ContactTruth(LeafSystem):
         self._results_port = self.DeclareAbstractInputPort(
             "contact_results", plant.get_contact_results_output_port().Allocate()
         )
-        self.DeclareVectorOutputPort("truth", TRUTH_SIZE, self._calc)
+        self.DeclareVectorOutputPort("truth", TRUTH.size, self._calc, {self._results_port.ticket()})
 
     def _calc(self, context, output):
         results: ContactResults = self._results_port.Eval(context)
@@ -78,7 +71,7 @@ class ContactTruth(LeafSystem):
             moments.append(np.zeros(3))
             bodies.append(int(info.bodyB_index() if b else info.bodyA_index()))
             points.append(info.contact_point())
-        out = np.zeros(TRUTH_SIZE)
+        out = np.zeros(TRUTH.size)
         out[TRUTH["body_index"]] = -1
         if forces:
             total = np.sum(forces, axis=0)

@@ -4,8 +4,9 @@ sphere, as the seed's linear spring (point contact, the default) or hydroelastic
 Point contact. Drake combines the two geometries' point stiffnesses in series,
 k = k_1 k_2 / (k_1 + k_2): both get 2 K_e, so k = K_e exactly. Hunt-Crossley dissipation is 0
 on both and friction is 0, so the normal force is f = K_e delta at every speed: the seed's
-f_x = K_e delta x with no damping or friction. The plant's discrete approximation is "lagged"
-(Castro et al.'s convex approximation of the Hunt-Crossley model, solved by SAP): with zero
+f_x = K_e delta x with no damping or friction. The plant's discrete approximation (the planar
+arm's default plant, `arms/planar3.py`) is "lagged" (Castro et al.'s convex approximation of
+the Hunt-Crossley model, solved by SAP): with zero
 dissipation it is an exact linear spring at rest. SAP's own linear model ("sap") regularises a
 stiff contact (its near-rigid threshold) and measured 0.7 % stiffer in the static test of
 tests/test_extended_impedance.py, so it is not used.
@@ -36,7 +37,7 @@ from pydrake.geometry import (
     Sphere,
 )
 from pydrake.math import RigidTransform
-from pydrake.multibody.plant import CoulombFriction, MultibodyPlantConfig
+from pydrake.multibody.plant import CoulombFriction
 from scipy.optimize import brentq
 
 # The wall: a box behind its surface, thick along x, tall across the arm's plane, m.
@@ -51,12 +52,6 @@ CALIBRATION_FORCE_N = 56.0
 
 POINT = "point"
 HYDROELASTIC = "hydroelastic"
-
-
-def plant_config(time_step_s: float, contact_model: str) -> MultibodyPlantConfig:
-    """The discrete plant: point contact or hydroelastic, the lagged approximation."""
-    model = "point" if contact_model == POINT else "hydroelastic_with_fallback"
-    return MultibodyPlantConfig(time_step=time_step_s, contact_model=model, discrete_contact_approximation="lagged")
 
 
 def _frictionless(props: ProximityProperties, point_stiffness_n_per_m) -> ProximityProperties:

@@ -1,0 +1,44 @@
+"""The minimum_impedance task's section of a scenario (`minimum_impedance:`, seed 001): its
+fields with their units, and the checks the types alone do not make."""
+
+import dataclasses
+import typing
+
+from tactile_drake.core.scenario import Scenario, check_lengths, check_one_of, check_positive
+
+
+@dataclasses.dataclass
+class MinimumImpedanceSpec:
+    # sinusoid (seed 001 Fig. 3a) | quadrant (Fig. 3b) | probing (Figs. 5-6: down, up, step out).
+    experiment: str = "sinusoid"
+    # minimum_impedance (eq. 3.6) | inverse_dynamics (Drake's InverseDynamicsController on the
+    # exact model) | joint_pd (joint PD with gravity compensation on the identified model).
+    controller: str = "minimum_impedance"
+    # The impedance's stiffness K and damping B (diagonal), N/m and N s/m.
+    stiffness_n_per_m: float = 5.0
+    damping_n_s_per_m: float = 1.5
+    # Whether the law feeds the target's acceleration forward (H J^-1 Xdd_o; eq. 3.3 has none).
+    acceleration_feedforward: bool = True
+    # The friction feed-forward's rates: desired (J^-1 Xd_o) | measured (the encoders') | none.
+    friction_feedforward: str = "desired"
+    # The controller's model: identified (noise-free recordings) | identified_noisy | true.
+    model: str = "identified"
+    # The inverse_dynamics controller's natural frequency (critically damped), rad/s.
+    natural_frequency_rad_per_s: float = 20.0
+    # The joint_pd controller's gains per controlled joint (yaw, pitch, elbow), N m/rad, N m s/rad.
+    joint_pd_stiffness_nm_per_rad: typing.List[float] = dataclasses.field(default_factory=lambda: [300.0, 300.0, 100.0])
+    joint_pd_damping_nm_s_per_rad: typing.List[float] = dataclasses.field(default_factory=lambda: [30.0, 30.0, 10.0])
+    # The probing's descent (and ascent) time, s: its peak speed is 1.875 x 0.10 m / down_s.
+    probe_down_s: float = 1.0
+    # The plant's Coulomb friction with stiction (the seed's S); false leaves viscous only.
+    stiction: bool = True
+
+
+def check_minimum_impedance_spec(spec: MinimumImpedanceSpec, scenario: Scenario, num_joints: int) -> None:
+    """What the types alone do not check of the minimum_impedance section; ScenarioError naming the key."""
+    check_one_of(spec.experiment, "minimum_impedance.experiment", ("sinusoid", "quadrant", "probing"))
+    check_one_of(spec.controller, "minimum_impedance.controller", ("minimum_impedance", "inverse_dynamics", "joint_pd"))
+    check_one_of(spec.friction_feedforward, "minimum_impedance.friction_feedforward", ("desired", "measured", "none"))
+    check_one_of(spec.model, "minimum_impedance.model", ("identified", "identified_noisy", "true"))
+    check_positive(spec, "minimum_impedance", ("stiffness_n_per_m", "damping_n_s_per_m", "natural_frequency_rad_per_s", "probe_down_s"))
+    check_lengths(spec, "minimum_impedance", ("joint_pd_stiffness_nm_per_rad", "joint_pd_damping_nm_s_per_rad"), 3)
