@@ -53,6 +53,7 @@ PARAMS = ContourTrackerParams(
     force_setpoint_n=2.0,
     nominal_stiffness_nm_per_rad=NOMINAL,
     probe_joint=3,  # the elbow of the hand-built arm below
+    fault_stiffness_ratio=0.1,
 )
 T = 0.001
 

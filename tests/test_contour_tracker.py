@@ -26,6 +26,7 @@ def run_tracker(duration_s, contact=0.0, external=(0.0, 0.0, 0.0, 0.0), estimate
         force_setpoint_n=2.0,
         nominal_stiffness_nm_per_rad=np.array([60.0, 60.0, 30.0, 30.0]),
         probe_joint=TSETSERUKOU.pressing_joint,
+        fault_stiffness_ratio=TSETSERUKOU.default_gains.safe_stop_stiffness_ratio,
     )
     builder = DiagramBuilder()
     tracker = builder.AddSystem(ContourTracker(ArmModel("tsetserukou"), START, params))
@@ -132,5 +133,6 @@ def test_the_system_keeps_every_field_of_the_stage_machines_state():
         target_rad=TARGET, moving_joints=np.array([1.0, 0.0, 0.0, 1.0]), speed_rad_per_s=0.3,
         approach_speed_rad_per_s=0.1, force_setpoint_n=2.0, nominal_stiffness_nm_per_rad=np.array([60.0, 60.0, 30.0, 30.0]),
         probe_joint=TSETSERUKOU.pressing_joint,
+        fault_stiffness_ratio=TSETSERUKOU.default_gains.safe_stop_stiffness_ratio,
     ))
     assert {field.name for field in dataclasses.fields(TrackerState)} <= set(tracker._blocks)

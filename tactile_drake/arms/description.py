@@ -41,6 +41,10 @@ class MotorLoopGains:
     motor_damping_nm_s_per_rad: np.ndarray
     force_gain_rad_per_nm_s: float = 0.3  # reference rate per newton-metre of torque error
     max_press_rate_rad_per_s: float = 0.2
+    # The safe stop, once the fault monitor has seen a sensor fail (or a contact passed the safety
+    # limit): the motors held by this share of the loop's stiffness, its damping kept, so that
+    # the arm gives way (and, in the joint impedance, this share of its stiffness).
+    safe_stop_stiffness_ratio: float = 0.1
 
 
 @dataclasses.dataclass(frozen=True)

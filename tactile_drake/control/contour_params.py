@@ -6,7 +6,6 @@ import dataclasses
 
 import numpy as np
 
-from tactile_drake.control.motor_loops import FAULT_STIFFNESS_RATIO
 
 
 @dataclasses.dataclass(frozen=True)
@@ -20,6 +19,10 @@ class ContourTrackerParams:
     force_setpoint_n: float  # |F| held while following the outline
     nominal_stiffness_nm_per_rad: np.ndarray  # joint impedance before and against safe objects
     probe_joint: int  # the joint that probes: the arm's pressing joint (the elbow, `ArmDescription`)
+    # In the fault stage (the safety limit, or the fault monitor's flag) the arm holds where it is
+    # with this share of the nominal joint stiffness: it gives way, and pushes nothing further
+    # (the arm's `MotorLoopGains.safe_stop_stiffness_ratio`, as its motor loops' own).
+    fault_stiffness_ratio: float
     start_s: float = 0.1  # hold still this long first (the observers tare)
     start_ramp_s: float = 0.5  # then ease the free motion's speed in over this long
     probe_speed_rad_per_s: float = np.radians(3.0)  # the stiffness probe's elbow speed (seed Fig. 3)
@@ -75,10 +78,6 @@ class ContourTrackerParams:
     upper_arm_torque_ratio: float = 0.05
     safety_torque_nm: float = 2.5  # a larger external torque at any joint stops the arm (fault) ...
     safety_time_s: float = 0.02  # ... when it lasts this long (an impact's spike does not)
-    # In the fault stage (the safety limit, or the fault monitor's flag) the arm holds where it is
-    # with this share of the nominal joint stiffness: it gives way, and pushes nothing further
-    # (the safe stop's share, as the motor loops' own).
-    fault_stiffness_ratio: float = FAULT_STIFFNESS_RATIO
     target_tolerance_rad: float = 0.01  # desired and measured angles this near the target: reached
     # Following ends in led_away where the desired angles have come this much further from the
     # target (joint-space norm) than the nearest they came while following: the outline leads

@@ -5,10 +5,6 @@ force loop that moves a pressing joint's reference (their gains: `MotorLoopGains
 
 import numpy as np
 
-# The safe stop's motor loop, once the fault monitor has seen a sensor fail: this share of the
-# loop's stiffness (its damping kept), so that the arm gives way.
-FAULT_STIFFNESS_RATIO = 0.1
-
 
 def motor_pd_torque_nm(reference, angle, rate, stiffness, damping, feedforward):
     """The motor position loop: K (ref - theta_m) - D omega_m + feed-forward."""

@@ -5,7 +5,7 @@ import numpy as np
 from tactile_drake.arms.description import MotorLoopGains
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.control.motor_loop_controller import MotorLoopController
-from tactile_drake.control.motor_loops import FAULT_STIFFNESS_RATIO, press_reference_rate
+from tactile_drake.control.motor_loops import press_reference_rate
 
 APPROACH, PRESS, FAULT = 0, 1, 2
 STAGE_NAMES = ("approach", "press", "fault")
@@ -24,7 +24,7 @@ class PressController(MotorLoopController):
     elbow along the forearm, a commanded value). The motor loops add the model gravity torque as
     feed-forward. It sees encoder angles and the observer's estimates only. When the fault
     monitor's flag rises it stops (stage fault): the motors held where they are then, the loop's
-    stiffness cut to FAULT_STIFFNESS_RATIO of its own (`safe_hold_torque_nm`).
+    stiffness cut to its gains' safe_stop_stiffness_ratio of its own (`safe_hold_torque_nm`).
 
     Input ports:
         motor_angles_rad, motor_velocities_rad_per_s: from the encoders.
@@ -96,7 +96,7 @@ class PressController(MotorLoopController):
         angles = self._angles_port.Eval(context)
         if stage == FAULT or self._fault_port.Eval(context)[0]:
             hold = reference if stage == FAULT else angles
-            stiffness = FAULT_STIFFNESS_RATIO * self._gains.motor_stiffness_nm_per_rad
+            stiffness = self._gains.safe_stop_stiffness_ratio * self._gains.motor_stiffness_nm_per_rad
             command = self._safe_hold_command(context, hold, angles, stiffness, self._gravity_port.Eval(context))
             self._write_blocks(discrete_state, {"reference": hold, "stage": FAULT, "command": command})
             return

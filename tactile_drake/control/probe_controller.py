@@ -9,7 +9,7 @@ from tactile_drake.arms.description import MotorLoopGains
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.control.contour_following import along_surface_rate, contact_normal_in_joint_space
 from tactile_drake.control.motor_loop_controller import MotorLoopController
-from tactile_drake.control.motor_loops import FAULT_STIFFNESS_RATIO, press_reference_rate
+from tactile_drake.control.motor_loops import press_reference_rate
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.contact_estimation import ESTIMATE, ESTIMATE_FIELDS
 
@@ -47,7 +47,7 @@ class ProbeController(MotorLoopController):
     external torque of any joint passes a safety limit; then holds them. The motor loops add the
     model gravity torque as feed-forward. When the fault monitor's flag rises it stops (phase
     fault): the motors held where they are then, the loop's stiffness cut to
-    FAULT_STIFFNESS_RATIO of its own (`safe_hold_torque_nm`).
+    its gains' safe_stop_stiffness_ratio of its own (`safe_hold_torque_nm`).
 
     Input ports:
         motor_angles_rad, motor_velocities_rad_per_s: from the encoders.
@@ -180,6 +180,6 @@ class ProbeController(MotorLoopController):
         """The motors held where they were at the first faulty tick, softly (`safe_hold_torque_nm`)."""
         angles = self._angles_port.Eval(context)
         hold = x["reference"] if phase == FAULT else angles
-        stiffness = FAULT_STIFFNESS_RATIO * self._gains.motor_stiffness_nm_per_rad
+        stiffness = self._gains.safe_stop_stiffness_ratio * self._gains.motor_stiffness_nm_per_rad
         command = self._safe_hold_command(context, hold, angles, stiffness, self._gravity_port.Eval(context))
         self._write_blocks(discrete_state, {"reference": hold, "phase": float(FAULT), "command": command, "steady": 0.0, "band_since": -1.0})

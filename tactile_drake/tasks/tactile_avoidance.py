@@ -95,6 +95,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         nominal_stiffness_nm_per_rad=np.asarray(avoidance.stiffness_nm_per_rad, dtype=float),
         probe_speed_rad_per_s=np.radians(avoidance.probe_speed_deg_per_s),
         probe_joint=arm.description.pressing_joint,
+        fault_stiffness_ratio=arm.description.default_gains.safe_stop_stiffness_ratio,
     )
     estimator = builder.AddNamedSystem(
         "contact_estimator",
