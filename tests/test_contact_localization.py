@@ -348,3 +348,37 @@ def test_torque_increments_drop_the_offsets_and_keep_the_ratios():
     assert increment[0] == pytest.approx(1.2, rel=2e-3)
     assert torque_increment_nm(tau[:2], theta[:2], 0.02) is None
     assert torque_increment_nm(tau, np.zeros_like(theta), 0.02) is None
+
+
+@pytest.mark.parametrize("gap_force_n, kept", [(1.5, True), (0.0, False)])
+def test_locator_keeps_its_lines_between_steady_spells_while_the_contact_lasts(model, gap_force_n, kept):
+    """A soft object's force dips out of the steady band and back as the arm moves along it: the
+    tracker's `following` (the locator's `contact`) drops for 50 ms at 1.5 N. The lines of the
+    first spell are kept for the next (each spell alone turns the forearm less than the lines
+    of one point span); where the force is gone in the gap, the contact ended: they are cleared.
+    (Before, any drop of `following` cleared them: a box at 0.34 k_r was followed over 9 degrees
+    with no point made.)"""
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource
+    from pydrake.trajectories import PiecewisePolynomial
+
+    from tactile_drake.perception.line_contact_locator import LineContactLocator
+
+    start, end = np.radians([30.0, 0.0, 0.0, 30.0]), np.radians([30.0, 0.0, 0.0, 30.0]) + [0.0, 0.0, 0.0, 0.5]
+    builder = DiagramBuilder()
+    locator = builder.AddSystem(LineContactLocator(model))
+    angles = PiecewisePolynomial.FirstOrderHold([0.0, 1.0], np.column_stack([start, end]))
+    builder.Connect(builder.AddSystem(TrajectorySource(angles)).get_output_port(), locator.GetInputPort("link_angles_rad"))
+    times = [0.0, 0.2, 0.3, 0.35, 1.0]
+
+    def steps(values):
+        return builder.AddSystem(TrajectorySource(PiecewisePolynomial.ZeroOrderHold(times, np.array([values])))).get_output_port()
+
+    builder.Connect(steps([0.0, 2.0, gap_force_n, 2.0, 2.0]), locator.GetInputPort("contact_force_n"))
+    builder.Connect(steps([0.0, 1.0, 0.0, 1.0, 1.0]), locator.GetInputPort("contact"))
+    builder.Connect(builder.AddSystem(ConstantVectorSource([0.0, 0.0, 1.0])).get_output_port(), locator.GetInputPort("push_direction"))
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(0.345)
+    lines = locator.GetMyContextFromRoot(simulator.get_context()).get_abstract_state(0).get_value()["lines"]
+    assert (len(lines) > 0) == kept

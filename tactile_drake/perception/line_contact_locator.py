@@ -40,7 +40,8 @@ class LineContactLocator(LeafSystem):
     Input ports:
         link_angles_rad: the observer's link-angle estimate.
         contact: 1 while the arm moves along an object in contact (the controller's slide phase
-            with the observer's contact flag); lines are collected only then.
+            with the observer's contact flag); lines are collected only then, and kept between
+            such spells while `contact_force_n` stays positive (cleared where it is unconnected).
         push_direction: the direction of the contact force on the arm (the contact estimator's).
         indentation_m (optional, unconnected means 0): how far the surface is pressed in.
         contact_distance_m (optional, unconnected means on the side): the contact's distance
@@ -94,7 +95,12 @@ class LineContactLocator(LeafSystem):
         axis = (tip - elbow) / np.linalg.norm(tip - elbow)
         _track_touch(memory, np.concatenate([[1.0, context.get_time()], elbow, axis, [force]]), sliding)
         if not sliding:
-            memory["lines"] = []
+            # Lines are added only while sliding at a steady force, but kept while the contact
+            # lasts (its force, where the port is connected): a soft object's force dips out of
+            # the steady band and back as the arm moves along it, and lines of two steady spells
+            # are as good a pair as any (the window takes those within its turn only).
+            if force <= 0.0 or not self._force_port.HasValue(context):
+                memory["lines"] = []
             state.get_mutable_abstract_state(0).set_value(memory)
             return
         push = self._push_port.Eval(context)
