@@ -119,3 +119,75 @@ def test_the_bench_calibration_curve_takes_out_the_non_linearity(joint):
     reading[joint] = readings[150]
     system.get_input_port().FixValue(context, reading)
     assert system.get_output_port().Eval(context)[joint] == pytest.approx(calibrated[150], abs=1e-12)
+
+
+def _elastic_arm():
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from tactile_drake.arms.elastic import elastic_arm
+    from tactile_drake.arms.parse import add_arm
+
+    plant = MultibodyPlant(0.0)
+    instance = add_arm(plant)
+    plant.Finalize()
+    return plant, elastic_arm(plant, instance)
+
+
+def _sensor_cases(arm, model, rng):
+    """(plant states, noise samples): random states and noise; loads at and about the rails
+    (+/- FS, by the springs' deflection at rest); and, with quantisation, pre-quantisation values
+    a hair from the midpoints between codes and from the codes themselves."""
+    from tactile_drake.hardware.sensor_model import nonlinearity_nm
+    from tactile_drake.hardware.torque_sensor import spring_torque_nm
+
+    nx, n = arm.num_positions + arm.num_velocities, arm.num_joints
+    fs, k = model.full_scale_nm, arm.params.spring_stiffness_nm_per_rad
+    states = [rng.standard_normal(nx) * scale for scale in (1e-3, 1e-2, 0.1, 1.0) for _ in range(200)]
+    for factor in (1.0, -1.0, 1.0 - 1e-9, -1.0 + 1e-9, 1.0 + 1e-9, 1.02, -1.5, 0.999, 3.0):
+        x = np.zeros(nx)
+        x[arm.motor_q] = factor * fs / k
+        states.append(x)
+    noises = [rng.standard_normal(n) for _ in states]
+    resolution = model.resolution_nm()
+    if (resolution > 0).all():
+        for offset in (0.5, 0.5 - 1e-9, 0.5 + 1e-9, 0.5 - 1e-6, 1e-9, -1e-9):
+            for x in states[:200:10]:
+                load = np.clip(spring_torque_nm(arm, x), -fs, fs) if model.saturate else spring_torque_nm(arm, x)
+                clean = load + nonlinearity_nm(load, fs, model.nonlinearity_fraction)
+                target = (np.round(clean / resolution) + offset) * resolution
+                states.append(x)
+                noises.append((target - clean) / (model.noise_fraction * fs))
+    return states, noises
+
+
+@pytest.mark.parametrize(
+    "options",
+    [{}, {"quantization_bits": 0}, {"saturate": False}, {"quantization_bits": 16, "nonlinearity_fraction": 0.0}],
+    ids=["shipped", "unquantised", "unsaturated", "16_bit_linear"],
+)
+def test_the_torque_sensor_s_drake_systems_give_the_plain_math(options):
+    """The torque_sensor Diagram (MatrixGains and a SymbolicVectorSystem, evaluated in C++)
+    against `spring_torque_nm` and `sensor_reading_nm` on the same states and noise samples: the
+    spring torque and the reading within 1e-12 N m, and the same ADC code for every reading,
+    at the rails and a hair from a code's edge too."""
+    from tactile_drake.hardware.torque_sensor import spring_torque_nm, torque_sensor
+
+    _, arm = _elastic_arm()
+    model = TorqueSensorModel(full_scale_nm=arm.params.sensor_full_scale_nm, **options)
+    sensor = torque_sensor(arm, model)
+    assert sensor.get_name() == "torque_sensor"
+    assert [sensor.get_input_port(i).get_name() for i in range(sensor.num_input_ports())] == ["plant_state", "noise"]
+    assert [sensor.get_output_port(i).get_name() for i in range(sensor.num_output_ports())] == ["measured_torque_nm", "spring_torque_nm"]
+    context = sensor.CreateDefaultContext()
+    resolution = model.resolution_nm()
+    states, noises = _sensor_cases(arm, model, np.random.default_rng(7))
+    for x, noise in zip(states, noises):
+        sensor.GetInputPort("plant_state").FixValue(context, x)
+        sensor.GetInputPort("noise").FixValue(context, noise)
+        spring = spring_torque_nm(arm, x)
+        expected = sensor_reading_nm(model, spring, noise)
+        reading = sensor.GetOutputPort("measured_torque_nm").Eval(context)
+        np.testing.assert_allclose(sensor.GetOutputPort("spring_torque_nm").Eval(context), spring, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(reading, expected, rtol=0, atol=1e-12)
+        if (resolution > 0).all():
+            np.testing.assert_array_equal(np.round(reading / resolution), np.round(expected / resolution))

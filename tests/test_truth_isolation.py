@@ -86,6 +86,8 @@ PERCEPTION_AND_CONTROL = ("tactile_drake.perception", "tactile_drake.control")
 DRAKE_CONTROLLERS = ("pydrake.systems.controllers",)
 # The sensors, encoders, drives and fault injection: they may read the plant (they are what
 # measures it); what they output is what a real arm's electronics give, so a trace stops there.
+# Those made of Drake's systems (the torque sensors, the drives) are HardwareDiagrams, a class
+# of this package, so that a trace stops at them too rather than going on through their gains.
 HARDWARE = ("tactile_drake.hardware",)
 WORLD = "tactile_drake.world"
 # World systems that may feed perception or control, class name -> why. None: tactile_drake/world
@@ -605,5 +607,5 @@ def test_the_fault_monitor_reads_what_a_controller_has(name):
     assert isinstance(writers["motor_angles_rad"], SensorFaults) and isinstance(writers["measured_torque_nm"], SensorFaults)
     assert writers["motor_torque_command_nm"].get_name().endswith("controller")
     (faults,) = [s for s in station.diagram.GetSystems() if isinstance(s, SensorFaults)]
-    assert {type(w).__name__ for w in writers_to(station.diagram, faults).values()} == {"TorqueSensor", "Encoders"}
+    assert {w.get_name() for w in writers_to(station.diagram, faults).values()} == {"torque_sensor", "encoders"}
     assert truth_leaks(station) == []

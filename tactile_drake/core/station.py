@@ -20,7 +20,8 @@ from tactile_drake.hardware.elastic_joint_encoders import Encoders
 from tactile_drake.hardware.motor_drive import MotorDrive
 from tactile_drake.hardware.sensor_fault_injector import SensorFaults
 from tactile_drake.hardware.sensor_model import TorqueSensorModel, calibration_curve
-from tactile_drake.hardware.torque_sensor import TorqueSensor, spring_force_matrix
+from tactile_drake.hardware.hardware_diagram import HardwareDiagram
+from tactile_drake.hardware.torque_sensor import spring_force_matrix, torque_sensor
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.fault_monitor import FaultMonitor, fault_detection_params
 from tactile_drake.perception.gravity_observer import GravityObserver
@@ -70,7 +71,7 @@ class ArmParts:
     scene_graph: object  # SceneGraph
     arm: ElasticArm
     objects: list  # of PlacedObject
-    sensor: TorqueSensor
+    sensor: HardwareDiagram  # torque_sensor: measured_torque_nm, spring_torque_nm
     encoders: Encoders
     drive: MotorDrive
     truth: ContactTruth  # the plant's contact results, for the logs and scores only
@@ -104,7 +105,7 @@ def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmPar
         quantization_bits=sensor_spec.quantization_bits,
         saturate=sensor_spec.saturate,
     )
-    sensor = builder.AddNamedSystem("torque_sensor", TorqueSensor(arm, sensor_model))
+    sensor = builder.AddSystem(torque_sensor(arm, sensor_model))
     noise = builder.AddNamedSystem(
         "sensor_noise",
         RandomSource(RandomDistribution.kGaussian, arm.num_joints, sensor_spec.period_s),
@@ -119,8 +120,8 @@ def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmPar
     builder.Connect(noise.get_output_port(0), sensor.GetInputPort("noise"))
     builder.Connect(state, encoders.GetInputPort("plant_state"))
     builder.Connect(state, drive.GetInputPort("plant_state"))
-    # The spring members couple each motor to its link: linear in the state, so a C++ MatrixGain
-    # (evaluated at every plant step) rather than the sensor's Python.
+    # The spring members couple each motor to its link: linear in the state, a C++ MatrixGain
+    # evaluated at every plant step.
     springs = builder.AddNamedSystem("spring_members", MatrixGain(spring_force_matrix(arm)))
     builder.Connect(state, springs.get_input_port())
     builder.Connect(springs.get_output_port(), forces.get_input_port(0))
@@ -132,7 +133,7 @@ def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmPar
     return ArmParts(plant, scene_graph, arm, objects, sensor, encoders, drive, truth, ArmModel(arm.name), readings, sensor_model)
 
 
-def add_sensor_faults(builder, scenario: Scenario, sensor: TorqueSensor, encoders: Encoders, sensor_model: TorqueSensorModel) -> SensorReadings:
+def add_sensor_faults(builder, scenario: Scenario, sensor: HardwareDiagram, encoders: Encoders, sensor_model: TorqueSensorModel) -> SensorReadings:
     """The scenario's sensor faults (a SensorFaults block after the sensors), or, with none,
     the sensors' own ports: a run without faults has the diagram it always had."""
     names = ("measured_torque_nm", "motor_angles_rad", "motor_velocities_rad_per_s")

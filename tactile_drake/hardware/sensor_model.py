@@ -15,6 +15,7 @@ output) ends, so the reading stays at f(+/-FS).
 import dataclasses
 
 import numpy as np
+from pydrake import symbolic
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,6 +62,36 @@ def sensor_reading_nm(model: TorqueSensorModel, torque_nm, standard_normal):
         + model.noise_fraction * fs * np.asarray(standard_normal)
     )
     return quantize(reading, model.resolution_nm())
+
+
+def sensor_reading_expressions(model: TorqueSensorModel, torque, standard_normal) -> list:
+    """`sensor_reading_nm` as symbolic expressions (pydrake.symbolic), one per joint, of the
+    symbols `torque` (N m) and `standard_normal`: the same operations on the same constants, for
+    a SymbolicVectorSystem (`torque_sensor.torque_sensor`) to evaluate in C++. Drake orders a
+    sum's terms its own way, so a reading may differ from `sensor_reading_nm`'s in its last bit
+    before quantisation; the rounding is numpy's, ties to even."""
+    fs_all = np.asarray(model.full_scale_nm, dtype=float)
+    sigma_all = model.noise_fraction * fs_all
+    resolution_all = model.resolution_nm()
+    readings = []
+    for tau, n, fs, sigma, resolution in zip(torque, standard_normal, fs_all, sigma_all, resolution_all):
+        fs, sigma, resolution = float(fs), float(sigma), float(resolution)
+        load = symbolic.min(symbolic.max(tau, -fs), fs) if model.saturate else symbolic.Expression(tau)
+        x = load / fs  # nonlinearity_nm's arithmetic, without numpy's arrays of objects
+        deviation = (3.5 * model.nonlinearity_fraction * fs) * (x**5 - (5.0 / 7.0) * x**3)
+        reading = load + deviation + sigma * n
+        readings.append(round_half_even(reading / resolution) * resolution if resolution > 0 else reading)
+    return readings
+
+
+def round_half_even(y):
+    """numpy.round of a symbolic expression, bit for bit: the nearest integer, a tie to the even
+    one. floor(y + 0.5) would round ties up, and just below a half it would round y + 0.5 up
+    before the floor; y - floor(y) is exact, so the comparisons with 0.5 are too."""
+    r = symbolic.floor(y)
+    fraction = y - r
+    odd = r - 2.0 * symbolic.floor(r / 2.0)
+    return symbolic.if_then_else(fraction > 0.5, r + 1.0, symbolic.if_then_else(fraction < 0.5, r, r + odd))
 
 
 @dataclasses.dataclass(frozen=True)

@@ -1,10 +1,13 @@
 """The torque sensor's spring member between each motor and its link, and its reading."""
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
+from pydrake.symbolic import MakeVectorVariable
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import MatrixGain, Multiplexer, SymbolicVectorSystem
 
 from tactile_drake.arms.elastic import ElasticArm
-from tactile_drake.hardware.sensor_model import TorqueSensorModel, sensor_reading_nm
+from tactile_drake.hardware.hardware_diagram import HardwareDiagram, hardware_diagram
+from tactile_drake.hardware.sensor_model import TorqueSensorModel, sensor_reading_expressions
 
 
 def spring_torque_nm(arm: ElasticArm, x) -> np.ndarray:
@@ -14,6 +17,24 @@ def spring_torque_nm(arm: ElasticArm, x) -> np.ndarray:
     return p.spring_stiffness_nm_per_rad * (q[arm.motor_q] - q[arm.link_q]) + (
         p.spring_damping_nm_s_per_rad * (v[arm.motor_v] - v[arm.link_v])
     )
+
+
+def spring_deflection_matrix(arm: ElasticArm) -> np.ndarray:
+    """D with D x = [theta_m - theta_l; omega_m - omega_l], the spring members' deflections and
+    their rates (2n x (nq + nv)), x = [q; v]."""
+    n, nq = arm.num_joints, arm.num_positions
+    D = np.zeros((2 * n, nq + arm.num_velocities))
+    for i in range(n):
+        D[i, arm.motor_q[i]], D[i, arm.link_q[i]] = 1.0, -1.0
+        D[n + i, nq + arm.motor_v[i]], D[n + i, nq + arm.link_v[i]] = 1.0, -1.0
+    return D
+
+
+def spring_gain_matrix(arm: ElasticArm) -> np.ndarray:
+    """K = [diag(k_s) diag(d_s)] (n x 2n): tau_s = K D x (`spring_deflection_matrix`), the
+    products and the sum `spring_torque_nm`'s, to the bit."""
+    p = arm.params
+    return np.hstack([np.diag(p.spring_stiffness_nm_per_rad), np.diag(p.spring_damping_nm_s_per_rad)]).astype(float)
 
 
 def spring_force_matrix(arm: ElasticArm) -> np.ndarray:
@@ -31,42 +52,47 @@ def spring_force_matrix(arm: ElasticArm) -> np.ndarray:
     return G
 
 
-class TorqueSensor(LeafSystem):
+def sensor_reading_system(model: TorqueSensorModel) -> SymbolicVectorSystem:
+    """The readings of sensors rated `model` as a SymbolicVectorSystem (C++, no state, direct
+    feedthrough): `sensor_model.sensor_reading_expressions`, the math of `sensor_reading_nm`.
+
+    Input port (its only one): [tau_s (N m, one per joint); standard normal samples (one per
+    joint)]. Output port: the readings, N m."""
+    n = len(model.full_scale_nm)
+    torque, noise = MakeVectorVariable(n, "spring_torque_nm"), MakeVectorVariable(n, "noise")
+    return SymbolicVectorSystem(input=np.concatenate([torque, noise]), output=sensor_reading_expressions(model, torque, noise))
+
+
+def torque_sensor(arm: ElasticArm, model: TorqueSensorModel) -> HardwareDiagram:
     """The optical torque sensors of seed 000 (section II), each on a spring member between the
-    harmonic drive's output (motor side) and the link.
+    harmonic drive's output (motor side) and the link, as a Diagram of Drake's C++ systems named
+    "torque_sensor".
 
     The spring torque tau_s = k_s (theta_m - theta_l) + d_s (omega_m - omega_l) is the physics that
     couples the two sides: it drives the link by +tau_s and the motor by -tau_s (a MatrixGain of
-    `spring_force_matrix` in the station carries that). The reading is tau_s through
-    `sensor_model.sensor_reading_nm`: non-linearity, noise, saturation, quantisation.
+    `spring_force_matrix` in the station carries that). Here it is linear in the state, two
+    MatrixGains (`spring_deflection_matrix`, then `spring_gain_matrix`: `spring_torque_nm`'s
+    arithmetic); the reading is tau_s through `sensor_reading_system` (`sensor_reading_nm`:
+    non-linearity, noise, saturation, quantisation), a SymbolicVectorSystem.
 
     Input ports:
         plant_state: the plant's [q; v] (rad, rad/s).
         noise: standard normal samples, one per joint (a RandomSource fixes the sample rate).
     Output ports:
-        measured_torque_nm: the sensors' readings, one per joint.
-        spring_torque_nm: the true spring torques (ground truth, for logs and scores only).
+        measured_torque_nm: the sensors' readings, N m, one per joint.
+        spring_torque_nm: the true spring torques, N m (ground truth, for logs and scores only).
     """
-
-    def __init__(self, arm: ElasticArm, model: TorqueSensorModel):
-        super().__init__()
-        self._arm = arm
-        self._model = model
-        n = arm.num_joints
-        self._state_port = self.DeclareVectorInputPort(
-            "plant_state", arm.num_positions + arm.num_velocities
-        )
-        self._noise_port = self.DeclareVectorInputPort("noise", n)
-        self.DeclareVectorOutputPort("measured_torque_nm", n, self._calc_reading, {self._state_port.ticket(), self._noise_port.ticket()})
-        self.DeclareVectorOutputPort("spring_torque_nm", n, self._calc_spring, {self._state_port.ticket()})
-
-    def _spring(self, context):
-        return spring_torque_nm(self._arm, self._state_port.Eval(context))
-
-    def _calc_reading(self, context, output):
-        output.SetFromVector(
-            sensor_reading_nm(self._model, self._spring(context), self._noise_port.Eval(context))
-        )
-
-    def _calc_spring(self, context, output):
-        output.SetFromVector(self._spring(context))
+    n = arm.num_joints
+    builder = DiagramBuilder()
+    deflection = builder.AddNamedSystem("spring_deflection", MatrixGain(spring_deflection_matrix(arm)))
+    spring = builder.AddNamedSystem("spring_torque", MatrixGain(spring_gain_matrix(arm)))
+    inputs = builder.AddNamedSystem("torque_and_noise", Multiplexer([n, n]))
+    reading = builder.AddNamedSystem("reading", sensor_reading_system(model))
+    builder.Connect(deflection.get_output_port(), spring.get_input_port())
+    builder.Connect(spring.get_output_port(), inputs.GetInputPort("u0"))
+    builder.Connect(inputs.get_output_port(), reading.get_input_port())
+    builder.ExportInput(deflection.get_input_port(), "plant_state")
+    builder.ExportInput(inputs.GetInputPort("u1"), "noise")
+    builder.ExportOutput(reading.get_output_port(), "measured_torque_nm")
+    builder.ExportOutput(spring.get_output_port(), "spring_torque_nm")
+    return hardware_diagram(builder, "torque_sensor")
