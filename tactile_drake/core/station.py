@@ -17,7 +17,7 @@ from tactile_drake.arms.elastic import ElasticArm, elastic_arm
 from tactile_drake.arms.parse import add_arm
 from tactile_drake.core.scenario import Scenario
 from tactile_drake.hardware.elastic_joint_encoders import Encoders
-from tactile_drake.hardware.motor_drive import MotorDrive
+from tactile_drake.hardware.motor_drive import motor_drive
 from tactile_drake.hardware.sensor_fault_injector import SensorFaults
 from tactile_drake.hardware.sensor_model import TorqueSensorModel, calibration_curve
 from tactile_drake.hardware.hardware_diagram import HardwareDiagram
@@ -73,7 +73,7 @@ class ArmParts:
     objects: list  # of PlacedObject
     sensor: HardwareDiagram  # torque_sensor: measured_torque_nm, spring_torque_nm
     encoders: Encoders
-    drive: MotorDrive
+    drive: HardwareDiagram  # motor_drive: actuation, friction_generalized_force
     truth: ContactTruth  # the plant's contact results, for the logs and scores only
     model: ArmModel  # the one model of the arm that every system of the diagram evaluates
     readings: SensorReadings  # what the observers and controllers read (faults and all)
@@ -111,7 +111,7 @@ def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmPar
         RandomSource(RandomDistribution.kGaussian, arm.num_joints, sensor_spec.period_s),
     )
     encoders = builder.AddNamedSystem("encoders", Encoders(arm, sensor_spec.period_s))
-    drive = builder.AddNamedSystem("motor_drive", MotorDrive(arm))
+    drive = builder.AddSystem(motor_drive(arm))
     forces = builder.AddNamedSystem("generalized_force_sum", Adder(2, arm.num_velocities))
     truth = builder.AddNamedSystem("contact_truth", ContactTruth(plant, instance))
 
