@@ -217,6 +217,17 @@ def test_idic_run_meets_the_seed(idic_run):
     assert 0.02 < sensor_x.std() < 0.2 and np.all(log["contact_truth"][in_free, TRUTH["force_n"]] == 0)
 
 
+def test_the_logged_wrist_force_is_the_one_the_controller_read(idic_run):
+    """The log's force_S_n is what the controller's last sample read (a hold sampled with it): in
+    the plane, as large as the force that sample used (its diagnostics, in the world frame),
+    where the sensor's port itself, which the plant moves on 100 times a period, would be up to
+    the impact's force off. The first row, before any sample, is zero."""
+    log = idic_run.log
+    force_S, force_W = log["force_S_n"][1:], log["diagnostics"][1:, DIAGNOSTICS["force_W_n"]]
+    np.testing.assert_allclose(np.linalg.norm(force_S[:, :2], axis=1), np.linalg.norm(force_W, axis=1), rtol=1e-9, atol=1e-9)
+    assert not log["force_S_n"][0].any()
+
+
 def test_w_identity_null_motion_jumps_at_impact(idic_run, identity_run):
     """W = H: x_N's error barely moves at impact; W = I (eq. 23, full Lambda_E): the impact force
     reaches the null motion through Lambda_E's coupling, a jump many times larger."""

@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from pydrake.systems.framework import LeafSystem
+from pydrake.systems.primitives import LogVectorOutput
 
 from tactile_drake.arms.tsetserukou import TSETSERUKOU_JOINTS
 from tactile_drake.hardware.sensor_model import (
@@ -191,3 +193,65 @@ def test_the_torque_sensor_s_drake_systems_give_the_plain_math(options):
         np.testing.assert_allclose(reading, expected, rtol=0, atol=1e-12)
         if (resolution > 0).all():
             np.testing.assert_array_equal(np.round(reading / resolution), np.round(expected / resolution))
+
+
+class _Reader(LeafSystem):
+    """Keeps, at each of its periodic discrete updates, the value its input has then: what an
+    observer reads."""
+
+    def __init__(self, size: int, period_s: float):
+        super().__init__()
+        self.samples = []
+        self._input = self.DeclareVectorInputPort("u", size)
+        self.DeclareDiscreteState(1)
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._read)
+
+    def _read(self, context, discrete_state):
+        self.samples.append((context.get_time(), self._input.Eval(context).copy()))
+
+
+@pytest.mark.parametrize("case", ["shipped", "with_a_fault", "plant_stepped_in_discrete_updates"])
+def test_the_logged_reading_is_the_one_the_observers_read(case):
+    """The log's torque reading at t_k+1 is the one that the discrete updates at t_k read (an
+    observer stand-in keeps what it reads), in the shipped configuration (the plant steps in the
+    unrestricted updates: the logger is given the reading the observers computed), with a fault
+    whose reading moves with the time (a per-sample noise) and with the plant stepping in the
+    discrete updates (both through the station's hold). The arm, commanded nothing, sags on its
+    springs, so every sample differs."""
+    from pydrake.common import RandomGenerator
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.primitives import ConstantVectorSource
+
+    from tactile_drake.base.paths import examples_dir
+    from tactile_drake.core.scenario import FaultSpec
+    from tactile_drake.core.station import log_common, start_elastic_task
+    from tactile_drake.tasks.scenario_file import load_scenario
+
+    scenario = load_scenario(examples_dir() / "scenarios" / "press_sponge.yaml")
+    if case == "with_a_fault":
+        scenario.faults = [FaultSpec(kind="noise", joint=3, start_s=0.005, noise_factor=20.0)]
+    if case == "plant_stepped_in_discrete_updates":
+        scenario = scenario.with_plant_config(use_sampled_output_ports=False)
+    start = start_elastic_task(scenario)
+    builder, parts, period = start.builder, start.parts, scenario.sensor.period_s
+    n = parts.arm.num_joints
+    command = builder.AddNamedSystem("no_command", ConstantVectorSource(np.zeros(n)))
+    builder.Connect(command.get_output_port(), parts.drive.GetInputPort("motor_torque_command_nm"))
+    reader = builder.AddNamedSystem("reader", _Reader(n, period))
+    builder.Connect(parts.readings.measured_torque_nm, reader.GetInputPort("u"))
+    loggers = log_common(builder, period, parts, start.gravity_observer, start.momentum_observer)
+    # The reading port logged as it is, for comparison: where the station holds it, this is not
+    # what the observers read, so the check below can fail.
+    direct = LogVectorOutput(parts.readings.measured_torque_nm, builder, period)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    diagram.SetRandomContext(context, RandomGenerator(5))
+    simulator.AdvanceTo(0.03)
+    log = loggers["measured_torque_nm"].FindLog(context)
+    times, read = zip(*reader.samples)
+    np.testing.assert_allclose(log.sample_times()[1:], np.array(times) + period, rtol=0, atol=1e-12)
+    logged = log.data().T[1:]
+    np.testing.assert_array_equal(logged, np.array(read))
+    assert len({tuple(row) for row in logged}) == len(logged)
+    assert np.array_equal(direct.FindLog(context).data().T[1:], logged) == (case == "shipped")

@@ -11,7 +11,7 @@ from pydrake.common import RandomDistribution
 from pydrake.geometry import ProximityProperties, RoleAssign
 from pydrake.multibody.plant import AddMultibodyPlant
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, RandomSource
+from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, RandomSource, ZeroOrderHold
 
 from tactile_drake.arms.elastic import ElasticArm, elastic_arm
 from tactile_drake.arms.parse import add_arm
@@ -61,6 +61,9 @@ class SensorReadings:
     measured_torque_nm: object  # OutputPort, N m
     motor_angles_rad: object  # OutputPort, rad
     motor_velocities_rad_per_s: object  # OutputPort, rad/s
+    # What the logs record of the torque readings: the reading the updates at t_k read, at
+    # t_k+1 (`logged_torque_port`).
+    logged_torque_nm: object = None  # OutputPort, N m
 
 
 @dataclasses.dataclass(frozen=True)
@@ -135,15 +138,42 @@ def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmPar
 
 def add_sensor_faults(builder, scenario: Scenario, sensor: HardwareDiagram, encoders: Encoders, sensor_model: TorqueSensorModel) -> SensorReadings:
     """The scenario's sensor faults (a SensorFaults block after the sensors), or, with none,
-    the sensors' own ports: a run without faults has the diagram it always had."""
+    the sensors' own ports: a run without faults has the diagram it always had; and the port
+    the logs read the torque readings from (`logged_torque_port`)."""
     names = ("measured_torque_nm", "motor_angles_rad", "motor_velocities_rad_per_s")
     sources = dict(zip(names, (sensor.GetOutputPort(names[0]), encoders.GetOutputPort(names[1]), encoders.GetOutputPort(names[2]))))
-    if not scenario.faults:
-        return SensorReadings(**sources)
-    faults = builder.AddNamedSystem("sensor_faults", SensorFaults(scenario.faults, sensor_model, scenario.seed, scenario.sensor.period_s))
-    for name, port in sources.items():
-        builder.Connect(port, faults.GetInputPort(name))
-    return SensorReadings(**{name: faults.GetOutputPort(name) for name in names})
+    if scenario.faults:
+        faults = builder.AddNamedSystem("sensor_faults", SensorFaults(scenario.faults, sensor_model, scenario.seed, scenario.sensor.period_s))
+        for name, port in sources.items():
+            builder.Connect(port, faults.GetInputPort(name))
+        sources = {name: faults.GetOutputPort(name) for name in names}
+    return SensorReadings(**sources, logged_torque_nm=logged_torque_port(builder, scenario, sources["measured_torque_nm"]))
+
+
+def logged_torque_port(builder, scenario: Scenario, readings):
+    """The port to log the torque `readings` (the port the observers read) from, so that the log
+    at t_k+1 holds the reading that the discrete updates at t_k read (`torque_sensor` says why):
+    `readings` itself where the plant steps in the unrestricted updates
+    (MultibodyPlantConfig.use_sampled_output_ports) and no fault is injected; else a
+    ZeroOrderHold of it, which samples it in those updates (C++, feeding the logger alone; it
+    reads zero at t = 0, before the first). With faults, the fault block's reading moves with
+    the time (a drift, and a fault's own noise and lost samples, drawn per sample), which a
+    logger's publish at t_k+1 would see a step on."""
+    if scenario.plant_config.use_sampled_output_ports and not scenario.faults:
+        return readings
+    return held_for_log(builder, "measured_torque_as_read", readings, scenario.sensor.period_s)
+
+
+def held_for_log(builder, name: str, port, period_s: float):
+    """The output of a ZeroOrderHold (C++) named `name` that samples `port` every `period_s` in
+    the discrete updates, for a logger: a log of it holds at t_k+1 the value that those updates
+    read at t_k. A log of `port` itself holds the value at the publish instead, which is another
+    where the value moves with the time or the state between the updates (the fault block's
+    reading; a sensor that the plant, stepping faster than its reader, moves on). It reads zero
+    at t = 0, before the first update."""
+    hold = builder.AddNamedSystem(name, ZeroOrderHold(period_s, port.size()))
+    builder.Connect(port, hold.get_input_port())
+    return hold.get_output_port()
 
 
 def add_fault_monitor(builder, scenario: Scenario, parts: ArmParts, motor_command) -> FaultMonitor:
@@ -203,7 +233,7 @@ def log_common(builder, period, parts: ArmParts, gravity_observer, momentum_obse
     """Loggers of the signals every task records (the readings as the controllers get them)."""
     signals = {
         "plant_state": parts.plant.get_state_output_port(),
-        "measured_torque_nm": parts.readings.measured_torque_nm,
+        "measured_torque_nm": parts.readings.logged_torque_nm,
         "spring_torque_nm": parts.sensor.GetOutputPort("spring_torque_nm"),
         "motor_angles_rad": parts.readings.motor_angles_rad,
         "external_torque_nm": gravity_observer.GetOutputPort("external_torque_nm"),

@@ -75,6 +75,22 @@ def torque_sensor(arm: ElasticArm, model: TorqueSensorModel) -> HardwareDiagram:
     arithmetic); the reading is tau_s through `sensor_reading_system` (`sensor_reading_nm`:
     non-linearity, noise, saturation, quantisation), a SymbolicVectorSystem.
 
+    What the logs record: the reading the observers and controllers used. A logger publishes at
+    the end of a step; at t_k+1 it holds the reading that the discrete updates at t_k read, as
+    the reading port gives it then. The plant's step from t_k is an unrestricted update (its
+    sampled output ports, MultibodyPlantConfig.use_sampled_output_ports, are abstract state), and
+    so is the noise source's draw at t_k; Drake does the unrestricted updates of t_k before the
+    discrete ones, so those read the stepped state with the sample drawn at t_k, and neither
+    changes before the publish at t_k+1: the logger is given the value the observers computed,
+    from the cache (one evaluation a tick). A sample-and-hold in this Diagram would log the same
+    numbers, bar the first row, and is left out; the first row, published at t = 0 before any
+    update, is the initial state's reading with the noise source's initial sample, which nothing
+    reads. Where that does not hold, the station logs a hold that the updates at t_k sample
+    (`station.logged_torque_port`): with sensor faults (the fault block's reading moves with the
+    time, which a publish sees one step on) and with use_sampled_output_ports false (the plant
+    would step in the discrete updates: they would read the state before the step, the logger
+    the one after). The observers read the reading as they always did: no sample's delay.
+
     Input ports:
         plant_state: the plant's [q; v] (rad, rad/s).
         noise: standard normal samples, one per joint (a RandomSource fixes the sample rate).

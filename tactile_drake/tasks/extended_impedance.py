@@ -48,7 +48,7 @@ from tactile_drake.control.tip_trajectory_source import TipTrajectorySource
 from tactile_drake.control.trajectories import CircleThenDwell
 from tactile_drake.core.scenario import Scenario
 from tactile_drake.core.scoring import at_first, base_summary, true_force_n
-from tactile_drake.core.station import Station, built_station, log_ports
+from tactile_drake.core.station import Station, built_station, held_for_log, log_ports
 from tactile_drake.hardware.direct_drive_encoders import JointEncoders
 from tactile_drake.hardware.force_torque_sensor import WristForceTorqueSensor
 from tactile_drake.tasks import Task
@@ -152,7 +152,9 @@ def build_extended_impedance(scenario: Scenario, meshcat=None) -> Station:
         "tip_desired": desired.GetOutputPort("tip_desired"),
         "joint_torque_nm": controller.GetOutputPort("joint_torque_nm"),
         "diagnostics": controller.GetOutputPort("diagnostics"),
-        "force_S_n": sensor.GetOutputPort("force_S_n"),
+        # What the controller read at its last update: the plant steps 100 times a control
+        # period, and the sensor's port moves with it between the controller's reads.
+        "force_S_n": held_for_log(builder, "force_S_n_as_read", sensor.GetOutputPort("force_S_n"), period),
         "contact_truth": truth.GetOutputPort("truth"),
     }, spec.log_period_s)
     return built_station(builder, scenario, plant, scene_graph, arm, [], loggers, meshcat, camera=([0.45, -0.6, 1.3], [0.45, 0.0, 0.0]))
