@@ -158,21 +158,22 @@ def _cmd_bench(args) -> int:
         return _bench_observers(args)
     if args.which == "sweep":
         return _bench_sweep(args)
-    from tactile_drake.bench.bench_tasks import MATERIALS, benchmark
+    from tactile_drake.bench import bench_tasks
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     quiet = (lambda message: print(message, file=sys.stderr)) if args.json else print
-    result = benchmark(args.repeats, tuple(args.materials or MATERIALS), args.quick, progress=quiet)
-    (out / "bench.json").write_text(json.dumps(result, indent=2) + "\n")
+    measure, file_name = (bench_tasks.ratios, "bench_ratios.json") if args.ratios_only else (bench_tasks.benchmark, "bench.json")
+    result = measure(args.repeats, tuple(args.materials or bench_tasks.MATERIALS), args.quick, progress=quiet)
+    (out / file_name).write_text(json.dumps(result, indent=2) + "\n")
     if args.json:
         print(json.dumps(result))
         return 0
-    machine = result["machine"]
-    print(f"\n{machine['cores']} cores, {machine['cpu']}, drake {machine['drake']}; median of {args.repeats}")
-    print(f"{'case':<30} {'real-time factor':>16} {'stock':>8} {'ours / stock':>13} {'simulated s':>12}")
-    for name, row in result["tasks"].items():
-        print(f"{name:<30} {row['real_time_factor']:16.2f} {row['stock_real_time_factor']:8.2f} {row['ratio_vs_stock']:13.2f} {row['simulated_s']:12.1f}")
+    _print_ratio_table(result, args.repeats)
+    if args.ratios_only:
+        _print_per_system_table(result["per_system_us"])
+        print(f"wrote {out / file_name}")
+        return 0
     floor = result["python_floor"]
     print(
         f"\nthe Python floor: an idle Python system adds {floor['per_python_system_us_per_tick']:.1f} us a tick to the stand-in's "
@@ -185,8 +186,27 @@ def _cmd_bench(args) -> int:
         f"{max(scaling['simulated_time'], key=float)} s: {scaling['simulated_time_marginal_linearity']:.2f}, "
         f"ours less the stock stand-in's {scaling['pipeline_marginal_linearity'] or float('nan'):.2f} (1 is linear)"
     )
-    print(f"wrote {out / 'bench.json'}")
+    print(f"wrote {out / file_name}")
     return 0
+
+
+def _print_ratio_table(result: dict, repeats: int) -> None:
+    machine = result["machine"]
+    print(f"\n{machine['cores']} cores, {machine['cpu']}, drake {machine['drake']}; median of {repeats}")
+    print(f"{'case':<30} {'real-time factor':>16} {'stock':>8} {'ours / stock':>13} {'simulated s':>12}")
+    for name, row in result["tasks"].items():
+        print(f"{name:<30} {row['real_time_factor']:16.2f} {row['stock_real_time_factor']:8.2f} {row['ratio_vs_stock']:13.2f} {row['simulated_s']:12.1f}")
+
+
+def _print_per_system_table(per_system_us: dict) -> None:
+    """case -> module -> µs per tick, as one table: a row per module, a column per case."""
+    cases = list(per_system_us)
+    modules = list(dict.fromkeys(m for table in per_system_us.values() for m in table))
+    width = max([len(m) for m in modules] + [40])
+    print(f"\n{'our systems, us per tick (under cProfile)':<{width}} " + " ".join(f"{c:>24}" for c in cases))
+    for module in modules:
+        cells = (per_system_us[c].get(module) for c in cases)
+        print(f"{module:<{width}} " + " ".join(f"{'-' if us is None else f'{us:.0f}':>24}" for us in cells))
 
 
 def _bench_observers(args) -> int:
@@ -261,10 +281,16 @@ def main(argv=None) -> int:
     bench.add_argument("--repeats", type=int, default=3, help="tasks: runs of each case (the median is reported)")
     bench.add_argument("--materials", nargs="+", help="tasks: the avoidance's materials (default: all five)")
     bench.add_argument("--quick", action="store_true", help="tasks, sweep: every run cut short (checks that the bench runs)")
+    bench.add_argument(
+        "--ratios-only", action="store_true",
+        help="tasks: the ratio table alone (ours against the stock stand-in, paired repeats) and our systems' costs on each arm's diagram; no scaling study, no Python floor",
+    )
     bench.add_argument("--speeds", type=float, nargs="+", default=[1, 2, 3, 4], help="observers: speed factors")
     bench.add_argument("--out", default="out/bench", help="output folder")
     bench.set_defaults(func=_cmd_bench)
     args = parser.parse_args(argv)
+    if args.command == "bench" and args.ratios_only and args.which != "tasks":
+        parser.error(f"bench {args.which}: --ratios-only is an option of bench tasks")
     try:
         return args.func(args)
     except ScenarioError as e:

@@ -57,3 +57,60 @@ def test_marginal_cost_is_the_slope_between_durations():
     # A run costing 2 s to start and 0.5 s a simulated second: 4.5, 9.5, 17, 32 s at 5, 15, 30, 60 s.
     assert marginal_cost_s_per_s([5, 15, 30, 60], [4.5, 9.5, 17.0, 32.0]) == [0.5, 0.5, 0.5]
     assert marginal_cost_s_per_s([5, 15], [4.5, 14.5]) == [1.0]
+
+
+def test_ratios_only_runs_the_ratio_table_alone(tmp_path, monkeypatch, capsys):
+    """`bench --ratios-only` measures the ratio table alone (`bench_tasks.ratios`, with the
+    options given; never the whole bench), writes bench_ratios.json and prints the ratio table
+    and the per-system table with a column per arm's case. The measures are stubbed: nothing is
+    run or timed here."""
+    import pytest
+
+    from tactile_drake import cli
+    from tactile_drake.bench import bench_tasks
+
+    result = {
+        "tasks": {"press": {"real_time_factor": 0.5, "stock_real_time_factor": 2.0, "ratio_vs_stock": 4.0, "simulated_s": 6.0}},
+        "per_system_us": {
+            "tactile_avoidance_wood": {"perception/gravity_observer": 120.0, "world/truth": 80.0},
+            "minimum_impedance": {"hardware/incremental_encoders": 30.0},
+            "extended_impedance": {"control/extended_impedance_controller": 90.0},
+        },
+        "machine": {"cores": 2, "cpu": "a CPU", "drake": "1.58.0", "python": "3.12.1"},
+    }
+    calls = []
+
+    def ratios(repeats, materials, quick, progress=print):
+        calls.append((repeats, materials, quick))
+        return result
+
+    monkeypatch.setattr(bench_tasks, "ratios", ratios)
+    monkeypatch.setattr(bench_tasks, "benchmark", lambda *args, **kwargs: pytest.fail("the whole bench ran"))
+    assert cli.main(["bench", "--ratios-only", "--repeats", "2", "--materials", "wood", "--out", str(tmp_path)]) == 0
+    assert calls == [(2, ("wood",), False)]
+    assert json.loads((tmp_path / "bench_ratios.json").read_text()) == result
+    assert not (tmp_path / "bench.json").exists()
+    printed = capsys.readouterr().out
+    assert "ours / stock" in printed and "press" in printed
+    header = next(line for line in printed.splitlines() if line.startswith("our systems, us per tick"))
+    assert header.split()[-3:] == ["tactile_avoidance_wood", "minimum_impedance", "extended_impedance"]
+    row = next(line for line in printed.splitlines() if line.startswith("hardware/incremental_encoders"))
+    assert row.split()[1:] == ["-", "30", "-"]
+    assert cli.main(["bench", "--ratios-only", "--quick", "--json", "--out", str(tmp_path)]) == 0
+    assert calls[-1] == (3, bench_tasks.MATERIALS, True)
+    assert json.loads(capsys.readouterr().out) == result
+    with pytest.raises(SystemExit):
+        cli.main(["bench", "observers", "--ratios-only"])
+    assert "--ratios-only is an option of bench tasks" in capsys.readouterr().err
+
+
+def test_bench_without_ratios_only_is_the_whole_bench(tmp_path, monkeypatch, capsys):
+    from tactile_drake import cli
+    from tactile_drake.bench import bench_tasks
+
+    calls = []
+    monkeypatch.setattr(bench_tasks, "benchmark", lambda *args, **kwargs: calls.append(args) or {"tasks": {}})
+    monkeypatch.setattr(bench_tasks, "ratios", lambda *args, **kwargs: calls.append("ratios"))
+    assert cli.main(["bench", "--json", "--repeats", "1", "--out", str(tmp_path)]) == 0
+    assert calls == [(1, bench_tasks.MATERIALS, False)]
+    assert json.loads((tmp_path / "bench.json").read_text()) == {"tasks": {}}

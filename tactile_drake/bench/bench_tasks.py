@@ -8,8 +8,9 @@ systems per tick (`per_system_us`). The scaling study times the press over 5-60 
 with 1, 5 and 20 untouched objects in the scene, 20 objects for 60 s (the load case), and the
 sponge log at three hydroelastic resolutions. The Python floor (`bench_floor`) measures what
 pydrake's dispatch of one idle Python system costs a tick, and so the least ratio to stock a
-diagram of our systems' number can reach. Nothing here is a timed test: machines are noisy, so only ratios measured side by
-side mean anything.
+diagram of our systems' number can reach. `ratios` (`bench --ratios-only`) is the ratio table
+alone, with our systems' costs on each arm's diagram. Nothing here is a timed test: machines are
+noisy, so only ratios measured side by side mean anything.
 """
 
 import copy
@@ -290,17 +291,29 @@ def machine() -> dict:
     return {"cores": os.cpu_count(), "cpu": model, "drake": importlib.metadata.version("drake"), "python": platform.python_version()}
 
 
-def benchmark(repeats: int = 3, materials=MATERIALS, quick: bool = False, progress=print) -> dict:
-    """The whole bench: every case's times against its stock stand-in, our systems' costs on the
-    main demo's diagram (the wooden log), and the scaling study."""
-    cases = benchmark_cases(materials)
+def task_table(cases: dict, repeats: int, quick: bool, progress=print):
+    """Every case against its stock stand-in (`task_benchmark`), cut short where `quick`:
+    (name -> figures, name -> the last run's (station, log))."""
     tasks, last_runs = {}, {}
     for name, scenario in cases.items():
         if quick:
             scenario.duration_s = min(scenario.duration_s, QUICK_DURATION_S)
         tasks[name], *last_runs[name] = task_benchmark(scenario, repeats)
         progress(f"{name}: real-time factor {tasks[name]['real_time_factor']:.2f}, stock {tasks[name]['stock_real_time_factor']:.2f}, ratio {tasks[name]['ratio_vs_stock']:.2f}")
-    main_name = next(n for n in cases if n.startswith("tactile_avoidance"))
+    return tasks, last_runs
+
+
+def main_case(cases: dict) -> str:
+    """The main demo's case: the first tactile avoidance (the wooden log where it is one)."""
+    return next(n for n in cases if n.startswith("tactile_avoidance"))
+
+
+def benchmark(repeats: int = 3, materials=MATERIALS, quick: bool = False, progress=print) -> dict:
+    """The whole bench: every case's times against its stock stand-in, our systems' costs on the
+    main demo's diagram (the wooden log), and the scaling study."""
+    cases = benchmark_cases(materials)
+    tasks, last_runs = task_table(cases, repeats, quick, progress)
+    main_name = main_case(cases)
     main = cases[main_name]
     systems = per_system_us(main)
     progress("per-system costs measured")
@@ -314,6 +327,29 @@ def benchmark(repeats: int = 3, materials=MATERIALS, quick: bool = False, progre
         "per_system_share_of_wall": systems["share_of_wall"],
         "ours_share_of_wall": systems["ours_share_of_wall"],
         "scaling": scaling(1, quick),
+        "machine": machine(),
+    }
+
+
+# Beside the main demo's (the elastic arm), the cases whose systems `ratios` costs: the WAM's
+# and the planar arm's.
+OTHER_ARMS_CASES = ("minimum_impedance", "extended_impedance")
+
+
+def ratios(repeats: int = 3, materials=MATERIALS, quick: bool = False, progress=print) -> dict:
+    """The per-task ratio table alone (`tactile-drake bench --ratios-only`): every case's times
+    against its stock stand-in, paired and alternated `repeats` times, and our systems' costs
+    (`per_system_us`) on each arm's diagram: the main demo's, the WAM's and the planar arm's,
+    case name -> module -> µs per tick. No scaling study, no Python floor."""
+    cases = benchmark_cases(materials)
+    tasks, _ = task_table(cases, repeats, quick, progress)
+    systems = {name: per_system_us(cases[name]) for name in (main_case(cases), *OTHER_ARMS_CASES)}
+    progress("per-system costs measured")
+    return {
+        "tasks": tasks,
+        "per_system_us": {name: s["per_tick_us"] for name, s in systems.items()},
+        "per_system_share_of_wall": {name: s["share_of_wall"] for name, s in systems.items()},
+        "ours_share_of_wall": {name: s["ours_share_of_wall"] for name, s in systems.items()},
         "machine": machine(),
     }
 
