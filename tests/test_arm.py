@@ -1,13 +1,17 @@
-"""The arm model against the seed's kinematics (eqs. 7-8), gravity (eq. 1) and stiffness."""
+"""The arm model against the seed's kinematics (eqs. 7-8), gravity (eq. 1) and stiffness, and
+the plant-to-pinocchio conversion on every arm."""
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from pydrake.multibody.plant import MultibodyPlant
 
+from tactile_drake.arms import arm_description
 from tactile_drake.arms.elastic import elastic_arm, set_arm_angles
-from tactile_drake.arms.parse import add_arm
+from tactile_drake.arms.parse import add_arm, arm_model_plant
 from tactile_drake.arms.tsetserukou import TSETSERUKOU_JOINTS, forearm_contact_stiffness_n_per_m
 from tactile_drake.perception.arm_model import ArmModel, planar_gravity_torque_nm
+from tactile_drake.perception.pinocchio_model import PinocchioArmTerms, pinocchio_model
 
 L1, L2 = 0.308, 0.241
 
@@ -110,3 +114,71 @@ def test_forearm_point_and_jacobian_by_finite_differences():
         ahead, _ = model.forearm_point_jacobian(link + step, d)
         behind, _ = model.forearm_point_jacobian(link - step, d)
         np.testing.assert_allclose((ahead - behind) / (2 * h), J[:, i], atol=1e-7)
+
+
+def _chain(plant, instance, name):
+    """The arm's joints in the order of its angles (an elastic arm's link-side joints)."""
+    return [plant.GetJointByName(joint, instance) for joint in arm_description(name).joint_names]
+
+
+def _reflected_inertia(plant, context, joint) -> float:
+    actuators = [plant.get_joint_actuator(i) for i in plant.GetJointActuatorIndices()]
+    return sum(a.calc_reflected_inertia(context) for a in actuators if a.joint().index() == joint.index())
+
+
+BODY_FRAMES = {
+    "tsetserukou": {"roll_link", "pitch_link", "upper_arm", "forearm"},
+    "wam": {"wam_link1", "wam_shoulder", "wam_upper_arm", "wam_forearm"},
+    "planar3": {"link1", "link2", "link3", "tip"},
+}
+
+
+@pytest.mark.parametrize("name", sorted(BODY_FRAMES))
+def test_every_arm_converts_to_pinocchio(name):
+    """The conversion serves any arm of the registry: the WAM (joint frames turned against their
+    bodies, a massless link), the planar arm (a tip body welded to its last link, lumped into
+    it) and the elastic arm (its motor joints and rotors left out), with rotor inertias on the
+    actuators (the armature): gravity, mass matrix, bias term and every body's pose equal the
+    plant's at random angles and rates."""
+    plant, instance = arm_model_plant(name)
+    context = plant.CreateDefaultContext()
+    joints = _chain(plant, instance, name)
+    for index in plant.GetJointActuatorIndices():
+        actuator = plant.get_joint_actuator(index)
+        actuator.SetRotorInertia(context, 1e-4 * (1 + int(index)))
+        actuator.SetGearRatio(context, 50.0)
+    model = pinocchio_model(plant, context, joints)
+    terms = PinocchioArmTerms(model, joints[-1].child_body().name(), [1.0, 0.0, 0.0])
+    data = model.createData()
+    q_index = [joint.position_start() for joint in joints]
+    v_index = [joint.velocity_start() for joint in joints]
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        q, v = rng.uniform(-np.pi, np.pi, len(joints)), rng.uniform(-2.0, 2.0, len(joints))
+        q_all, v_all = np.zeros(plant.num_positions()), np.zeros(plant.num_velocities())
+        q_all[q_index], v_all[v_index] = q, v
+        plant.SetPositions(context, q_all)
+        plant.SetVelocities(context, v_all)
+        np.testing.assert_allclose(terms.torque_nm(q), -plant.CalcGravityGeneralizedForces(context)[v_index], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(terms.mass_matrix(q), plant.CalcMassMatrix(context)[np.ix_(v_index, v_index)], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(terms.coriolis_torque_nm(q, v), plant.CalcBiasTerm(context)[v_index], rtol=0, atol=1e-12)
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacements(model, data)
+        for frame in model.frames:
+            if frame.type == pin.FrameType.BODY:
+                X_WB = plant.GetBodyByName(frame.name, instance).EvalPoseInWorld(context)
+                np.testing.assert_allclose(data.oMf[model.getFrameId(frame.name)].homogeneous, X_WB.GetAsMatrix4(), rtol=0, atol=1e-12)
+    assert {frame.name for frame in model.frames if frame.type == pin.FrameType.BODY} == BODY_FRAMES[name]
+    assert model.nq == model.nv == len(joints)
+    np.testing.assert_array_equal(model.armature, [_reflected_inertia(plant, context, joint) for joint in joints])
+
+
+def test_a_joint_before_its_parent_is_refused():
+    """The chain's joints come parent first: a joint whose parent is the child of a later joint
+    (or of a joint outside the list) is an error that names it."""
+    plant, instance = arm_model_plant("planar3")
+    joints = _chain(plant, instance, "planar3")
+    with pytest.raises(ValueError, match="j2"):
+        pinocchio_model(plant, plant.CreateDefaultContext(), [joints[1], joints[0], joints[2]])
+    with pytest.raises(ValueError, match="j3"):
+        pinocchio_model(plant, plant.CreateDefaultContext(), joints[:1] + joints[2:])
