@@ -1,16 +1,18 @@
-"""The arm model against the seed's kinematics (eqs. 7-8), gravity (eq. 1) and stiffness, and
-the plant-to-pinocchio conversion on every arm."""
+"""The arm model against the seed's kinematics (eqs. 7-8), gravity (eq. 1) and stiffness; its
+pinocchio evaluation against the Drake plant's own, and the plant-to-pinocchio conversion on
+every arm."""
 
 import numpy as np
 import pinocchio as pin
 import pytest
 from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import JacobianWrtVariable
 
 from tactile_drake.arms import arm_description
 from tactile_drake.arms.elastic import elastic_arm, set_arm_angles
 from tactile_drake.arms.parse import add_arm, arm_model_plant
 from tactile_drake.arms.tsetserukou import TSETSERUKOU_JOINTS, forearm_contact_stiffness_n_per_m
-from tactile_drake.perception.arm_model import ArmModel, planar_gravity_torque_nm
+from tactile_drake.perception.arm_model import ArmModel, apply_model_errors, planar_gravity_torque_nm
 from tactile_drake.perception.pinocchio_model import PinocchioArmTerms, pinocchio_model
 
 L1, L2 = 0.308, 0.241
@@ -114,6 +116,62 @@ def test_forearm_point_and_jacobian_by_finite_differences():
         ahead, _ = model.forearm_point_jacobian(link + step, d)
         behind, _ = model.forearm_point_jacobian(link - step, d)
         np.testing.assert_allclose((ahead - behind) / (2 * h), J[:, i], atol=1e-7)
+
+
+@pytest.mark.parametrize("mass_scale, com_offset_m", [(1.0, 0.0), (1.1, 0.01)])
+def test_pinocchio_model_matches_the_drake_plant(mass_scale, com_offset_m):
+    """At 50 random angles and rates, every method of the model evaluated through pinocchio
+    equals the Drake plant's own evaluation (`engine="drake"`, the link side of the plant with
+    its rotors) to 1e-12, exact and with an identified model's errors; the forearm's point
+    Jacobian also equals Drake's at that point directly."""
+    fast = ArmModel(mass_scale=mass_scale, com_offset_m=com_offset_m)
+    drake = ArmModel(mass_scale=mass_scale, com_offset_m=com_offset_m, engine="drake")
+    plant, instance = arm_model_plant("tsetserukou")
+    context = plant.CreateDefaultContext()
+    apply_model_errors(plant, context, instance, mass_scale, com_offset_m)
+    forearm = plant.GetBodyByName("forearm", instance)
+    rng = np.random.default_rng(7)
+    for q, v, d in zip(rng.uniform(-np.pi, np.pi, (50, 4)), rng.uniform(-2.0, 2.0, (50, 4)), rng.uniform(0.0, 0.3, 50)):
+        np.testing.assert_allclose(fast.torque_nm(q), drake.torque_nm(q), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(fast.mass_matrix(q), drake.mass_matrix(q), rtol=0, atol=1e-12)
+        np.testing.assert_array_equal(fast.mass_matrix(q), fast.mass_matrix(q).T)
+        np.testing.assert_allclose(fast.coriolis_torque_nm(q, v), drake.coriolis_torque_nm(q, v), rtol=0, atol=1e-12)
+        for ours, theirs in zip(fast.forearm_line_m(q), drake.forearm_line_m(q)):
+            np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-12)
+        for ours, theirs in zip(fast.forearm_point_jacobian(q, d), drake.forearm_point_jacobian(q, d)):
+            np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-12)
+        set_arm_angles(plant, context, drake.arm, q)
+        world = plant.world_frame()
+        J = plant.CalcJacobianTranslationalVelocity(context, JacobianWrtVariable.kV, forearm.body_frame(), [0.0, 0.0, -d], world, world)
+        np.testing.assert_allclose(fast.forearm_point_jacobian(q, d)[1], J[:, drake.arm.link_v], rtol=0, atol=1e-12)
+    exact = ArmModel()
+    assert (np.abs(fast.torque_nm(q) - exact.torque_nm(q)).max() > 1e-2) == (mass_scale != 1.0)
+
+
+def test_the_model_caches_its_results_at_the_same_angles():
+    """Results that depend on the angles alone are computed once while the angles are the same
+    (by value, even in another array), again when they change (even in place), and the caller
+    gets copies that it may change."""
+    model = ArmModel()
+    calls = []
+    terms = model._terms
+    for name in ("torque_nm", "mass_matrix", "axis_terms"):
+        method = getattr(terms, name)
+        setattr(terms, name, lambda *args, _m=method, _n=name: calls.append(_n) or _m(*args))
+    q = np.array([0.3, -0.2, 0.5, 1.0])
+    for _ in range(3):
+        model.torque_nm(q)
+        model.mass_matrix(list(q))
+        model.forearm_line_m(q.copy())
+        model.forearm_point_jacobian(q, 0.1)
+    assert calls == ["torque_nm", "mass_matrix", "axis_terms"]
+    tau = model.torque_nm(q)
+    tau[:] = 0.0
+    assert np.abs(model.torque_nm(q)).max() > 0.1
+    q[3] = 0.2
+    moved = model.torque_nm(q)
+    assert calls[-1] == "torque_nm" and len(calls) == 4
+    np.testing.assert_allclose(moved, ArmModel(engine="drake").torque_nm(q), atol=1e-12)
 
 
 def _chain(plant, instance, name):
