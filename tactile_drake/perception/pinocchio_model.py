@@ -2,13 +2,14 @@
 
 Why pinocchio: the arm model is evaluated by several perception and control systems at every
 1 ms tick (gravity torque, mass matrix, Coriolis torque, the forearm's pose and Jacobian), and
-pydrake's per-call cost (a context to set, caches to invalidate, a binding per call) is most of
-what that costs: the tick's bundle of evaluations takes about a tenth of the time through
-pinocchio's algorithms that it takes through the MultibodyPlant, the two agreeing to rounding.
-The pinocchio model is not a second model of the arm: `pinocchio_model` reads it from the Drake
-plant that the arm's model file was parsed into (joint poses, axes, the bodies' spatial inertias,
-as a context holds them, so that a model's deliberate mass and centre-of-mass errors carry over),
-so any arm of the registry converts the same way, and the Drake plant stays the one source.
+pydrake's per-call cost (a context to set, its caches to invalidate, a binding per query) is most
+of what that costs; pinocchio's algorithms on a model of the same chain take the tick's bundle in
+about a fifth of the time (`tactile-drake bench arm-model` measures both side by side), the two
+agreeing to rounding. pinocchio is a maintained library, and the model is not a second model of
+the arm: `pinocchio_model` reads it from the Drake plant that the arm's model file was parsed into
+(joint poses, axes, the bodies' spatial inertias as a context holds them, so that a model's
+deliberate mass and centre-of-mass errors carry over), so every arm of the registry converts the
+same way, and the model file stays the one source.
 
 Conventions, those of Drake: a joint k of the chain turns its child body's joint frame M about the
 axis in its parent's joint frame F by its angle q_k; pinocchio's joint k is that frame M, which
@@ -124,16 +125,19 @@ class PinocchioArmTerms:
     Nothing is cached here: each call computes at its arguments."""
 
     def __init__(self, model: pin.Model, frame: str, axis):
-        self._model = model
-        self._data = model.createData()
+        if not model.existFrame(frame):
+            raise ValueError(f"the model has no frame {frame}")
+        # A copy of the model with one frame more: the line's point 1 m along the axis.
+        self._model = pin.Model(model)
+        self._origin = model.getFrameId(frame)
+        body = model.frames[self._origin]
+        along = body.placement * pin.SE3(np.eye(3), np.asarray(axis, dtype=float))
+        self._along = self._model.addFrame(pin.Frame(f"{frame}_axis_1m", body.parentJoint, self._origin, along, pin.FrameType.OP_FRAME))
+        self._data = self._model.createData()
         # The same model without gravity, whose non-linear effects are C(q, v) v alone.
         self._no_gravity = pin.Model(model)
         self._no_gravity.gravity = pin.Motion.Zero()
         self._no_gravity_data = self._no_gravity.createData()
-        if not model.existFrame(frame):
-            raise ValueError(f"the model has no frame {frame}")
-        self._frame = model.getFrameId(frame)
-        self._axis = np.asarray(axis, dtype=float)
         # The flat index of each entry (i, j) of M in its upper triangle (CRBA fills that alone).
         n = model.nv
         self._symmetric = np.array([[min(i, j) * n + max(i, j) for j in range(n)] for i in range(n)])
@@ -154,9 +158,11 @@ class PinocchioArmTerms:
     def axis_terms(self, q):
         """The line's origin in the world (m), its axis in the world (a unit vector), the
         translational Jacobian of its origin (3 x n), and that of a point's move along the axis
-        (3 x n, per m: the body's angular velocity cross the axis)."""
-        J = pin.computeFrameJacobian(self._model, self._data, q, self._frame, pin.LOCAL_WORLD_ALIGNED)
-        X = pin.updateFramePlacement(self._model, self._data, self._frame)
-        axis = X.rotation @ self._axis
-        # omega x axis = -skew(axis) omega = skew(axis)^T omega.
-        return X.translation.copy(), axis, J[:3], pin.skew(axis).T @ J[3:]
+        (3 x n, per m): from the origin and the point 1 m along, a point's Jacobian being
+        linear in its place in the body."""
+        model, data, world = self._model, self._data, pin.LOCAL_WORLD_ALIGNED
+        pin.computeJointJacobians(model, data, q)
+        origin = pin.updateFramePlacement(model, data, self._origin).translation.copy()
+        along = pin.updateFramePlacement(model, data, self._along).translation
+        J0 = pin.getFrameJacobian(model, data, self._origin, world)[:3]
+        return origin, along - origin, J0, pin.getFrameJacobian(model, data, self._along, world)[:3] - J0
