@@ -158,6 +158,8 @@ def _cmd_bench(args) -> int:
         return _bench_observers(args)
     if args.which == "sweep":
         return _bench_sweep(args)
+    if args.which == "arm-model":
+        return _bench_arm_model(args)
     from tactile_drake.bench.bench_tasks import MATERIALS, benchmark
 
     out = Path(args.out)
@@ -204,6 +206,20 @@ def _bench_observers(args) -> int:
             f"{r['false_detections_momentum']:9d} {lat[0]:>20} {lat[1]:>9}"
         )
     print(f"wrote {write_observer_benchmark(rows, args.out)}")
+    return 0
+
+
+def _bench_arm_model(args) -> int:
+    from tactile_drake.bench.bench_arm_model import arm_model_benchmark
+
+    result = arm_model_benchmark(calls=200 if args.quick else 2000, repeats=max(args.repeats, 3))
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    print(f"one tick's arm-model evaluations of the {result['arm']} at new angles, {result['calls']} calls, {result['repeats']} repeats:")
+    for engine, least in result["us_per_bundle_min"].items():
+        print(f"{engine:>10}: {least:6.1f} us least, {result['us_per_bundle_median'][engine]:6.1f} us median")
+    print(f"largest difference between the engines' results: {result['max_difference']:.1e}")
     return 0
 
 
@@ -254,13 +270,13 @@ def main(argv=None) -> int:
     diagrams.set_defaults(func=_cmd_diagrams)
     bench = sub.add_parser("bench", help="benchmarks, measured side by side in one run")
     bench.add_argument(
-        "which", nargs="?", default="tasks", choices=["tasks", "observers", "sweep"],
-        help="tasks (default): every shipped task against the plant alone, per-system costs, scaling; observers: gravity vs momentum over arm speeds; sweep: one sweep on 1 and on 2 workers",
+        "which", nargs="?", default="tasks", choices=["tasks", "observers", "sweep", "arm-model"],
+        help="tasks (default): every shipped task against the plant alone, per-system costs, scaling; observers: gravity vs momentum over arm speeds; sweep: one sweep on 1 and on 2 workers; arm-model: one tick's arm-model evaluations through pinocchio and through Drake",
     )
-    bench.add_argument("--json", action="store_true", help="tasks, sweep: print the results as one JSON object")
-    bench.add_argument("--repeats", type=int, default=3, help="tasks: runs of each case (the median is reported)")
+    bench.add_argument("--json", action="store_true", help="tasks, sweep, arm-model: print the results as one JSON object")
+    bench.add_argument("--repeats", type=int, default=3, help="tasks: runs of each case (the median is reported); arm-model: timings of each engine (at least 3)")
     bench.add_argument("--materials", nargs="+", help="tasks: the avoidance's materials (default: all five)")
-    bench.add_argument("--quick", action="store_true", help="tasks, sweep: every run cut short (checks that the bench runs)")
+    bench.add_argument("--quick", action="store_true", help="tasks, sweep, arm-model: every run cut short (checks that the bench runs)")
     bench.add_argument("--speeds", type=float, nargs="+", default=[1, 2, 3, 4], help="observers: speed factors")
     bench.add_argument("--out", default="out/bench", help="output folder")
     bench.set_defaults(func=_cmd_bench)

@@ -1,4 +1,4 @@
-"""`tactile-drake bench` and `bench sweep` run and report every key (their figures are for the
+"""`tactile-drake bench`, `bench sweep` and `bench arm-model` run and report every key (their figures are for the
 README and the notes, never asserted: a benchmark is no timed test)."""
 
 import json
@@ -49,6 +49,19 @@ def test_bench_sweep_reports_every_key(tmp_path):
     assert set(report["wall_s"]) == set(report["cpu_share"]) == {"1", "2"} and report["ratio_2_over_1"] > 0
     assert report["tables_identical"] is True
     assert json.loads((tmp_path / "bench_sweep.json").read_text()) == report
+
+
+def test_bench_arm_model_reports_every_engine(tmp_path):
+    """The arm model's bench in its quick mode: a time per tick for each engine and their
+    results' difference (within rounding; the times are for the notes, never asserted)."""
+    result = subprocess.run(
+        [sys.executable, "-m", "tactile_drake.cli", "bench", "arm-model", "--json", "--quick"], capture_output=True, text=True, cwd=tmp_path
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    report = json.loads(result.stdout)
+    assert set(report) == {"arm", "calls", "repeats", "us_per_bundle_min", "us_per_bundle_median", "max_difference"}
+    assert set(report["us_per_bundle_min"]) == set(report["us_per_bundle_median"]) == {"pinocchio", "drake"}
+    assert min(report["us_per_bundle_min"].values()) > 0 and report["max_difference"] < 1e-12
 
 
 def test_marginal_cost_is_the_slope_between_durations():
