@@ -18,7 +18,6 @@ from pydrake.systems.primitives import ConstantVectorSource
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.contact_estimation import (
     ESTIMATE,
-    ESTIMATE_FIELDS,
     SAMPLES_ABOVE_UPPER_LEVEL,
     estimate_after_samples,
     estimate_from_samples,
@@ -149,7 +148,7 @@ def test_the_estimate_is_made_after_enough_samples_past_the_upper_level(turn_sig
     assert SAMPLES_ABOVE_UPPER_LEVEL == 5
     assert estimate_after_samples(4, *args) is None
     estimate = estimate_after_samples(5, *args)
-    assert estimate.shape == (len(ESTIMATE_FIELDS),)
+    assert estimate.shape == (ESTIMATE.size,)
     assert estimate[ESTIMATE["done"]] == 1.0
     assert estimate[ESTIMATE["contact_distance_m"]] == pytest.approx(0.12, abs=1e-9)
     assert estimate[ESTIMATE["arm_stiffness_n_per_m"]] == pytest.approx(40000.0 / 9.0, rel=1e-6)

@@ -40,7 +40,7 @@ from tactile_drake.control.contour_state import (
     TrackerReading,
     TrackerState,
 )
-from tactile_drake.perception.contact_estimation import ESTIMATE, ESTIMATE_FIELDS
+from tactile_drake.perception.contact_estimation import ESTIMATE
 
 START = np.radians([55.0, 0.0, 0.0, 0.0])
 TARGET = np.radians([45.0, 0.0, 0.0, 20.0])
@@ -73,7 +73,7 @@ def reading(t=1.0, link=START, external=(0.0, 0.0, 0.0, 0.0), estimate=None, con
         time_s=t,
         link_rad=np.asarray(link, dtype=float),
         external_torque_nm=np.asarray(external, dtype=float),
-        estimate=np.zeros(len(ESTIMATE_FIELDS)) if estimate is None else estimate,
+        estimate=np.zeros(ESTIMATE.size) if estimate is None else estimate,
         contact=contact,
         force_n=force_n,
         push_direction=np.asarray(push, dtype=float),
@@ -85,7 +85,7 @@ def reading(t=1.0, link=START, external=(0.0, 0.0, 0.0, 0.0), estimate=None, con
 
 
 def known_estimate(dangerous=True, object_stiffness_n_per_m=3000.0):
-    estimate = np.zeros(len(ESTIMATE_FIELDS))
+    estimate = np.zeros(ESTIMATE.size)
     estimate[ESTIMATE["done"]] = 1.0
     estimate[ESTIMATE["object_stiffness_n_per_m"]] = object_stiffness_n_per_m
     estimate[ESTIMATE["dangerous"]] = float(dangerous)

@@ -11,7 +11,7 @@ from tactile_drake.control.contour_params import ContourTrackerParams
 from tactile_drake.control.contour_state import BACK_OFF, BLOCKED, FAULT, FOLLOW, FREE, REACHED
 from tactile_drake.control.contour_tracker import ContourTracker
 from tactile_drake.perception.arm_model import ArmModel
-from tactile_drake.perception.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
+from tactile_drake.perception.contact_estimator import ESTIMATE
 
 START = np.radians([55.0, 0.0, 0.0, 0.0])
 TARGET = np.radians([45.0, 0.0, 0.0, 20.0])
@@ -34,7 +34,7 @@ def run_tracker(duration_s, contact=0.0, external=(0.0, 0.0, 0.0, 0.0), estimate
         "link_angles_rad": link,
         "contact": [contact],
         "external_torque_nm": external,
-        "estimate": np.zeros(len(ESTIMATE_FIELDS)) if estimate is None else estimate,
+        "estimate": np.zeros(ESTIMATE.size) if estimate is None else estimate,
         "contact_distance_m": [0.1],
         "push_direction": [0.0, 0.0, 1.0],
         "contact_force_n": [force_n],
@@ -95,7 +95,7 @@ def test_a_contact_the_elbow_does_not_feel_is_on_the_upper_arm():
 def test_known_dangerous_object_is_followed_softly():
     """Once the estimate is known, a contact (flag up, 1 N) goes straight to following, with
     the dangerous class's stiffness, 0.3 times the nominal."""
-    estimate = np.zeros(len(ESTIMATE_FIELDS))
+    estimate = np.zeros(ESTIMATE.size)
     estimate[ESTIMATE["done"]] = 1.0
     estimate[ESTIMATE["object_stiffness_n_per_m"]] = 3000.0
     estimate[ESTIMATE["dangerous"]] = 1.0

@@ -112,11 +112,11 @@ def test_vertex_from_touch_lines_not_the_sunken_cluster():
     left it at +15 degrees, each time at 0.2 N, its axis 30 - 6.32 = 23.68 mm above the vertex;
     while sliding, the points sank 10 mm below it (an indentation misjudged). The vertex is the
     touch lines' meeting, not the cluster; without touch lines, it is the cluster."""
-    from tactile_drake.perception.contact_estimator import ESTIMATE, ESTIMATE_FIELDS
+    from tactile_drake.perception.contact_estimator import ESTIMATE
     from tactile_drake.perception.contour import estimate_vertex
 
     vertex, radius = np.array([0.3, -0.2]), 0.03
-    estimate = np.zeros(len(ESTIMATE_FIELDS))
+    estimate = np.zeros(ESTIMATE.size)
     estimate[ESTIMATE["contact_law_coefficient"]], estimate[ESTIMATE["contact_law_exponent"]] = 5000.0, 2.0
     depth = np.sqrt(0.2 / 5000.0)
     assert depth == pytest.approx(0.00632, abs=1e-5)

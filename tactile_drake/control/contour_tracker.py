@@ -8,7 +8,7 @@ from tactile_drake.control.contour_params import ContourTrackerParams
 from tactile_drake.control.contour_stages import tracker_tick
 from tactile_drake.control.contour_state import FREE, TrackerReading, TrackerState
 from tactile_drake.perception.arm_model import ArmModel
-from tactile_drake.perception.contact_estimation import ESTIMATE_FIELDS
+from tactile_drake.perception.contact_estimation import ESTIMATE
 
 # The TrackerState fields held as vectors (the others are scalars), each a state block of its name.
 _VECTOR_FIELDS = ("desired_rad", "rate_rad_per_s", "stiffness_nm_per_rad", "push", "torque_integral_nm_s")
@@ -65,7 +65,7 @@ class ContourTracker(DiscreteBlocksSystem):
         self._link_port = self.DeclareVectorInputPort("link_angles_rad", n)
         self._contact_port = self.DeclareVectorInputPort("contact", 1)
         self._external_port = self.DeclareVectorInputPort("external_torque_nm", n)
-        self._estimate_port = self.DeclareVectorInputPort("estimate", len(ESTIMATE_FIELDS))
+        self._estimate_port = self.DeclareVectorInputPort("estimate", ESTIMATE.size)
         self._distance_port = self.DeclareVectorInputPort("contact_distance_m", 1)
         self._push_port = self.DeclareVectorInputPort("push_direction", 3)
         self._force_port = self.DeclareVectorInputPort("contact_force_n", 1)

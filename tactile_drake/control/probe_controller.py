@@ -11,7 +11,7 @@ from tactile_drake.control.contour_following import along_surface_rate, contact_
 from tactile_drake.control.motor_loop_controller import MotorLoopController
 from tactile_drake.control.motor_loops import press_reference_rate
 from tactile_drake.perception.arm_model import ArmModel
-from tactile_drake.perception.contact_estimation import ESTIMATE, ESTIMATE_FIELDS
+from tactile_drake.perception.contact_estimation import ESTIMATE
 
 APPROACH, SLIDE, HOLD, FAULT = 0, 1, 2, 3
 # The slide's push counts as steady once it has stayed within this fraction of its set torque
@@ -52,7 +52,7 @@ class ProbeController(MotorLoopController):
     Input ports:
         motor_angles_rad, motor_velocities_rad_per_s: from the encoders.
         external_torque_nm, model_gravity_torque_nm: from the gravity observer.
-        estimate: the contact estimator's ESTIMATE_FIELDS vector (its done flag ends the
+        estimate: the contact estimator's ESTIMATE vector (its done flag ends the
             approach).
         contact_distance_m: the estimator's running P_C (for the slide's force loop).
         link_angles_rad: the observer's link angles; push_direction: the estimator's direction
@@ -120,7 +120,7 @@ class ProbeController(MotorLoopController):
         self._rates_port = self.DeclareVectorInputPort("motor_velocities_rad_per_s", n)
         self._external_port = self.DeclareVectorInputPort("external_torque_nm", n)
         self._gravity_port = self.DeclareVectorInputPort("model_gravity_torque_nm", n)
-        self._estimate_port = self.DeclareVectorInputPort("estimate", len(ESTIMATE_FIELDS))
+        self._estimate_port = self.DeclareVectorInputPort("estimate", ESTIMATE.size)
         self._distance_port = self.DeclareVectorInputPort("contact_distance_m", 1)
         self._link_port = self.DeclareVectorInputPort("link_angles_rad", n)
         self._push_port = self.DeclareVectorInputPort("push_direction", 3)

@@ -23,8 +23,8 @@ from tactile_drake.perception.stiffness import (
     total_stiffness_n_per_m,
 )
 
-# The estimate vector.
-ESTIMATE_FIELDS = (
+# The estimate vector, the contact estimator's output.
+ESTIMATE = SignalLayout(
     "done",  # 1 once the torque has passed the upper level and the estimate is made
     "contact_distance_m",  # P_C: from the elbow along the forearm
     "contact_point_x_m",
@@ -42,7 +42,6 @@ ESTIMATE_FIELDS = (
     # object_stiffness_n_per_m is then a lower bound (stiffness.object_stiffness_or_bound)
     "stiffness_lower_bound",
 )
-ESTIMATE = SignalLayout(*ESTIMATE_FIELDS)
 
 # The estimate is made once this many samples in a row have passed the upper level.
 SAMPLES_ABOVE_UPPER_LEVEL = 5
@@ -146,7 +145,7 @@ def estimate_after_samples(count: int, rows, forearm, params, half_thickness_m, 
     result = estimate_from_samples(angles, resisting, contact.distance_m, moment_arms, params, half_thickness_m, int(window.sum()))
     if result is None:
         return None
-    estimate = np.zeros(len(ESTIMATE_FIELDS))
+    estimate = np.zeros(ESTIMATE.size)
     for name, value in result.items():
         estimate[ESTIMATE[name]] = value
     estimate[ESTIMATE["contact_point_x_m"] : ESTIMATE["contact_point_z_m"] + 1] = contact.point_m

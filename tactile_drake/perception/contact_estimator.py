@@ -10,7 +10,6 @@ from tactile_drake.base.abstract_state import AppendOnlyRows, ReplacedEntries
 from tactile_drake.perception.arm_model import ArmModel
 from tactile_drake.perception.contact_estimation import (
     ESTIMATE,
-    ESTIMATE_FIELDS,
     ForearmContact,
     estimate_after_samples,
     locate_forearm_contact,
@@ -65,7 +64,7 @@ class ContactEstimator(LeafSystem):
         measure (optional, unconnected means always): 1 while the arm probes; samples for the
             stiffness are kept only then, while the localisation runs whenever the flag is up.
     Output ports:
-        estimate: the ESTIMATE_FIELDS vector (zeros until done).
+        estimate: the ESTIMATE vector (zeros until done).
         contact_distance_m: the running torque-ratio estimate of P_C (0 without contact; the
             forearm's length for a contact on its rounded tip, whose centre is the axis's end).
         push_direction: the running direction of the contact force on the arm.
@@ -88,7 +87,7 @@ class ContactEstimator(LeafSystem):
         self._measure_port = self.DeclareVectorInputPort("measure", 1)
         self._state = self.DeclareAbstractState(AbstractValue.Make(self._empty()))
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
-        self.DeclareVectorOutputPort("estimate", len(ESTIMATE_FIELDS), self._calc_estimate, {self.abstract_state_ticket(self._state)})
+        self.DeclareVectorOutputPort("estimate", ESTIMATE.size, self._calc_estimate, {self.abstract_state_ticket(self._state)})
         self.DeclareVectorOutputPort("contact_distance_m", 1, self._calc_distance, {self.abstract_state_ticket(self._state)})
         self.DeclareVectorOutputPort("push_direction", 3, self._calc_push, {self.abstract_state_ticket(self._state)})
         self.DeclareVectorOutputPort("contact_force_n", 1, self._calc_force, {self.abstract_state_ticket(self._state)})
@@ -102,7 +101,7 @@ class ContactEstimator(LeafSystem):
             # O(1) to copy (abstract_state.py)
             samples=AppendOnlyRows(self.CAPACITY, 4 + self._num_joints),
             above=0,
-            estimate=np.zeros(len(ESTIMATE_FIELDS)),
+            estimate=np.zeros(ESTIMATE.size),
             distance=0.0,
             push=np.zeros(3),
             force_n=0.0,
