@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from tactile_drake.base.filters import low_pass_gain
-from tactile_drake.perception.contact_detection import hysteresis_flags, link_angles_from_spring
+from tactile_drake.perception.contact_detection import hysteresis_flags, link_angles_from_spring, tare_samples, update_tare
 from tactile_drake.perception.gravity_observer import gravity_external_torque_nm
 from tactile_drake.perception.momentum_observer import momentum_residual_step
 
@@ -17,6 +17,15 @@ def test_gravity_external_torque_hand_worked():
 
 def test_link_angle_behind_the_spring():
     assert link_angles_from_spring(1.0, 10.6, 106.0) == pytest.approx(0.9)
+
+
+def test_the_tare_averages_the_first_50_ms_at_any_rate():
+    assert tare_samples(0.001) == 50 and tare_samples(0.002) == 25 and tare_samples(0.004) == 13
+    # The running mean of three offsets, then held.
+    tare, count = np.zeros(1), 0
+    for offset in (0.3, 0.6, 0.9, 5.0):
+        tare, count = update_tare(tare, count, np.array([offset]), samples=3)
+    assert count == 3 and tare[0] == pytest.approx(0.6, abs=1e-15)
 
 
 def test_hysteresis():

@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-from tactile_drake.core.scenario import ScenarioError
+from tactile_drake.core.scenario import ScenarioError, perception_period_s
 from tactile_drake.tasks.scenario_file import load_scenario_text
 from tactile_drake.core.scoring import SUMMARY_KEYS
 
@@ -37,6 +37,9 @@ def _cli(*args, cwd=None):
         ("plant_config: {time_step: 0}", "plant_config.time_step"),
         ("plant_config: {time_stepp: 0.001}", "plant_config.time_stepp"),
         ("simulator_config: {target_realtime_rate: fast}", "simulator_config.target_realtime_rate"),
+        ("perception_rate_hz: 0", "perception_rate_hz"),
+        ("perception_rate_hz: 300", "perception_rate_hz"),  # 1 kHz sensors: not a whole fraction
+        ("perception_rate_hz: 2000", "perception_rate_hz"),  # faster than the sensors
     ],
 )
 def test_bad_input_names_the_key(tmp_path, text, key):
@@ -66,6 +69,13 @@ def test_an_old_form_or_a_stray_section_is_a_one_line_error(text, message):
     with pytest.raises(ScenarioError) as error:
         load_scenario_text(text)
     assert str(error.value).startswith(message) and "\n" not in str(error.value)
+
+
+def test_the_perception_period_is_a_whole_number_of_sensor_periods():
+    assert perception_period_s(load_scenario_text("perception_rate_hz: 250")) == pytest.approx(0.004, abs=1e-15)
+    assert perception_period_s(load_scenario_text("perception_rate_hz: 1000")) == pytest.approx(0.001, abs=1e-15)
+    # With 2 ms sensors, 250 Hz is every second sample.
+    assert perception_period_s(load_scenario_text("sensor: {period_s: 0.002}\nperception_rate_hz: 250")) == pytest.approx(0.004, abs=1e-15)
 
 
 def test_the_plant_config_takes_the_arms_defaults_under_what_the_file_gives():

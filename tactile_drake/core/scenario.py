@@ -92,6 +92,11 @@ class Scenario:
     objects: typing.List[ObjectSpec] = dataclasses.field(default_factory=list)
     # The torque sensor and encoder model.
     sensor: SensorSpec = dataclasses.field(default_factory=SensorSpec)
+    # The rate of the perception that fits and locates (the contact estimator and the
+    # contact-point locator), Hz: the sensors' rate divided by a whole number. Contact detection
+    # (the observers), the fault monitor and control run at the sensors' rate
+    # (docs/performance.md says why, system by system).
+    perception_rate_hz: float = 500.0
     # Sensor faults to inject (none by default), each from its start time to the end of the run.
     faults: typing.List[FaultSpec] = dataclasses.field(default_factory=list)
     # The task's own section, of its task's spec type (`Task.spec_type`; the YAML key is
@@ -201,6 +206,21 @@ def check_arm_name(name) -> None:
         raise ScenarioError(f"arm: unknown arm {name!r}; available: {', '.join(ARM_NAMES)}")
 
 
+def perception_period_s(scenario: Scenario) -> float:
+    """The perception systems' sample period, s: 1 / perception_rate_hz, checked to be a whole
+    number of sensor periods (each perception sample then reads one sensor sample). Raises
+    ScenarioError."""
+    rate, sensor_period = scenario.perception_rate_hz, scenario.sensor.period_s
+    if not rate > 0:
+        raise ScenarioError(f"perception_rate_hz: must be positive, got {rate!r}")
+    ticks = 1.0 / (rate * sensor_period)
+    if ticks < 1.0 - 1e-9 or abs(ticks - round(ticks)) > 1e-6:
+        raise ScenarioError(
+            f"perception_rate_hz: must be the sensors' rate ({1.0 / sensor_period:g} Hz) divided by a whole number, got {rate!r}"
+        )
+    return round(ticks) * sensor_period
+
+
 def validate_common(scenario: Scenario) -> Scenario:
     """Checks what the types alone do not of the part every scenario has: names, lengths, signs,
     the plant's step and the faults. Raises ScenarioError. (The task's section is its task's to
@@ -211,6 +231,7 @@ def validate_common(scenario: Scenario) -> Scenario:
             raise ScenarioError(f"{key}: must be positive, got {getattr(scenario, key)!r}")
     if not scenario.plant_config.time_step > 0:
         raise ScenarioError(f"plant_config.time_step: must be positive (a discrete plant), got {scenario.plant_config.time_step!r}")
+    perception_period_s(scenario)
     names = set()
     for i, obj in enumerate(scenario.objects):
         where = f"objects[{i}]"

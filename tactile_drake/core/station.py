@@ -208,7 +208,8 @@ def scale_resolution_hints(plant, scene_graph, instance, scale: float) -> None:
 def add_observers(builder, scenario: Scenario, parts: ArmParts):
     """The gravity and momentum observers, on the encoders and the torque sensors' readings, the
     latter through their bench calibration curve where the scenario says so
-    (`sensor.calibration_curve`; `torque_linearizer`)."""
+    (`sensor.calibration_curve`; `torque_linearizer`), at the sensors' rate: their flags are the
+    contact detection, whose latency adds to an impact's force."""
     period, readings = scenario.sensor.period_s, parts.readings
     torque = readings.measured_torque_nm
     if scenario.sensor.calibration_curve:

@@ -1,6 +1,8 @@
 """Small pieces shared by the contact observers: link angles behind the springs, the sensors'
 tare, hysteresis flags and a first-order filter."""
 
+import math
+
 import numpy as np
 
 
@@ -16,15 +18,21 @@ def hysteresis_flags(flags, magnitude, on_threshold, off_threshold):
     return np.where(flags, magnitude > off_threshold, magnitude > on_threshold)
 
 
-# Samples averaged for the tare: the first 50 ms, while the arm still rests (its motion starts
+# The tare averages the samples of the first 50 ms, while the arm still rests (its motion starts
 # with a smooth ramp); one sample alone would leave its noise and quantisation as an offset.
-TARE_SAMPLES = 50
+TARE_S = 0.05
 
 
-def update_tare(tare, count, offset):
-    """The running mean of the sensors' offset from the model over the first TARE_SAMPLES.
+def tare_samples(period_s: float) -> int:
+    """How many samples at `period_s` the tare averages: those of the first TARE_S (50 at 1 kHz,
+    13 at 250 Hz)."""
+    return max(1, math.ceil(TARE_S / period_s - 1e-9))
+
+
+def update_tare(tare, count, offset, samples: int):
+    """The running mean of the sensors' offset from the model over the first `samples`.
     Returns (tare, count)."""
-    if count >= TARE_SAMPLES:
+    if count >= samples:
         return tare, count
     count += 1
     return tare + (np.asarray(offset) - tare) / count, count

@@ -54,7 +54,8 @@ class ContactEstimator(LeafSystem):
     torque is inside the window (robust against the impact's transient). It sees encoder angles and
     observer estimates only. The math is `tactile_drake.perception.contact_estimation`'s; this system
     gathers the samples (at most CAPACITY: once they are full the contact is still tracked) and
-    holds the estimate.
+    holds the estimate. It samples every `period_s`, the scenario's perception rate
+    (`perception_rate_hz`), slower than control where the results hold (docs/performance.md).
 
     Input ports:
         motor_angles_rad: the motor encoders.
@@ -92,7 +93,7 @@ class ContactEstimator(LeafSystem):
         self.DeclareVectorOutputPort("push_direction", 3, self._calc_push, {self.abstract_state_ticket(self._state)})
         self.DeclareVectorOutputPort("contact_force_n", 1, self._calc_force, {self.abstract_state_ticket(self._state)})
 
-    # Samples kept from the first contact flag on (at 1 kHz, 20 s of contact).
+    # Samples kept from the first contact flag on (40 s of contact at the default 500 Hz).
     CAPACITY = 20000
 
     def _empty(self):

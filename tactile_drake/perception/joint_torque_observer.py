@@ -5,7 +5,7 @@ contact flags with hysteresis on the external-torque estimate."""
 
 from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.perception.arm_model import ArmModel
-from tactile_drake.perception.contact_detection import hysteresis_flags, link_angles_from_spring, update_tare
+from tactile_drake.perception.contact_detection import hysteresis_flags, link_angles_from_spring, tare_samples, update_tare
 
 
 class JointTorqueObserver(DiscreteBlocksSystem):
@@ -28,6 +28,7 @@ class JointTorqueObserver(DiscreteBlocksSystem):
         self._k_s = arm.params.spring_stiffness_nm_per_rad
         self._detection = detection
         self._period_s = period_s
+        self._tare_samples = tare_samples(period_s)
         self._angles_port = self.DeclareVectorInputPort("motor_angles_rad", n)
         self._torque_port = self.DeclareVectorInputPort("measured_torque_nm", n)
 
@@ -40,8 +41,8 @@ class JointTorqueObserver(DiscreteBlocksSystem):
 
     def _update_tare(self, x: dict, offset) -> None:
         """The blocks `x`'s tare, the running mean of the sensors' `offset` from the model over the
-        first samples (`update_tare`), moved on one sample."""
-        tare, count = update_tare(x["tare"], int(x["tare_count"][0]), offset)
+        samples of the first TARE_S (`update_tare`), moved on one sample."""
+        tare, count = update_tare(x["tare"], int(x["tare_count"][0]), offset, self._tare_samples)
         x.update(tare=tare, tare_count=float(count))
 
     def _contact_flags(self, flags, external_torque_nm):

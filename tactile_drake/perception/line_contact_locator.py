@@ -35,7 +35,8 @@ class LineContactLocator(LeafSystem):
     `surface_line`s within `window_turn_rad` (WINDOW_TURN_RAD) of the new one, once they span
     `pair_turn_rad` (PAIR_TURN_RAD), meet at a point (`surface_point_from_window`). The lines come from
     the model's kinematics at the observer's link angles (seed 000 eqs. 7-8). Sees
-    encoder-derived angles only.
+    encoder-derived angles only. It samples every `period_s`, the scenario's perception rate
+    (`perception_rate_hz`).
 
     Input ports:
         link_angles_rad: the observer's link-angle estimate.

@@ -13,7 +13,7 @@ from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.arms.tsetserukou import TSETSERUKOU
 from tactile_drake.base.plotting import pyplot, save_figure
 from tactile_drake.control.probe_controller import FAULT, ProbeController, sinusoid_reference
-from tactile_drake.core.scenario import Scenario, SensorSpec
+from tactile_drake.core.scenario import Scenario, SensorSpec, perception_period_s
 from tactile_drake.core.scoring import at_first, common_contact_summary, fault_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
 from tactile_drake.core.station import (
     Station,
@@ -65,10 +65,10 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None) -> Station:
     builder, parts, link_start, motor_start = start.builder, start.parts, start.link_start_rad, start.motor_start_rad
     gravity_observer, momentum_observer = start.gravity_observer, start.momentum_observer
     arm, readings, probe = parts.arm, parts.readings, scenario.spec
-    period = scenario.sensor.period_s
+    period, perception_period = scenario.sensor.period_s, perception_period_s(scenario)
     scale = probe.arm_stiffness_scale
     estimator = builder.AddNamedSystem(
-        "contact_estimator", ContactEstimator(parts.model, probe_estimator_params(arm, scale, scenario.sensor), period)
+        "contact_estimator", ContactEstimator(parts.model, probe_estimator_params(arm, scale, scenario.sensor), perception_period)
     )
     reference = None
     if probe.motion == "sinusoid":
@@ -108,7 +108,7 @@ def build_stiffness_probe(scenario: Scenario, meshcat=None) -> Station:
         builder,
         "line_contact_locator",
         parts.model,
-        period,
+        perception_period,
         gravity_observer.GetOutputPort("link_angles_rad"),
         controller.GetOutputPort("sliding"),
         estimator.GetOutputPort("push_direction"),

@@ -11,7 +11,7 @@ from tactile_drake.control.contour_state import BACK_OFF, BLOCKED, FAULT, FOLLOW
 from tactile_drake.control.contour_params import ContourTrackerParams
 from tactile_drake.control.contour_tracker import ContourTracker
 from tactile_drake.control.joint_impedance_controller import JointImpedanceController
-from tactile_drake.core.scenario import Scenario
+from tactile_drake.core.scenario import Scenario, perception_period_s
 from tactile_drake.core.scoring import common_contact_summary, fault_summary, true_class, true_contact_point_at, true_force_n, true_stiffness_at
 from tactile_drake.core.station import (
     Station,
@@ -84,7 +84,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
     builder, parts, link_start = start.builder, start.parts, start.link_start_rad
     gravity_observer, momentum_observer = start.gravity_observer, start.momentum_observer
     arm, readings, avoidance = parts.arm, parts.readings, scenario.spec
-    period = scenario.sensor.period_s
+    period, perception_period = scenario.sensor.period_s, perception_period_s(scenario)
     target = target_angles_rad(arm, avoidance)
     tracker_params = ContourTrackerParams(
         target_rad=target,
@@ -102,7 +102,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
         ContactEstimator(
             parts.model,
             avoidance_estimator_params(arm, tracker_params.probe_stiffness_nm_per_rad, avoidance.arm_stiffness_scale, scenario.sensor),
-            period,
+            perception_period,
         ),
     )
     tracker = builder.AddNamedSystem("contour_tracker", ContourTracker(parts.model, link_start, tracker_params, period))
@@ -137,7 +137,7 @@ def build_tactile_avoidance(scenario: Scenario, meshcat=None) -> Station:
     for system in (tracker, impedance):
         builder.Connect(monitor.GetOutputPort("fault"), system.GetInputPort("fault"))
     lines = add_line_locator(
-        builder, "contact_point_gatherer", parts.model, period, link_angles, tracker.GetOutputPort("following"), estimator.GetOutputPort("push_direction")
+        builder, "contact_point_gatherer", parts.model, perception_period, link_angles, tracker.GetOutputPort("following"), estimator.GetOutputPort("push_direction")
     )
     builder.Connect(tracker.GetOutputPort("indentation_m"), lines.GetInputPort("indentation_m"))
     builder.Connect(tracker.GetOutputPort("contact_distance_m"), lines.GetInputPort("contact_distance_m"))
