@@ -135,4 +135,4 @@ def test_the_system_keeps_every_field_of_the_stage_machines_state():
         probe_joint=TSETSERUKOU.pressing_joint,
         fault_stiffness_ratio=TSETSERUKOU.default_gains.safe_stop_stiffness_ratio,
     ))
-    assert {field.name for field in dataclasses.fields(TrackerState)} <= set(tracker._blocks)
+    assert {field.name for field in dataclasses.fields(TrackerState)} <= set(tracker.block_names())

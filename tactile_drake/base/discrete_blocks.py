@@ -1,48 +1,77 @@
-"""A LeafSystem whose discrete state is a set of named blocks, each readable as an output port."""
+"""A LeafSystem whose discrete state is a set of named blocks, the ones it outputs served by C++."""
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 
 class DiscreteBlocksSystem(LeafSystem):
-    """Base for periodic systems: declare named state blocks once, expose any as an output port,
-    and read or write them by name in the update."""
+    """Base for periodic systems: declare named state blocks once, output any of them, and read
+    or write them by name in the update.
 
-    def _declare_blocks(self, sizes: dict, initial: dict | None = None) -> None:
-        self._blocks = {}
+    A block that is an output port is a discrete-state group of its own, and the port is a state
+    output port: Drake serves it in C++, with no Python call (a Python output costs a callback a
+    tick for each reader's evaluation, 3-7 us and its dispatch). The other blocks share one group,
+    read and written as one vector."""
+
+    def _declare_blocks(self, sizes: dict, initial: dict | None = None, outputs: dict | None = None, any_outputs: dict | None = None) -> None:
+        """`sizes`: block name -> length; `initial`: block name -> its value at the start (zeros
+        otherwise); `outputs`: port name -> the block it outputs; `any_outputs`: port name -> a flag
+        block, the port a 1-vector that is 1 while any of its entries is set."""
+        initial, outputs, any_outputs = initial or {}, outputs or {}, any_outputs or {}
+        exposed = set(outputs.values())
+        self._internal = {}
         start = 0
         for name, size in sizes.items():
-            self._blocks[name] = slice(start, start + size)
-            start += size
+            if name not in exposed:
+                self._internal[name] = slice(start, start + size)
+                start += size
         x0 = np.zeros(start)
-        for name, value in (initial or {}).items():
-            x0[self._blocks[name]] = value
-        self.DeclareDiscreteState(x0)
+        for name, part in self._internal.items():
+            if name in initial:
+                x0[part] = initial[name]
+        self._internal_group = self.DeclareDiscreteState(x0) if start else None
+        self._groups = {}
+        for name, size in sizes.items():
+            if name in exposed:
+                value = np.zeros(size)
+                value[:] = initial.get(name, 0.0)
+                self._groups[name] = self.DeclareDiscreteState(value)
+        # A flag block's "any" is a group of its own too, kept by `_write_blocks`.
+        self._any_groups = {}
+        for block in dict.fromkeys(any_outputs.values()):
+            self._any_groups[block] = self.DeclareDiscreteState([float(np.any(initial.get(block, 0.0)))])
+        for port, block in outputs.items():
+            self.DeclareStateOutputPort(port, self._groups[block])
+        for port, block in any_outputs.items():
+            self.DeclareStateOutputPort(port, self._any_groups[block])
 
-    def _declare_block_output(self, port_name: str, block: str):
-        part = self._blocks[block]
-
-        def calc(context, output):
-            output.SetFromVector(context.get_discrete_state_vector().value()[part])
-
-        return self.DeclareVectorOutputPort(port_name, part.stop - part.start, calc, {self.xd_ticket()})
-
-    def _declare_any_output(self, port_name: str, block: str):
-        """A 1-vector output: 1 when any entry of the flag block `block` is set."""
-        part = self._blocks[block]
-
-        def calc(context, output):
-            output.SetFromVector([float(context.get_discrete_state_vector().value()[part].any())])
-
-        return self.DeclareVectorOutputPort(port_name, 1, calc, {self.xd_ticket()})
+    def block_names(self) -> tuple:
+        """The names of the state blocks."""
+        return (*self._internal, *self._groups)
 
     def _read_blocks(self, context) -> dict:
-        """name -> the block's values: views of one copy of the state (the blocks do not
-        overlap), so that writing into one changes neither the context nor another block."""
-        x = context.get_discrete_state_vector().value().copy()
-        return {name: x[part] for name, part in self._blocks.items()}
+        """name -> the block's values: copies (the internal blocks views of one copy of their
+        group; the blocks do not overlap), so that writing into one changes neither the context
+        nor another block."""
+        blocks = {}
+        if self._internal_group is not None:
+            x = context.get_discrete_state(self._internal_group).value().copy()
+            blocks = {name: x[part] for name, part in self._internal.items()}
+        for name, group in self._groups.items():
+            blocks[name] = context.get_discrete_state(group).value().copy()
+        return blocks
 
     def _write_blocks(self, discrete_state, blocks: dict) -> None:
-        x = discrete_state.get_mutable_vector().get_mutable_value()
+        """Writes the given blocks (scalars broadcast) into an update's `discrete_state`; the
+        others keep the values the update began with."""
+        internal = None
         for name, value in blocks.items():
-            x[self._blocks[name]] = value
+            part = self._internal.get(name)
+            if part is not None:
+                if internal is None:
+                    internal = discrete_state.get_mutable_vector(self._internal_group).get_mutable_value()
+                internal[part] = value
+            else:
+                discrete_state.get_mutable_vector(self._groups[name]).get_mutable_value()[:] = value
+            if name in self._any_groups:
+                discrete_state.get_mutable_vector(self._any_groups[name]).get_mutable_value()[:] = float(np.any(value))

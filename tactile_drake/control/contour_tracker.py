@@ -75,21 +75,20 @@ class ContourTracker(DiscreteBlocksSystem):
         self._declare_blocks(
             {**sizes, **dict.fromkeys(_SCALAR_FIELDS, 1), "stage": 1, "measure": 1, "following": 1, "force_n": 1, "finished": 1},
             initial={"desired_rad": start_angles_rad, "stiffness_nm_per_rad": params.nominal_stiffness_nm_per_rad, "stage": FREE},
+            outputs={
+                "desired_angles_rad": "desired_rad",
+                "stiffness_nm_per_rad": "stiffness_nm_per_rad",
+                "stage": "stage",
+                "measure": "measure",
+                "following": "following",
+                "indentation_m": "indentation_m",
+                "contact_force_n": "force_n",
+                "contact_distance_m": "distance_m",
+                "finished": "finished",
+                "holding": "holding",
+            },
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
-        for port, block in (
-            ("desired_angles_rad", "desired_rad"),
-            ("stiffness_nm_per_rad", "stiffness_nm_per_rad"),
-            ("stage", "stage"),
-            ("measure", "measure"),
-            ("following", "following"),
-            ("indentation_m", "indentation_m"),
-            ("contact_force_n", "force_n"),
-            ("contact_distance_m", "distance_m"),
-            ("finished", "finished"),
-            ("holding", "holding"),
-        ):
-            self._declare_block_output(port, block)
 
     def _read(self, context) -> TrackerReading:
         """The ports, read once, and the arm model at the link angles read."""

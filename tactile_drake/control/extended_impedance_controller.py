@@ -69,13 +69,11 @@ class ExtendedImpedanceController(DiscreteBlocksSystem):
         self._v_port = self.DeclareVectorInputPort("joint_velocities_rad_per_s", n)
         self._force_port = self.DeclareVectorInputPort("force_S_n", 3)
         self._desired_port = self.DeclareVectorInputPort("tip_desired", 6)
-        self._declare_blocks({"torque": n, "diagnostics": DIAGNOSTICS.size})
+        self._declare_blocks({"torque": n, "diagnostics": DIAGNOSTICS.size}, outputs={"joint_torque_nm": "torque", "diagnostics": "diagnostics"})
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
         # The first sample at initialization too, so that the held torque and the diagnostics
         # are the law's from t = 0 on.
         self.DeclareInitializationDiscreteUpdateEvent(self._update)
-        self._declare_block_output("joint_torque_nm", "torque")
-        self._declare_block_output("diagnostics", "diagnostics")
 
     def _update(self, context, discrete_state):
         q, v = self._q_port.Eval(context), self._v_port.Eval(context)

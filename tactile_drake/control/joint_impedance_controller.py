@@ -57,10 +57,12 @@ class JointImpedanceController(MotorLoopController):
         self._angles_port = self.DeclareVectorInputPort("motor_angles_rad", n)
         self._rates_port = self.DeclareVectorInputPort("motor_velocities_rad_per_s", n)
         self._fault_port = self.DeclareVectorInputPort("fault", 1)
-        self._declare_blocks({"deflection": n, "rate": n, "compliant": n, "command": n, "hold": n, "holding": 1}, initial={"command": hold_torque_nm})
+        self._declare_blocks(
+            {"deflection": n, "rate": n, "compliant": n, "command": n, "hold": n, "holding": 1},
+            initial={"command": hold_torque_nm},
+            outputs={"motor_torque_command_nm": "command", "compliant_angles_rad": "compliant"},
+        )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
-        self._declare_block_output("motor_torque_command_nm", "command")
-        self._declare_block_output("compliant_angles_rad", "compliant")
 
     def _discretise(self, stiffness: float, inertia: float):
         return discrete_critically_damped_impedance(stiffness, inertia, self._period_s)

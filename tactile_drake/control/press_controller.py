@@ -81,11 +81,9 @@ class PressController(MotorLoopController):
         self._declare_blocks(
             {"reference": n, "stage": 1, "command": n},
             initial={"reference": start_angles_rad, "stage": APPROACH, "command": hold_torque_nm},
+            outputs={"motor_torque_command_nm": "command", "stage": "stage", "motor_reference_rad": "reference"},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
-        self._declare_block_output("motor_torque_command_nm", "command")
-        self._declare_block_output("stage", "stage")
-        self._declare_block_output("motor_reference_rad", "reference")
 
     def _update(self, context, discrete_state):
         if context.get_time() == 0.0:

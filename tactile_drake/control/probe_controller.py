@@ -128,11 +128,9 @@ class ProbeController(MotorLoopController):
         self._declare_blocks(
             {"reference": n, "phase": 1, "command": n, "steady": 1, "band_since": 1},
             initial={"reference": self._reference(0.0), "phase": APPROACH, "command": hold_torque_nm, "steady": 0.0, "band_since": -1.0},
+            outputs={"motor_torque_command_nm": "command", "motor_reference_rad": "reference", "phase": "phase"},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
-        self._declare_block_output("motor_torque_command_nm", "command")
-        self._declare_block_output("motor_reference_rad", "reference")
-        self._declare_block_output("phase", "phase")
         self.DeclareVectorOutputPort("sliding", 1, self._calc_sliding, {self.xd_ticket()})
 
     def _calc_sliding(self, context, output):

@@ -94,9 +94,10 @@ class Scenario:
     sensor: SensorSpec = dataclasses.field(default_factory=SensorSpec)
     # The rate of the perception that fits and locates (the contact estimator and the
     # contact-point locator), Hz: the sensors' rate divided by a whole number. Contact detection
-    # (the observers), the fault monitor and control run at the sensors' rate
-    # (docs/performance.md says why, system by system).
-    perception_rate_hz: float = 500.0
+    # (the observers), the fault monitor and control run at the sensors' rate. The default is the
+    # sensors' 1 kHz: the force loop reads the estimator's running contact, and at 500 Hz two
+    # full-tier tests fail (docs/performance.md says why, system by system).
+    perception_rate_hz: float = 1000.0
     # Sensor faults to inject (none by default), each from its start time to the end of the run.
     faults: typing.List[FaultSpec] = dataclasses.field(default_factory=list)
     # The task's own section, of its task's spec type (`Task.spec_type`; the YAML key is

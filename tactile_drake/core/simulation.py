@@ -42,6 +42,11 @@ MAX_JOINT_SPEED_RAD_PER_S = 200.0
 # Nor does any carry this much kinetic energy: the heaviest, the WAM (about 25 kg), at 2 m/s
 # throughout would carry 50 J; the elastic arm's rotors at their fastest commanded rate, under 1 J.
 MAX_KINETIC_ENERGY_J = 1000.0
+# The monitor tests the state and the task's end every this much simulated time, not after every
+# step: a diverging state is caught 5 ms later at most, and a run ends `settle_s` after its task
+# within 5 ms. Its checks cost about 60 us a step, a tenth of the plant's own.
+MONITOR_CHECK_S = 0.005
+_SUCCEEDED = EventStatus.Succeeded()
 
 
 def divergence(state, num_positions: int, max_speed_rad_per_s: float = MAX_JOINT_SPEED_RAD_PER_S, kinetic_energy_j: float = 0.0, max_kinetic_energy_j: float = MAX_KINETIC_ENERGY_J):
@@ -102,9 +107,10 @@ def simulate(station: Station, duration_s: float, seed: int, progress: bool = Tr
 
 
 class _Monitor:
-    """The Simulator's monitor, called after every step: stops the run where the plant's state is
-    not finite or not physical (its speed or kinetic energy beyond `divergence`'s bounds), or
-    `settle_s` after the task is over; moves the progress bar on."""
+    """The Simulator's monitor, called after every step and testing every MONITOR_CHECK_S: stops
+    the run where the plant's state is not finite or not physical (its speed or kinetic energy
+    beyond `divergence`'s bounds), or `settle_s` after the task is over; moves the progress bar
+    on."""
 
     def __init__(self, station: Station, plant_context, settle_s: float, bar, duration_s: float):
         self._plant, self._plant_context = station.plant, plant_context
@@ -114,11 +120,15 @@ class _Monitor:
         self._bar = bar
         self._bar_step_s = max(duration_s / 100.0, 0.01)
         self._next_bar_s = self._bar_step_s
+        self._next_check_s = 0.0
         self.finished_at_s = None
         self.status = "ok"
 
     def __call__(self, root_context):
         t = root_context.get_time()
+        if t < self._next_check_s:
+            return _SUCCEEDED
+        self._next_check_s = t + MONITOR_CHECK_S - 1e-9
         if self._bar is not None and t >= self._next_bar_s:
             self._bar.update(t - self._bar.n)
             self._next_bar_s = t + self._bar_step_s

@@ -1,7 +1,7 @@
 """Joint encoders: quantised angles and their backward-difference rates."""
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem
 
 from tactile_drake.arms.elastic import ElasticArm
 from tactile_drake.hardware.sensor_model import quantize
@@ -28,19 +28,18 @@ class Encoders(LeafSystem):
         self._state_port = self.DeclareVectorInputPort(
             "plant_state", arm.num_positions + arm.num_velocities
         )
-        # Discrete state: [motor angle now, motor angle one sample ago, link angle now].
-        self._reading = self.DeclareDiscreteState(3 * n)
+        # Discrete state, each output its own group, served by C++ (a state output port): the
+        # motor angles now, their backward-difference rates (computed at the sample), the link
+        # angles now.
+        self._angles = self.DeclareDiscreteState(n)
+        self._rates = self.DeclareDiscreteState(n)
+        self._link = self.DeclareDiscreteState(n)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._sample)
         self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
-        self.DeclareStateOutputPort("state", self._reading)  # for logs
-        self.DeclareVectorOutputPort("motor_angles_rad", n, self._calc_angles, {self.xd_ticket()})
-        self.DeclareVectorOutputPort(
-            "motor_velocities_rad_per_s", n, self._calc_rates, {self.xd_ticket()}
-        )
+        self.DeclareStateOutputPort("motor_angles_rad", self._angles)
+        self.DeclareStateOutputPort("motor_velocities_rad_per_s", self._rates)
         if self._has_link:
-            self.DeclareVectorOutputPort(
-                "link_angles_rad", n, self._calc_link_angles, {self.xd_ticket()}
-            )
+            self.DeclareStateOutputPort("link_angles_rad", self._link)
 
     def _read(self, context):
         q = self._state_port.Eval(context)[: self._arm.num_positions]
@@ -53,24 +52,16 @@ class Encoders(LeafSystem):
         )
         return motor, link
 
+    def _write(self, discrete_state, motor, rates, link):
+        discrete_state.get_mutable_vector(self._angles).SetFromVector(motor)
+        discrete_state.get_mutable_vector(self._rates).SetFromVector(rates)
+        discrete_state.get_mutable_vector(self._link).SetFromVector(link)
+
     def _initialize(self, context, discrete_state):
         motor, link = self._read(context)
-        discrete_state.get_mutable_vector().SetFromVector(np.concatenate([motor, motor, link]))
+        self._write(discrete_state, motor, np.zeros_like(motor), link)
 
     def _sample(self, context, discrete_state):
-        n = self._arm.num_joints
-        previous = context.get_discrete_state_vector().value()[:n]
+        previous = context.get_discrete_state(self._angles).value()
         motor, link = self._read(context)
-        discrete_state.get_mutable_vector().SetFromVector(np.concatenate([motor, previous, link]))
-
-    def _calc_angles(self, context, output: BasicVector):
-        output.SetFromVector(context.get_discrete_state_vector().value()[: self._arm.num_joints])
-
-    def _calc_rates(self, context, output: BasicVector):
-        n = self._arm.num_joints
-        x = context.get_discrete_state_vector().value()
-        output.SetFromVector((x[:n] - x[n : 2 * n]) / self._period_s)
-
-    def _calc_link_angles(self, context, output: BasicVector):
-        n = self._arm.num_joints
-        output.SetFromVector(context.get_discrete_state_vector().value()[2 * n :])
+        self._write(discrete_state, motor, (motor - previous) / self._period_s, link)

@@ -34,28 +34,26 @@ class IncrementalEncoders(LeafSystem):
         n = len(self._q_index)
         self._n = n
         self._state_port = self.DeclareVectorInputPort("plant_state", num_positions + num_velocities)
-        # Discrete state: [angle reading, filtered rate].
-        self._reading = self.DeclareDiscreteState(2 * n)
+        # Discrete state, each output its own group, served by C++ (a state output port): the
+        # angle readings and their filtered rates.
+        self._angles = self.DeclareDiscreteState(n)
+        self._rates = self.DeclareDiscreteState(n)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._sample)
         self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
-        self.DeclareVectorOutputPort("joint_angles_rad", n, self._calc_angles, {self.xd_ticket()})
-        self.DeclareVectorOutputPort("joint_velocities_rad_per_s", n, self._calc_rates, {self.xd_ticket()})
+        self.DeclareStateOutputPort("joint_angles_rad", self._angles)
+        self.DeclareStateOutputPort("joint_velocities_rad_per_s", self._rates)
 
     def _read(self, context):
         q = self._state_port.Eval(context)[: self._nq]
         return quantize(q[self._q_index], self._resolution)
 
     def _initialize(self, context, discrete_state):
-        discrete_state.get_mutable_vector().SetFromVector(np.concatenate([self._read(context), np.zeros(self._n)]))
+        discrete_state.get_mutable_vector(self._angles).SetFromVector(self._read(context))
+        discrete_state.get_mutable_vector(self._rates).SetFromVector(np.zeros(self._n))
 
     def _sample(self, context, discrete_state):
-        before = context.get_discrete_state_vector().value()
+        before = context.get_discrete_state(self._angles).value()
         angle = self._read(context)
-        rate = filtered_rate_step(before[self._n :], angle, before[: self._n], self._period, self._cutoff)
-        discrete_state.get_mutable_vector().SetFromVector(np.concatenate([angle, rate]))
-
-    def _calc_angles(self, context, output):
-        output.SetFromVector(context.get_discrete_state_vector().value()[: self._n])
-
-    def _calc_rates(self, context, output):
-        output.SetFromVector(context.get_discrete_state_vector().value()[self._n :])
+        rate = filtered_rate_step(context.get_discrete_state(self._rates).value(), angle, before, self._period, self._cutoff)
+        discrete_state.get_mutable_vector(self._angles).SetFromVector(angle)
+        discrete_state.get_mutable_vector(self._rates).SetFromVector(rate)

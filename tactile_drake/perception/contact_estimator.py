@@ -55,7 +55,7 @@ class ContactEstimator(LeafSystem):
     observer estimates only. The math is `tactile_drake.perception.contact_estimation`'s; this system
     gathers the samples (at most CAPACITY: once they are full the contact is still tracked) and
     holds the estimate. It samples every `period_s`, the scenario's perception rate
-    (`perception_rate_hz`), slower than control where the results hold (docs/performance.md).
+    (`perception_rate_hz`, by default the sensors'; docs/performance.md).
 
     Input ports:
         motor_angles_rad: the motor encoders.
@@ -88,12 +88,16 @@ class ContactEstimator(LeafSystem):
         self._measure_port = self.DeclareVectorInputPort("measure", 1)
         self._state = self.DeclareAbstractState(AbstractValue.Make(self._empty()))
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
-        self.DeclareVectorOutputPort("estimate", ESTIMATE.size, self._calc_estimate, {self.abstract_state_ticket(self._state)})
-        self.DeclareVectorOutputPort("contact_distance_m", 1, self._calc_distance, {self.abstract_state_ticket(self._state)})
-        self.DeclareVectorOutputPort("push_direction", 3, self._calc_push, {self.abstract_state_ticket(self._state)})
-        self.DeclareVectorOutputPort("contact_force_n", 1, self._calc_force, {self.abstract_state_ticket(self._state)})
+        # The outputs, copies of the memory's entries kept as discrete-state groups, so that Drake
+        # serves them in C++ (state output ports): no Python call for each reader's evaluation.
+        self._outputs = {
+            name: self.DeclareDiscreteState(size)
+            for name, size in (("estimate", ESTIMATE.size), ("distance", 1), ("push", 3), ("force_n", 1))
+        }
+        for port, name in (("estimate", "estimate"), ("contact_distance_m", "distance"), ("push_direction", "push"), ("contact_force_n", "force_n")):
+            self.DeclareStateOutputPort(port, self._outputs[name])
 
-    # Samples kept from the first contact flag on (40 s of contact at the default 500 Hz).
+    # Samples kept from the first contact flag on (at 1 kHz, 20 s of contact).
     CAPACITY = 20000
 
     def _empty(self):
@@ -128,6 +132,7 @@ class ContactEstimator(LeafSystem):
             if memory["force_n"]:
                 memory["force_n"] = 0.0
                 state.get_mutable_abstract_state(0).set_value(memory)
+                state.get_mutable_discrete_state(self._outputs["force_n"]).SetFromVector([0.0])
             return
         j = self._params.joint
         external = self._external_port.Eval(context)
@@ -149,19 +154,12 @@ class ContactEstimator(LeafSystem):
             estimate = estimate_after_samples(memory["above"], memory["samples"].rows(), forearm, self._params, self._radius, self._weights)
             if estimate is not None:
                 memory["estimate"] = estimate
+                state.get_mutable_discrete_state(self._outputs["estimate"]).SetFromVector(estimate)
         state.get_mutable_abstract_state(0).set_value(memory)
-
-    def _calc_estimate(self, context, output):
-        output.SetFromVector(context.get_abstract_state(0).get_value()["estimate"])
-
-    def _calc_push(self, context, output):
-        output.SetFromVector(context.get_abstract_state(0).get_value()["push"])
+        state.get_mutable_discrete_state(self._outputs["distance"]).SetFromVector([memory["distance"]])
+        state.get_mutable_discrete_state(self._outputs["push"]).SetFromVector(memory["push"])
+        state.get_mutable_discrete_state(self._outputs["force_n"]).SetFromVector([memory["force_n"]])
 
     def _measuring(self, context) -> bool:
         return not self._measure_port.HasValue(context) or bool(self._measure_port.Eval(context)[0])
 
-    def _calc_force(self, context, output):
-        output.SetFromVector([context.get_abstract_state(0).get_value()["force_n"]])
-
-    def _calc_distance(self, context, output):
-        output.SetFromVector([context.get_abstract_state(0).get_value()["distance"]])

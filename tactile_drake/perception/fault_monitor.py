@@ -78,10 +78,8 @@ class FaultMonitor(DiscreteBlocksSystem):
         sizes.update(fault=1, fault_kind=1, fault_joint=1, fault_time_s=1)
         initial = initial_state(n, self._limits)
         initial.update(fault_joint=-1.0, fault_time_s=-1.0)
-        self._declare_blocks(sizes, initial=initial)
+        self._declare_blocks(sizes, initial=initial, outputs={name: name for name in ("fault", "fault_kind", "fault_joint", "fault_time_s")})
         self.DeclarePeriodicDiscreteUpdateEvent(params.period_s, 0.0, self._update)
-        for name in ("fault", "fault_kind", "fault_joint", "fault_time_s"):
-            self._declare_block_output(name, name)
 
     def _update(self, context, discrete_state):
         x = self._read_blocks(context)

@@ -62,16 +62,18 @@ class GravityObserver(JointTorqueObserver):
         n = arm_model.arm.num_joints
         self._rate_gain = low_pass_gain(period_s, detection.rate_time_constant_s)
         self._declare_blocks(
-            {"external": n, "flags": n, "rate": n, "previous": n, "tare": n, "gravity": n, "link": n, "impact": 1, "tare_count": 1}
+            {"external": n, "flags": n, "rate": n, "previous": n, "tare": n, "gravity": n, "link": n, "impact": 1, "tare_count": 1},
+            outputs={
+                "external_torque_nm": "external",
+                "contact_flags": "flags",
+                "torque_rate_nm_per_s": "rate",
+                "impact": "impact",
+                "model_gravity_torque_nm": "gravity",
+                "link_angles_rad": "link",
+            },
+            any_outputs={"contact": "flags"},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
-        self._declare_block_output("external_torque_nm", "external")
-        self._declare_block_output("contact_flags", "flags")
-        self._declare_block_output("torque_rate_nm_per_s", "rate")
-        self._declare_block_output("impact", "impact")
-        self._declare_block_output("model_gravity_torque_nm", "gravity")
-        self._declare_block_output("link_angles_rad", "link")
-        self._declare_any_output("contact", "flags")
 
     def _update(self, context, discrete_state):
         x = self._read_blocks(context)

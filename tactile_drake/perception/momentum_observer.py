@@ -72,12 +72,11 @@ class MomentumObserver(JointTorqueObserver):
                 "tare": n,
                 "tare_count": 1,
                 "started": 1,
-            }
+            },
+            outputs={"external_torque_nm": "residual", "contact_flags": "flags"},
+            any_outputs={"contact": "flags"},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
-        self._declare_block_output("external_torque_nm", "residual")
-        self._declare_block_output("contact_flags", "flags")
-        self._declare_any_output("contact", "flags")
 
     def _update(self, context, discrete_state):
         n, T = len(self._k_s), self._period_s
