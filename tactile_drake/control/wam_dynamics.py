@@ -23,8 +23,10 @@ col(I_y3 + m3 r3^2)), and the base parameters are
     beta = [I_z1 + I_x2 + I_x3, I_y2 + m2 r2^2 - I_x2, I_z2 + m2 r2^2, m2 r2, m3 r3,
             I_y3 + m3 r3^2 - I_x3, I_z3 + m3 r3^2, V1, V2, V3].
 
-The seed's table obeys I_x2 - (I_y2 + m2 r2^2) = I_x3 - (I_y3 + m3 r3^2) = I_z1 = 0.0917: the
-minimum-norm answer of a rank-10 problem, not three measured values.
+The seed's table obeys I_x2 - (I_y2 + m2 r2^2) = I_x3 - (I_y3 + m3 r3^2) = I_z1 = 0.0917: one
+point of a rank-10 problem's solutions, not three measured values (and not its minimum-norm
+point, which is orthogonal to the null directions and so has I_z1 = I_x2 + I_y2 + m2 r2^2 =
+I_x3 + I_y3 + m3 r3^2).
 
 Each inertial base parameter p contributes a mass-matrix basis H_p(q) and a potential P_p(q);
 its regressor column is Lagrange's equation of them, H_p q_dd + (dH_p/dt) q_d - 1/2 d/dq
