@@ -39,17 +39,14 @@ def spring_gain_matrix(arm: ElasticArm) -> np.ndarray:
 
 def spring_force_matrix(arm: ElasticArm) -> np.ndarray:
     """G with G x the spring members' generalized force on the plant (nv x (nq + nv)), x = [q; v]:
-    +tau_s on each link, -tau_s on its motor (`spring_torque_nm`). Linear, so that a C++ MatrixGain
-    carries the coupling at every plant step instead of a Python calculation."""
-    nq, p = arm.num_positions, arm.params
-    G = np.zeros((arm.num_velocities, nq + arm.num_velocities))
-    for i, (k, d) in enumerate(zip(p.spring_stiffness_nm_per_rad, p.spring_damping_nm_s_per_rad)):
-        row = np.zeros(nq + arm.num_velocities)
-        row[arm.motor_q[i]], row[arm.link_q[i]] = k, -k
-        row[nq + arm.motor_v[i]], row[nq + arm.link_v[i]] = d, -d
-        G[arm.link_v[i]] += row
-        G[arm.motor_v[i]] -= row
-    return G
+    +tau_s on each link, -tau_s on its motor, tau_s = K D x (`spring_gain_matrix`,
+    `spring_deflection_matrix`). Linear, so that a C++ MatrixGain carries the coupling at every
+    plant step instead of a Python calculation."""
+    n = arm.num_joints
+    E = np.zeros((arm.num_velocities, n))  # each spring's torque onto its link and its motor
+    for i in range(n):
+        E[arm.link_v[i], i], E[arm.motor_v[i], i] = 1.0, -1.0
+    return E @ spring_gain_matrix(arm) @ spring_deflection_matrix(arm)
 
 
 def sensor_reading_system(model: TorqueSensorModel) -> SymbolicVectorSystem:

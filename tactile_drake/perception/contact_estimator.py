@@ -88,8 +88,9 @@ class ContactEstimator(LeafSystem):
         self._measure_port = self.DeclareVectorInputPort("measure", 1)
         self._state = self.DeclareAbstractState(AbstractValue.Make(self._empty()))
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
-        # The outputs, copies of the memory's entries kept as discrete-state groups, so that Drake
-        # serves them in C++ (state output ports): no Python call for each reader's evaluation.
+        # The estimate and the running contact (its distance, direction and force) are
+        # discrete-state groups, so that Drake serves them in C++ (state output ports): no Python
+        # call for each reader's evaluation. The abstract state holds the samples.
         self._outputs = {
             name: self.DeclareDiscreteState(size)
             for name, size in (("estimate", ESTIMATE.size), ("distance", 1), ("push", 3), ("force_n", 1))
@@ -106,10 +107,6 @@ class ContactEstimator(LeafSystem):
             # O(1) to copy (abstract_state.py)
             samples=AppendOnlyRows(self.CAPACITY, 4 + self._num_joints),
             above=0,
-            estimate=np.zeros(ESTIMATE.size),
-            distance=0.0,
-            push=np.zeros(3),
-            force_n=0.0,
         )
 
     def forearm(self, link_angles_rad) -> tuple:
@@ -127,12 +124,10 @@ class ContactEstimator(LeafSystem):
         return locate_forearm_contact(external_torque_nm, *(forearm or self.forearm(link_angles_rad)), self._weights)
 
     def _update(self, context, state):
-        memory = ReplacedEntries(context.get_abstract_state(0).get_value())
+        outputs = self._outputs
         if not self._contact_port.Eval(context)[0]:
-            if memory["force_n"]:
-                memory["force_n"] = 0.0
-                state.get_mutable_abstract_state(0).set_value(memory)
-                state.get_mutable_discrete_state(self._outputs["force_n"]).SetFromVector([0.0])
+            if context.get_discrete_state(outputs["force_n"]).value()[0]:
+                state.get_mutable_discrete_state(outputs["force_n"]).SetFromVector([0.0])
             return
         j = self._params.joint
         external = self._external_port.Eval(context)
@@ -140,25 +135,26 @@ class ContactEstimator(LeafSystem):
         forearm = self.forearm(link)
         d, force, point, J, residual, on_tip = self.locate(external, link, forearm)
         # The contact's distance and direction are tracked whenever the flag is up.
-        memory["push"] = force / max(np.linalg.norm(force), 1e-12)
-        memory["force_n"] = float(np.linalg.norm(force))
-        memory["distance"] = d
+        force_n = float(np.linalg.norm(force))
+        push = force / max(force_n, 1e-12)
+        state.get_mutable_discrete_state(outputs["distance"]).SetFromVector([d])
+        state.get_mutable_discrete_state(outputs["push"]).SetFromVector(push)
+        state.get_mutable_discrete_state(outputs["force_n"]).SetFromVector([force_n])
         # Samples for the stiffness while measuring, until the estimate is made (or the buffer is full).
-        if not (memory["estimate"][ESTIMATE["done"]] or not self._measuring(context) or memory["samples"].full):
-            # The push on the measuring joint resists its motion: its size is |tau_ext,j|.
-            lever = abs(float(J[:, j] @ memory["push"]))  # P_C for a force normal to the link
-            resisting = abs(external[j])
-            memory["samples"] = memory["samples"].append((self._angles_port.Eval(context)[j], resisting, d, lever, *external))
-            upper_n = self._params.force_window_n[1]
-            memory["above"] = samples_above_upper_level(memory["above"], d, resisting, lever, residual, on_tip, self._length, upper_n)
-            estimate = estimate_after_samples(memory["above"], memory["samples"].rows(), forearm, self._params, self._radius, self._weights)
-            if estimate is not None:
-                memory["estimate"] = estimate
-                state.get_mutable_discrete_state(self._outputs["estimate"]).SetFromVector(estimate)
+        memory = ReplacedEntries(context.get_abstract_state(0).get_value())
+        done = context.get_discrete_state(outputs["estimate"]).value()[ESTIMATE["done"]]
+        if done or not self._measuring(context) or memory["samples"].full:
+            return
+        # The push on the measuring joint resists its motion: its size is |tau_ext,j|.
+        lever = abs(float(J[:, j] @ push))  # P_C for a force normal to the link
+        resisting = abs(external[j])
+        memory["samples"] = memory["samples"].append((self._angles_port.Eval(context)[j], resisting, d, lever, *external))
+        upper_n = self._params.force_window_n[1]
+        memory["above"] = samples_above_upper_level(memory["above"], d, resisting, lever, residual, on_tip, self._length, upper_n)
         state.get_mutable_abstract_state(0).set_value(memory)
-        state.get_mutable_discrete_state(self._outputs["distance"]).SetFromVector([memory["distance"]])
-        state.get_mutable_discrete_state(self._outputs["push"]).SetFromVector(memory["push"])
-        state.get_mutable_discrete_state(self._outputs["force_n"]).SetFromVector([memory["force_n"]])
+        estimate = estimate_after_samples(memory["above"], memory["samples"].rows(), forearm, self._params, self._radius, self._weights)
+        if estimate is not None:
+            state.get_mutable_discrete_state(outputs["estimate"]).SetFromVector(estimate)
 
     def _measuring(self, context) -> bool:
         return not self._measure_port.HasValue(context) or bool(self._measure_port.Eval(context)[0])
