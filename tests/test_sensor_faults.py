@@ -106,10 +106,13 @@ def test_motor_residual_follows_what_the_reading_leaves_out():
     """A motor at rest whose sensor reads 0.2 N m over the spring's torque (the command equals
     the spring's): the residual rises as 0.2 (1 - exp(-K t)), 0.1729 N m at t = 0.1 s for
     K = 20 /s (one sample's lag aside)."""
-    residual, integral = np.zeros(4), np.zeros(4)
-    spring = np.array([3.0, 0.0, 0.0, 0.9])
-    for _ in range(100):
-        residual, integral = motor_residual_step(residual, integral, np.zeros(4), np.zeros(4), spring, spring + [0, 0, 0, 0.2], np.zeros(4), PARAMS)
+    spring, error = [3.0, 0.0, 0.0, 0.9], [0.0, 0.0, 0.0, 0.2]
+    residual = []
+    for spring_nm, error_nm, joint in zip(spring, error, LIMITS.joints):
+        r, integral = 0.0, 0.0
+        for _ in range(100):
+            r, integral = motor_residual_step(r, integral, 0.0, 0.0, spring_nm, spring_nm + error_nm, 0.0, joint, PARAMS)
+        residual.append(r)
     assert residual[3] == pytest.approx(0.2 * (1.0 - math.exp(-2.0)), abs=0.003)
     assert residual[:3] == pytest.approx(np.zeros(3))
 

@@ -31,6 +31,7 @@ class DiscreteBlocksSystem(LeafSystem):
                 x0[part] = initial[name]
         self._internal_group = self.DeclareDiscreteState(x0) if start else None
         self._groups = {}
+        self._sizes = dict(sizes)
         for name, size in sizes.items():
             if name in exposed:
                 value = np.zeros(size)
@@ -53,25 +54,30 @@ class DiscreteBlocksSystem(LeafSystem):
         """name -> the block's values: copies (the internal blocks views of one copy of their
         group; the blocks do not overlap), so that writing into one changes neither the context
         nor another block."""
+        values = context.get_discrete_state()
         blocks = {}
         if self._internal_group is not None:
-            x = context.get_discrete_state(self._internal_group).value().copy()
+            x = values.value(self._internal_group).copy()
             blocks = {name: x[part] for name, part in self._internal.items()}
         for name, group in self._groups.items():
-            blocks[name] = context.get_discrete_state(group).value().copy()
+            blocks[name] = values.value(group).copy()
         return blocks
 
     def _write_blocks(self, discrete_state, blocks: dict) -> None:
         """Writes the given blocks (scalars broadcast) into an update's `discrete_state`; the
-        others keep the values the update began with."""
+        others keep the values the update began with. (Each group is written in one call: an
+        array whole, a scalar by its index; pybind converts a list 3 us slower than an array.)"""
         internal = None
         for name, value in blocks.items():
             part = self._internal.get(name)
             if part is not None:
                 if internal is None:
-                    internal = discrete_state.get_mutable_vector(self._internal_group).get_mutable_value()
+                    internal = discrete_state.get_mutable_value(self._internal_group)
                 internal[part] = value
+            elif not hasattr(value, "__len__") and self._sizes[name] == 1:
+                discrete_state.get_mutable_vector(self._groups[name]).SetAtIndex(0, float(value))
             else:
-                discrete_state.get_mutable_vector(self._groups[name]).get_mutable_value()[:] = value
+                value = np.asarray(value, dtype=float)
+                discrete_state.set_value(self._groups[name], value if value.ndim else np.full(self._sizes[name], value))
             if name in self._any_groups:
-                discrete_state.get_mutable_vector(self._any_groups[name]).get_mutable_value()[:] = float(np.any(value))
+                discrete_state.get_mutable_vector(self._any_groups[name]).SetAtIndex(0, float(np.any(value)))

@@ -46,8 +46,13 @@ def discrete_critically_damped_impedance(stiffness, inertia, period_s):
 
 
 def impedance_step(state, external_torque, A_d, B_d):
-    """Eq. (12): [dtheta, d(dtheta)] at k + 1 from its value at k and tau_ext held over the step."""
-    return A_d @ np.asarray(state, dtype=float) + B_d * external_torque
+    """Eq. (12): [dtheta, d(dtheta)] at k + 1 from its value at k and tau_ext held over the step,
+    in plain floats (a controller steps one joint at a time, where numpy's per-call cost would be
+    most of the work): A_d 2 x 2 and B_d 2, as arrays or nested sequences. Returns a tuple."""
+    (a00, a01), (a10, a11) = A_d
+    b0, b1 = B_d
+    deflection, rate = state
+    return a00 * deflection + a01 * rate + b0 * external_torque, a10 * deflection + a11 * rate + b1 * external_torque
 
 
 # Against a dangerous object the arm softens (seed 000 IV: a compliant arm limits the force on

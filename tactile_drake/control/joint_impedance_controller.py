@@ -45,7 +45,7 @@ class JointImpedanceController(MotorLoopController):
         super().__init__()
         n = arm.num_joints
         self._k_s = arm.params.spring_stiffness_nm_per_rad
-        self._inertia = np.broadcast_to(np.asarray(inertia_kg_m2, dtype=float), (n,)).copy()
+        self._inertia_list = np.broadcast_to(np.asarray(inertia_kg_m2, dtype=float), (n,)).tolist()
         self._gains = gains or arm.description.default_gains
         self._period_s = period_s
         # A stiffness blend passes through many values: keep the latest few discretisations.
@@ -65,7 +65,9 @@ class JointImpedanceController(MotorLoopController):
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _discretise(self, stiffness: float, inertia: float):
-        return discrete_critically_damped_impedance(stiffness, inertia, self._period_s)
+        """(A_d, B_d) as nested tuples of floats, for `impedance_step`."""
+        A_d, B_d = discrete_critically_damped_impedance(stiffness, inertia, self._period_s)
+        return tuple(map(tuple, A_d.tolist())), tuple(B_d.tolist())
 
     def _update(self, context, discrete_state):
         desired = self._desired_port.Eval(context)
@@ -80,9 +82,11 @@ class JointImpedanceController(MotorLoopController):
             return
         external = self._external_port.Eval(context)
         deflection, rate = x["deflection"], x["rate"]
-        for i, (k, j) in enumerate(zip(stiffness, self._inertia)):
-            A_d, B_d = self._matrices(float(k), float(j))
-            deflection[i], rate[i] = impedance_step([deflection[i], rate[i]], external[i], A_d, B_d)
+        steps = [
+            impedance_step(state, e, *self._matrices(k, j))
+            for state, e, k, j in zip(zip(deflection.tolist(), rate.tolist()), external.tolist(), stiffness.tolist(), self._inertia_list)
+        ]
+        deflection, rate = np.array(steps).T
         compliant = desired + deflection
         motor_reference = motor_reference_for_link(compliant, gravity, self._k_s)
         command = self._motor_command(context, motor_reference, gravity)

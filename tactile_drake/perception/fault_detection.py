@@ -29,10 +29,9 @@ Two kinds of evidence:
 
 import dataclasses
 import math
+from typing import NamedTuple
 
 import numpy as np
-
-from tactile_drake.hardware.friction import coulomb_friction_nm
 
 
 @dataclasses.dataclass(frozen=True)
@@ -107,41 +106,48 @@ def second_difference_variance(noise_nm, resolution_nm):
     return 6.0 * (np.asarray(noise_nm) ** 2 + np.asarray(resolution_nm) ** 2 / 12.0)
 
 
-def motor_residual_step(residual, integral, momentum, initial_momentum, command_nm, torque_nm, rate_rad_per_s, params: FaultDetectionParams):
-    """One step of the motor side's momentum residual, per joint:
+def motor_residual_step(residual, integral, momentum, initial_momentum, command_nm, torque_nm, rate_rad_per_s, joint: "JointLimits", params: FaultDetectionParams):
+    """One step of one joint's motor-side momentum residual, in plain floats:
 
         r = K (J_m w - J_m w(0) - integral (tau_command - tau_measured - b w + friction(w) + r) dt)
 
     obeys r' = K (e - r), e the reading's error tau_measured - tau_spring for a healthy encoder
     (J_m w' = tau_command - tau_spring - ...): what the motor's model leaves out. The command is
-    the drive's, clipped at its limit. Returns (residual, integral)."""
-    friction = coulomb_friction_nm(rate_rad_per_s, params.coulomb_friction_nm, params.friction_velocity_rad_per_s)
-    command = np.clip(command_nm, -params.motor_torque_limit_nm, params.motor_torque_limit_nm)
-    drive = command - np.asarray(torque_nm) - params.motor_damping_nm_s_per_rad * np.asarray(rate_rad_per_s) + friction
+    the drive's, clipped at its limit; friction is `hardware.friction`'s smoothed Coulomb law,
+    -tau_c tanh(w / w_s). `joint` holds the joint's motor constants. Returns (residual, integral)."""
+    friction = -joint.coulomb_friction_nm * math.tanh(rate_rad_per_s / params.friction_velocity_rad_per_s)
+    command = min(max(command_nm, -joint.motor_torque_limit_nm), joint.motor_torque_limit_nm)
+    drive = command - torque_nm - joint.motor_damping_nm_s_per_rad * rate_rad_per_s + friction
     integral = integral + params.period_s * (drive + residual)
     residual = params.residual_gain_per_s * (momentum - initial_momentum - integral)
     return residual, integral
 
 
-def run_lengths(run, same) -> np.ndarray:
-    """How many samples running a condition has held: `run` + 1 where `same`, else 0."""
-    return np.where(same, np.asarray(run) + 1, 0)
+class JointLimits(NamedTuple):
+    """One joint's thresholds for `detect_step` (from FaultDetectionParams) and its motor's
+    constants, as plain floats: the step runs at the sensors' rate, one joint at a time."""
+
+    residual_bound_nm: float  # FaultDetectionParams.residual_bound_nm
+    signatures: bool  # where the noise makes repeats improbable (signatures_apply)
+    repeat_share: float  # the share of repeats the noise gives (repeat_probability) ...
+    dropped_share: float  # ... and over which samples are being lost
+    second_difference_nm2: float  # the healthy mean of squared second differences ...
+    noisy_nm2: float  # ... and over which the noise is beyond its rating
+    rail_nm: float  # |reading| at the rail
+    zero_gravity_nm: float  # the least gravity torque under which a zero reading is wrong
+    commanded_nm: float  # a command change that would turn a free rotor (encoder_stop) ...
+    held_drive_nm: float  # ... and the most net drive friction holds a still rotor against
+    rotor_inertia_kg_m2: float  # the motor's reflected inertia
+    motor_damping_nm_s_per_rad: float  # its drive's viscous friction ...
+    coulomb_friction_nm: float  # ... and Coulomb friction
+    motor_torque_limit_nm: float  # where the drive clips the command
 
 
 @dataclasses.dataclass(frozen=True)
 class DetectionLimits:
-    """The thresholds of `detect_step`, per joint, computed once from FaultDetectionParams."""
+    """The thresholds of `detect_step`, computed once from FaultDetectionParams."""
 
-    residual_bound_nm: np.ndarray  # FaultDetectionParams.residual_bound_nm
-    signatures: np.ndarray  # where the noise makes repeats improbable (signatures_apply)
-    repeat_share: np.ndarray  # the share of repeats the noise gives (repeat_probability) ...
-    dropped_share: np.ndarray  # ... and over which samples are being lost
-    second_difference_nm2: np.ndarray  # the healthy mean of squared second differences ...
-    noisy_nm2: np.ndarray  # ... and over which the noise is beyond its rating
-    rail_nm: np.ndarray  # |reading| at the rail
-    zero_gravity_nm: np.ndarray  # the least gravity torque under which a zero reading is wrong
-    commanded_nm: np.ndarray  # a command change that would turn a free rotor (encoder_stop) ...
-    held_drive_nm: np.ndarray  # ... and the most net drive friction holds a still rotor against
+    joints: tuple  # a JointLimits per joint
     moving_rad_per_s: float  # a motor's rate at which its count changes every sample (encoder_stop)
 
 
@@ -158,21 +164,27 @@ def held_drive_nm(params: FaultDetectionParams) -> np.ndarray:
 
 def detection_limits(params: FaultDetectionParams) -> DetectionLimits:
     """The thresholds of `detect_step` from the sensors' ratings and the monitor's settings."""
-    repeat = np.array([repeat_probability(s, q) for s, q in zip(params.noise_nm, params.resolution_nm)])
     healthy = second_difference_variance(params.noise_nm, params.resolution_nm)
-    return DetectionLimits(
-        residual_bound_nm=params.residual_bound_nm(),
-        signatures=params.signatures_apply(),
-        repeat_share=repeat,
-        dropped_share=repeat + params.repeat_margin,
-        second_difference_nm2=healthy,
-        noisy_nm2=params.noise_variance_ratio * healthy,
-        rail_nm=params.saturation_fraction * params.full_scale_nm,
-        zero_gravity_nm=params.zero_min_gravity_steps * np.maximum(params.resolution_nm, params.noise_nm),
-        commanded_nm=params.motor_stiffness_nm_per_rad * params.frozen_command_counts * params.encoder_resolution_rad + 8.0 * params.noise_nm,
-        held_drive_nm=held_drive_nm(params),
-        moving_rad_per_s=params.moving_counts_per_sample * params.encoder_resolution_rad / params.period_s,
-    )
+    per_joint = {
+        "residual_bound_nm": params.residual_bound_nm(),
+        "signatures": params.signatures_apply(),
+        "repeat_share": np.array([repeat_probability(s, q) for s, q in zip(params.noise_nm, params.resolution_nm)]),
+        "second_difference_nm2": healthy,
+        "noisy_nm2": params.noise_variance_ratio * healthy,
+        "rail_nm": params.saturation_fraction * params.full_scale_nm,
+        "zero_gravity_nm": params.zero_min_gravity_steps * np.maximum(params.resolution_nm, params.noise_nm),
+        "commanded_nm": params.motor_stiffness_nm_per_rad * params.frozen_command_counts * params.encoder_resolution_rad + 8.0 * params.noise_nm,
+        "held_drive_nm": held_drive_nm(params),
+        "rotor_inertia_kg_m2": params.rotor_inertia_kg_m2,
+        "motor_damping_nm_s_per_rad": params.motor_damping_nm_s_per_rad,
+        "coulomb_friction_nm": params.coulomb_friction_nm,
+        "motor_torque_limit_nm": params.motor_torque_limit_nm,
+    }
+    per_joint["dropped_share"] = per_joint["repeat_share"] + params.repeat_margin
+    n = len(params.full_scale_nm)
+    columns = {name: np.broadcast_to(np.asarray(value), (n,)).tolist() for name, value in per_joint.items()}
+    joints = tuple(JointLimits(**{name: column[j] for name, column in columns.items()}) for j in range(n))
+    return DetectionLimits(joints=joints, moving_rad_per_s=params.moving_counts_per_sample * params.encoder_resolution_rad / params.period_s)
 
 
 # The monitor's running state, per joint unless it says otherwise: what `detect_step` carries
@@ -188,97 +200,110 @@ STATE_SIZES = {
 }
 
 RUNS = ("repeat", "zero", "rail", "frozen", "driven")
-REPEAT, ZERO, RAIL, FROZEN, DRIVEN = range(len(RUNS))
 
 # The kinds `detect_step` names, in the order it tries them at each joint.
 DETECTED_ORDER = ("saturation", "zero", "stuck", "noise", "encoder_stop", "dropped", "bias_drift")
 
 
 def initial_state(num_joints: int, limits: DetectionLimits) -> dict:
-    """The state before the first sample: the running share of repeats at its healthy value,
-    the second differences' mean at theirs."""
+    """The state before the first sample (lists of floats, per STATE_SIZES): the running share
+    of repeats at its healthy value, the second differences' mean at theirs."""
     sizes = {"n": num_joints, "runs": len(RUNS) * num_joints}
-    state = {name: np.zeros(sizes.get(size, size)) for name, size in STATE_SIZES.items()}
-    state["repeat_share"][:] = limits.repeat_share
-    state["second_difference_mean"][:] = limits.second_difference_nm2
+    state = {name: [0.0] * sizes.get(size, size) for name, size in STATE_SIZES.items()}
+    state["repeat_share"] = [joint.repeat_share for joint in limits.joints]
+    state["second_difference_mean"] = [joint.second_difference_nm2 for joint in limits.joints]
     return state
 
 
 def detect_step(state: dict, angles_rad, torque_nm, command_nm, gravity_nm, params: FaultDetectionParams, limits: DetectionLimits):
-    """One sample of the monitor: updates `state` (in place) from the encoders' angles, the
-    measured torques and the motor commands, and returns (kind, joint) of a fault it sees now,
-    or None. `gravity_nm` is () -> the model's gravity torque at the angles (evaluated only when
-    a zero reading asks for it); `limits` are `detection_limits(params)`.
+    """One sample of the monitor: updates `state` (in place; lists of floats, `initial_state`'s)
+    from the encoders' angles, the measured torques and the motor commands, and returns
+    (kind, joint) of a fault it sees now, or None. `gravity_nm` is () -> the model's gravity
+    torque at the angles (evaluated only when a zero reading asks for it); `limits` are
+    `detection_limits(params)`. Plain floats, a joint at a time: on four joints, numpy's
+    per-call cost is most of the work (about 1 us an operation against 40 ns).
 
     Kinds, in the order they are tried at each joint (DETECTED_ORDER): saturation, zero, stuck,
     noise, encoder_stop, dropped, and a motor residual out of its bound that no signature
     explains: bias_drift.
     """
-    angles, torque, command = np.asarray(angles_rad, dtype=float), np.asarray(torque_nm, dtype=float), np.asarray(command_nm, dtype=float)
+    angles, torque, command = _floats(angles_rad), _floats(torque_nm), _floats(command_nm)
     T = params.period_s
     if state["samples"][0] == 0:
-        state.update(previous_angles=angles, previous_torque=torque, previous2_torque=torque, frozen_command=command)
-        state["samples"][0] = 1
+        state.update(previous_angles=angles, previous_torque=torque, previous2_torque=torque, frozen_command=command, samples=[1.0])
         return None
-    rate = (angles - state["previous_angles"]) / T
-    momentum = params.rotor_inertia_kg_m2 * rate
-    if state["samples"][0] == 1:
-        state["initial_momentum"] = momentum
-    state["residual"], state["integral"] = motor_residual_step(
-        state["residual"], state["integral"], momentum, state["initial_momentum"], command, torque, rate, params
-    )
-    repeated = torque == state["previous_torque"]
-    frozen = angles == state["previous_angles"]
-    state["frozen_command"] = np.where(frozen, state["frozen_command"], command)
-    drive = np.clip(command, -params.motor_torque_limit_nm, params.motor_torque_limit_nm) - torque
-    commanded = np.abs(command - state["frozen_command"]) > limits.commanded_nm
-    driven = frozen & commanded & (np.abs(drive) > limits.held_drive_nm)
-    holds = np.concatenate([repeated, torque == 0.0, np.abs(torque) >= limits.rail_nm, frozen, driven])
-    state["runs"] = run_lengths(state["runs"], holds)
-    state["moving_rate"] = np.where(frozen, state["moving_rate"], np.abs(rate))  # before the count stayed
-    state["repeat_share"] += (T / params.repeat_time_constant_s) * (repeated - state["repeat_share"])
-    # Each sample's square is capped at 100 times the healthy mean: an impact's kink is one large
-    # sample, noise is many.
-    d2 = torque - 2.0 * state["previous_torque"] + state["previous2_torque"]
-    capped = np.minimum(d2 * d2, 100.0 * limits.second_difference_nm2)
-    state["second_difference_mean"] += (T / params.noise_time_constant_s) * (capped - state["second_difference_mean"])
-    state.update(previous2_torque=state["previous_torque"], previous_torque=torque, previous_angles=angles)
-    state["samples"][0] += 1
+    first = state["samples"][0] == 1
+    n = len(angles)
+    residual, integral, initial_momentum = state["residual"], state["integral"], state["initial_momentum"]
+    frozen_command, runs, moving_rate = state["frozen_command"], state["runs"], state["moving_rate"]
+    repeat_share, second_difference_mean = state["repeat_share"], state["second_difference_mean"]
+    previous_angles, previous_torque, previous2_torque = state["previous_angles"], state["previous_torque"], state["previous2_torque"]
+    repeat_rate, noise_rate = T / params.repeat_time_constant_s, T / params.noise_time_constant_s
+    for j, joint in enumerate(limits.joints):
+        rate = (angles[j] - previous_angles[j]) / T
+        momentum = joint.rotor_inertia_kg_m2 * rate
+        if first:
+            initial_momentum[j] = momentum
+        residual[j], integral[j] = motor_residual_step(residual[j], integral[j], momentum, initial_momentum[j], command[j], torque[j], rate, joint, params)
+        repeated = torque[j] == previous_torque[j]
+        frozen = angles[j] == previous_angles[j]
+        if not frozen:
+            frozen_command[j] = command[j]
+            moving_rate[j] = abs(rate)  # before the count stayed
+        limit = joint.motor_torque_limit_nm
+        drive = min(max(command[j], -limit), limit) - torque[j]
+        driven = frozen and abs(command[j] - frozen_command[j]) > joint.commanded_nm and abs(drive) > joint.held_drive_nm
+        holds = (repeated, torque[j] == 0.0, abs(torque[j]) >= joint.rail_nm, frozen, driven)
+        for k, held in enumerate(holds):  # how many samples running each has held
+            runs[k * n + j] = runs[k * n + j] + 1.0 if held else 0.0
+        repeat_share[j] += repeat_rate * ((1.0 if repeated else 0.0) - repeat_share[j])
+        # Each sample's square is capped at 100 times the healthy mean: an impact's kink is one
+        # large sample, noise is many.
+        d2 = torque[j] - 2.0 * previous_torque[j] + previous2_torque[j]
+        capped = min(d2 * d2, 100.0 * joint.second_difference_nm2)
+        second_difference_mean[j] += noise_rate * (capped - second_difference_mean[j])
+    state.update(previous2_torque=previous_torque, previous_torque=torque, previous_angles=angles, samples=[state["samples"][0] + 1])
     if state["samples"][0] * T < params.warmup_s:
         return None
     return _diagnose(state, gravity_nm, params, limits)
 
 
+def _floats(values) -> list:
+    """A vector as a list of floats."""
+    return np.asarray(values, dtype=float).tolist()
+
+
 def _diagnose(state, gravity_nm, params: FaultDetectionParams, limits: DetectionLimits):
     """(kind, joint) of the first joint with a fault's evidence, or None (see `detect_step`)."""
-    implausible = np.abs(state["residual"]) > limits.residual_bound_nm
-    runs = state["runs"].reshape(len(RUNS), -1)
-    # Where the residual is out of its bound too, a few samples of a signature confirm it.
-    confirmed = np.where(implausible, params.confirm_samples, np.inf)
-    evidence = np.array([
-        runs[RAIL] >= params.saturation_samples,
-        runs[ZERO] >= np.minimum(confirmed, params.zero_samples),
-        limits.signatures & (runs[REPEAT] >= np.minimum(confirmed, params.stuck_samples)),
-        state["second_difference_mean"] > limits.noisy_nm2,
-        # The count stays while the command has changed by what would turn a free rotor
-        # `frozen_command_counts` counts and the net drive is more than friction holds: the
-        # motor was commanded to move, and turned, unseen. Or it stays, a motor that was turning
-        # fast, while the residual leaves its bound: the motor turns on, unseen (a reading's
-        # fault leaves a turning motor's count moving).
-        ((runs[FROZEN] >= params.frozen_samples) & (runs[DRIVEN] >= params.confirm_samples))
-        | (implausible & (runs[FROZEN] >= params.confirm_samples) & (state["moving_rate"] >= limits.moving_rad_per_s)),
-        # Lost samples repeat in short runs (ten running at a loss of half of them: 1 in 1000);
-        # a longer run is a stuck sensor's, named above once it is long enough.
-        limits.signatures & (runs[REPEAT] < params.stuck_samples / 4) & (state["repeat_share"] > limits.dropped_share),
-        implausible,
-    ])
-    if not evidence.any():
-        return None
-    zero = DETECTED_ORDER.index("zero")
-    if evidence[zero].any():  # a zero reading is wrong only where the joint carries the arm's weight
-        evidence[zero] &= np.abs(gravity_nm()) >= limits.zero_gravity_nm
-    joints = np.flatnonzero(evidence.any(axis=0))
-    if len(joints) == 0:
-        return None
-    joint = int(joints[0])
-    return DETECTED_ORDER[int(np.argmax(evidence[:, joint]))], joint
+    n, runs = len(limits.joints), state["runs"]
+    gravity = []  # the model's gravity torque, once a zero reading asks for it
+    for j, joint in enumerate(limits.joints):
+        implausible = abs(state["residual"][j]) > joint.residual_bound_nm
+        # Where the residual is out of its bound too, a few samples of a signature confirm it.
+        confirmed = params.confirm_samples if implausible else math.inf
+        repeat, zero, rail, frozen, driven = (runs[k * n + j] for k in range(len(RUNS)))
+        zero_run = zero >= min(confirmed, params.zero_samples)
+        if zero_run and not gravity:
+            gravity.extend(_floats(gravity_nm()))
+        evidence = (
+            rail >= params.saturation_samples,
+            # A zero reading is wrong only where the joint carries the arm's weight.
+            zero_run and abs(gravity[j]) >= joint.zero_gravity_nm,
+            joint.signatures and repeat >= min(confirmed, params.stuck_samples),
+            state["second_difference_mean"][j] > joint.noisy_nm2,
+            # The count stays while the command has changed by what would turn a free rotor
+            # `frozen_command_counts` counts and the net drive is more than friction holds: the
+            # motor was commanded to move, and turned, unseen. Or it stays, a motor that was
+            # turning fast, while the residual leaves its bound: the motor turns on, unseen (a
+            # reading's fault leaves a turning motor's count moving).
+            (frozen >= params.frozen_samples and driven >= params.confirm_samples)
+            or (implausible and frozen >= params.confirm_samples and state["moving_rate"][j] >= limits.moving_rad_per_s),
+            # Lost samples repeat in short runs (ten running at a loss of half of them: 1 in
+            # 1000); a longer run is a stuck sensor's, named above once it is long enough.
+            joint.signatures and repeat < params.stuck_samples / 4 and state["repeat_share"][j] > joint.dropped_share,
+            implausible,
+        )
+        for kind, seen in zip(DETECTED_ORDER, evidence):
+            if seen:
+                return kind, j
+    return None

@@ -86,7 +86,7 @@ class FaultMonitor(DiscreteBlocksSystem):
         if x["fault"][0]:
             return  # latched: the first fault is the one reported
         angles = self._angles_port.Eval(context)
-        state = {name: x[name] for name in self._state_names}
+        state = {name: x[name].tolist() for name in self._state_names}
         seen = detect_step(
             state, angles, self._torque_port.Eval(context), self._command_port.Eval(context), lambda: self._model.torque_nm(angles), self._params, self._limits
         )
