@@ -37,6 +37,7 @@ JSON_KEYS = (
     "free_rms_error_w_identity_m",
     "step_halving_force_change_rel",
     "lambda_e_offdiagonal_rel",
+    "lambda_e_offdiagonal_rel_from_plant",
 )
 
 
@@ -129,8 +130,9 @@ def report(results: dict, out: Path, images: bool, as_json: bool) -> int:
         "free_rms_error_w_identity_m": i["free_rms_error_m"],
         "step_halving_force_change_rel": abs(results["idic_half_step"].summary["steady_force_n"] - h["steady_force_n"]) / h["steady_force_n"],
         "lambda_e_offdiagonal_rel": h["lambda_e_offdiagonal_rel"],
+        "lambda_e_offdiagonal_rel_from_plant": h["lambda_e_offdiagonal_rel_from_plant"],
     }
-    keys = ("free_rms_error_m", "free_max_error_m", "steady_force_n", "steady_force_true_n", "steady_force_formula_n", "steady_penetration_m", "peak_force_n", "null_velocity_error_jump", "null_velocity_error_jump_coupling_prediction", "null_velocity_error_drift_before", "null_velocity_error_jump_inertia_coordinates", "null_velocity_error_jump_identity_coordinates", "manipulability_range_impact_m2", "lambda_e_offdiagonal_rel", "peak_torque_nm", "real_time_factor")
+    keys = ("free_rms_error_m", "free_max_error_m", "steady_force_n", "steady_force_true_n", "steady_force_formula_n", "steady_penetration_m", "peak_force_n", "null_velocity_error_jump", "null_velocity_error_jump_coupling_prediction", "null_velocity_error_drift_before", "null_velocity_error_jump_inertia_coordinates", "null_velocity_error_jump_identity_coordinates", "manipulability_range_impact_m2", "lambda_e_offdiagonal_rel", "lambda_e_offdiagonal_rel_from_plant", "peak_torque_nm", "real_time_factor")
     comparison = {name: json_ready({k: r.summary.get(k) for k in keys}) for name, r in results.items()}
     comparison["figures"] = json_ready(figures)
     comparison["jump_ratio_w_identity_over_w_h"] = round(i["null_velocity_error_jump"] / h["null_velocity_error_jump"], 3)

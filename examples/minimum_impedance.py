@@ -5,10 +5,12 @@ Identifies the simulated arm first (Coulomb friction by torque ramps, the ten ba
 from a sinusoidal excitation), then runs on the identified model: the sinusoid of Fig. 3a at five
 stiffnesses (and without the acceleration feed-forward, with the friction feed-forward on the
 measured rates, on the noisy model), the quadrant of Fig. 3b, and the probing of a wooden block
-(Figs. 5-6) at five stiffnesses spanning 25 times; the sinusoid and the probing again under
+(Figs. 5-6) at six stiffnesses spanning 50 times; the sinusoid, the quadrant and the probing
+again under the law as the seed prints it (`law: printed`); the sinusoid and the probing under
 Drake's InverseDynamicsController (exact model, 20 rad/s) and under joint PD with gravity
 compensation. Writes each run under --out and the figures; --json prints the figures as one
-JSON object. About ten minutes on a slow 2-core machine.
+JSON object (`law_printed` and `law_corrected` hold each law's). About 30 minutes on a slow
+2-core machine; --resume reads back the runs a stopped study wrote whole.
 """
 
 import argparse
@@ -27,12 +29,13 @@ def main():
     parser.add_argument("--out", type=Path, default=Path("out/minimum_impedance"))
     parser.add_argument("--json", action="store_true", help="print the figures as one JSON object (progress goes to stderr)")
     parser.add_argument("--images", type=Path, default=None, help="where to write the figures (default: --out)")
+    parser.add_argument("--resume", action="store_true", help="read back the runs already written whole under --out instead of running them again")
     args = parser.parse_args()
 
     def say(text):
         print(text, file=sys.stderr if args.json else sys.stdout, flush=True)
 
-    figures, results, scenarios = run_study(HERE / "scenarios", args.out, say)
+    figures, results, scenarios = run_study(HERE / "scenarios", args.out, say, resume=args.resume)
     paths = plot_study(results, scenarios, figures, args.images or args.out)
     figures = json_ready(figures)
     (args.out / "study.json").write_text(json.dumps(figures, indent=2) + "\n")

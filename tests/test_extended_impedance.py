@@ -209,8 +209,9 @@ def test_idic_run_meets_the_seed(idic_run):
     # penetration: the wall is the seed's linear spring.
     assert s["steady_force_n"] == pytest.approx(s["steady_force_true_n"], rel=0.005)
     assert s["steady_force_true_n"] == pytest.approx(K_E * s["steady_penetration_m"], rel=0.002)
-    # Inertial decoupling (eq. 25) at every sample.
-    assert s["lambda_e_offdiagonal_rel"] < 1e-12
+    # Inertial decoupling (eq. 25): the controller's extended Jacobian (its W, its model's H)
+    # with the plant's own mass matrix, every 10th sample.
+    assert s["lambda_e_offdiagonal_rel_from_plant"] < 1e-9
     # No truth into the controller: its force is the sensor's, which carries its noise.
     in_free = log["time_s"] < 2.5
     sensor_x = log["diagnostics"][in_free, DIAGNOSTICS["force_W_n"]][:, 0]
@@ -235,6 +236,7 @@ def test_w_identity_null_motion_jumps_at_impact(idic_run, identity_run):
     assert h["null_velocity_error_jump"] < 0.15
     assert i["null_velocity_error_jump"] > 5 * h["null_velocity_error_jump"]
     assert i["lambda_e_offdiagonal_rel"] > 0.1
+    assert i["lambda_e_offdiagonal_rel_from_plant"] > 0.1  # the plant's check sees the coupling too
     assert i["free_rms_error_m"] <= 0.2e-3
     # Both climb the manipulability the same way before the wall.
     t = identity_run.log["time_s"]

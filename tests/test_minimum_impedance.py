@@ -12,7 +12,8 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from tactile_drake.arms.parse import add_arm
-from tactile_drake.control.minimum_impedance_law import FrictionModel, ImpedanceGains, inverse_kinematics_rad, minimum_impedance_torque_nm
+from tactile_drake.arms.wam import COULOMB_FRICTION_NM, VISCOUS_FRICTION_NM_S_PER_RAD
+from tactile_drake.control.minimum_impedance_law import NO_FRICTION, FrictionModel, ImpedanceGains, inverse_kinematics_rad, law_gains, minimum_impedance_torque_nm
 from tactile_drake.control.wam_dynamics import WamGeometry, WamModel, regressor, tip_bias_acceleration, tip_jacobian, tip_position_m, true_base_parameters
 from tactile_drake.control.wam_trajectories import Probing, Quadrant
 from tactile_drake.core.scenario import ScenarioError
@@ -161,24 +162,72 @@ def test_stiction_holds_below_coulomb_without_creep_and_slides_above():
 
 
 def test_the_law_gives_the_arm_the_impedance_it_asks():
-    """With the exact model, the tip's acceleration under eq. 3.6 is Xdd_o + Lambda^-1 (K e + B ed),
-    Lambda = J^-T H J^-1 (no contact; friction cancelled exactly)."""
+    """The algebra alone, with friction off on both sides: with the exact model, the tip's
+    acceleration under eq. 3.6 is Xdd_o + Lambda^-1 (K e + B ed), Lambda = J^-T H J^-1 (no
+    contact). The friction against the plant's own law is the next test."""
     plant = MultibodyPlant(0.0)
     instance = add_arm(plant, "wam")
     plant.Finalize()
     beta = true_base_parameters(plant, plant.CreateDefaultContext(), instance)
     model, friction = WamModel(beta), FrictionModel(beta[7:], np.array([1.0, 1.5, 0.6]))
-    gains = ImpedanceGains(stiffness_n_per_m=50.0, damping_n_s_per_m=5.0)
+    gains = ImpedanceGains(stiffness_n_per_m=50.0, damping_n_s_per_m=5.0, friction_source=NO_FRICTION)
     q, qd = np.array([0.3, 0.2, -1.1]), np.array([0.2, -0.4, 0.5])
     X_o, Xd_o, Xdd_o = tip_position_m(q) + [0.01, -0.02, 0.005], np.array([0.1, 0.0, -0.05]), np.array([0.3, 0.2, -0.1])
     tau = minimum_impedance_torque_nm(model, friction, gains, q, qd, X_o, Xd_o, Xdd_o)
     J, H = tip_jacobian(q), model.mass_matrix(q)
-    plant_friction = friction_torque_nm(np.linalg.solve(J, Xd_o), friction.viscous_nm_s_per_rad, friction.coulomb_nm)
-    qdd = np.linalg.solve(H, tau - model.coriolis_nm(q, qd) - model.gravity_nm(q) - plant_friction)
+    qdd = np.linalg.solve(H, tau - model.coriolis_nm(q, qd) - model.gravity_nm(q))
     Lambda = np.linalg.inv(J @ np.linalg.solve(H, J.T))
     e, ed = X_o - tip_position_m(q), Xd_o - J @ qd
     expected = Xdd_o + np.linalg.solve(Lambda, 50.0 * e + 5.0 * ed)
     np.testing.assert_allclose(J @ qdd + tip_bias_acceleration(q, qd), expected, atol=1e-10)
+
+
+def _plant_tip_acceleration(wam_plant, q, qd, tau):
+    """The tip's acceleration under joint torques `tau` as the plant has it: its own inertia,
+    gravity, Coriolis and joint damping (Drake's inverse dynamics, solved for the acceleration)
+    and its own stick-slip friction (`JointStiction`, its bristles slipped in the direction of
+    motion, as they are once a joint slides)."""
+    plant, context, _ = wam_plant
+    bias = drake_torque(plant, context, q, qd, np.zeros(3))
+    H = np.column_stack([drake_torque(plant, context, q, qd, column) - bias for column in np.eye(3)])
+    k = 1000.0
+    stiction = JointStiction(4, ACTIVE, COULOMB_FRICTION_NM, 0.001, k, 5.0)
+    stiction_context = stiction.CreateDefaultContext()
+    state = np.zeros(8)
+    state[ACTIVE], state[4 + np.array(ACTIVE)] = q, qd
+    stiction.GetInputPort("plant_state").FixValue(stiction_context, state)
+    stiction_context.SetDiscreteState(np.sign(qd) * COULOMB_FRICTION_NM / k)
+    friction = stiction.GetOutputPort("generalized_force_nm").Eval(stiction_context)[ACTIVE]
+    qdd = np.linalg.solve(H, tau + friction - bias)
+    return tip_jacobian(q) @ qdd + tip_bias_acceleration(q, qd), H
+
+
+@pytest.mark.parametrize("law", ["printed", "corrected"])
+def test_the_law_against_the_plants_own_friction(wam_plant, law):
+    """Every joint sliding (beyond the friction band), the plant's friction is its joints'
+    damping V qd and its bristles' Coulomb level S sign(qd). The printed law feeds D(qd) forward
+    on the measured rates, which is that friction: the tip's acceleration is eq. 3.3's impedance,
+    Lambda^-1 (K e + B ed), from the plant's own mass matrix. The corrected law feeds it forward
+    on the desired rates J^-1 Xd_o (and Xdd_o): its acceleration is off by
+    J H^-1 (D(qd_d) - D(qd)), which this measures (the desired rates here are not the arm's)."""
+    plant, context, instance = wam_plant
+    beta = true_base_parameters(plant, context, instance)
+    model, friction = WamModel(beta), FrictionModel(VISCOUS_FRICTION_NM_S_PER_RAD, COULOMB_FRICTION_NM)
+    gains = law_gains(law, 50.0, 5.0)
+    q, qd = np.array([0.3, 0.2, -1.1]), np.array([0.2, -0.4, 0.5])
+    X_o, Xd_o, Xdd_o = tip_position_m(q) + [0.01, -0.02, 0.005], np.array([0.1, 0.0, -0.05]), np.array([0.3, 0.2, -0.1])
+    tau = minimum_impedance_torque_nm(model, friction, gains, q, qd, X_o, Xd_o, Xdd_o)
+    accel, H = _plant_tip_acceleration(wam_plant, q, qd, tau)
+    J = tip_jacobian(q)
+    Lambda = np.linalg.inv(J @ np.linalg.solve(H, J.T))
+    asked = np.linalg.solve(Lambda, 50.0 * (X_o - tip_position_m(q)) + 5.0 * (Xd_o - J @ qd))
+    if law == "printed":
+        np.testing.assert_allclose(accel, asked, atol=1e-8)
+    else:
+        D = lambda rates: friction_torque_nm(rates, VISCOUS_FRICTION_NM_S_PER_RAD, COULOMB_FRICTION_NM)
+        off = J @ np.linalg.solve(H, D(np.linalg.solve(J, Xd_o)) - D(qd))
+        assert np.linalg.norm(off) > 1.0  # m/s^2: the friction fed forward on other rates than the arm's
+        np.testing.assert_allclose(accel, Xdd_o + asked + off, atol=1e-8)
 
 
 def test_inverse_kinematics_round_trip_and_reach():
@@ -302,3 +351,22 @@ def test_sinusoid_error_falls_as_k_rises(identified, tmp_path):
         scenario.spec.stiffness_n_per_m = k
         errors.append(run(scenario, tmp_path / f"k{k:g}", progress=False, plots=False).summary["rms_tracking_error_m"])
     assert errors[0] > errors[1] > errors[2]
+
+
+@pytest.mark.full
+@pytestmark_e2e
+def test_fig6_under_the_printed_law_is_a_line_through_the_impacts_own_impulse(identified, tmp_path):
+    """Seed 001 Fig. 6 as the paper ran it (the printed law): the impulse per cycle against K at
+    5, 25 and 125 N/m (25 times) lies on a line, R^2 >= 0.98, whose intercept (K -> 0) is the
+    impact's own impulse, positive. The corrected law's friction feed-forward on the desired rates
+    keeps pushing a blocked arm (about S per joint, whatever K), so at 5 N/m its force after the
+    impact is over the printed law's by more than 1 N."""
+    from tactile_drake.runs.minimum_impedance_study import linear_fit
+
+    stiffness = (5.0, 25.0, 125.0)
+    printed = {k: _probe(tmp_path, f"printed_k{k:g}", stiffness_n_per_m=k, law="printed") for k in stiffness}
+    _, intercept, r2 = linear_fit(stiffness, [printed[k]["impulse_per_cycle_n_s"] for k in stiffness])
+    assert r2 >= 0.98
+    assert intercept > 0.0
+    corrected = _probe(tmp_path, "corrected_k5", stiffness_n_per_m=5.0, law="corrected")
+    assert corrected["force_after_impact_n"] > printed[5.0]["force_after_impact_n"] + 1.0

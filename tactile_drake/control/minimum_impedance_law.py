@@ -17,6 +17,12 @@ seed says) and
 
 The seed's impedance (eq. 3.3) has no Xdd_o, so its law has no feed-forward H J^-1 Xdd_o: at
 K = 5 N/m the tip then lags a moving target by centimetres. `acceleration_feedforward` chooses.
+
+Two laws by name (`law_gains`): "printed" is eq. 3.3/3.6 as the seed prints them, no Xdd_o
+feed-forward and the friction D(qd) on the measured rates; "corrected" is ours, the target's
+acceleration fed forward and the friction on the desired rates J^-1 Xd_o. The second tracks (the
+measured rates stick at low speed, so friction fed forward on them breaks away late), but a
+blocked arm keeps receiving about S per joint from it, which pushes on the block whatever K is.
 """
 
 import dataclasses
@@ -33,12 +39,29 @@ NO_FRICTION = "none"
 FRICTION_SOURCES = (FRICTION_ON_DESIRED, FRICTION_ON_MEASURED, NO_FRICTION)
 
 
+# The laws by name: (acceleration feed-forward, the friction feed-forward's rates).
+LAWS = {"printed": (False, FRICTION_ON_MEASURED), "corrected": (True, FRICTION_ON_DESIRED)}
+
+
 @dataclasses.dataclass(frozen=True)
 class ImpedanceGains:
     stiffness_n_per_m: float = 5.0  # K, diagonal (the seed's Fig. 3)
     damping_n_s_per_m: float = 1.5  # B, diagonal
     acceleration_feedforward: bool = True  # H J^-1 Xdd_o
     friction_source: str = FRICTION_ON_DESIRED
+
+
+def law_gains(law: str, stiffness_n_per_m: float, damping_n_s_per_m: float, acceleration_feedforward: bool | None = None, friction_source: str | None = None) -> ImpedanceGains:
+    """The gains of the named law (LAWS), with either of its choices overridden where given."""
+    if law not in LAWS:
+        raise ValueError(f"unknown law {law!r}; expected one of {', '.join(LAWS)}")
+    feedforward, source = LAWS[law]
+    return ImpedanceGains(
+        stiffness_n_per_m,
+        damping_n_s_per_m,
+        feedforward if acceleration_feedforward is None else acceleration_feedforward,
+        source if friction_source is None else friction_source,
+    )
 
 
 @dataclasses.dataclass(frozen=True)

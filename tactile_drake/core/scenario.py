@@ -138,6 +138,10 @@ def check_schema(value, schema, path: str) -> None:
                     f"{where}: unknown key; expected one of {', '.join(hints)}"
                 )
             check_schema(item, hints[key], where)
+    elif origin is typing.Union and type(None) in typing.get_args(schema):  # Optional: unset or its type
+        if value is not None:
+            (inner,) = [t for t in typing.get_args(schema) if t is not type(None)]
+            check_schema(value, inner, path)
     elif origin is typing.Union:
         options = typing.get_args(schema)
         if isinstance(value, dict):

@@ -3,6 +3,7 @@ Drake user would pick: every run of `examples/minimum_impedance.py`, its JSON fi
 figures to lay beside the seed's Figs. 3-6."""
 
 import copy
+import json
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +11,7 @@ import numpy as np
 from tactile_drake.base.plotting import pyplot
 from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.identification.wam_experiments import identify
-from tactile_drake.runs.runner import run
+from tactile_drake.runs.runner import RunResult, run
 from tactile_drake.tasks.minimum_impedance import COMPONENTS, experiment_target, filtered_force_n, tip_trajectory
 
 SWEEP_STIFFNESS_N_PER_M = (5.0, 10.0, 25.0, 50.0, 125.0)  # the sinusoid's, 25 times
@@ -36,8 +37,18 @@ def _variant(base, **changes):
     return scenario
 
 
-def run_study(scenarios_dir: Path, out_dir: Path, say=print) -> tuple:
-    """Every run of the study; returns (the JSON figures, {name: RunResult}, {name: Scenario})."""
+def _finished_run(folder: Path):
+    """A run written whole into `folder` before (its summary and log), or None."""
+    summary, log = folder / "summary.json", folder / "log.npz"
+    if not (summary.is_file() and log.is_file()):
+        return None
+    with np.load(log) as arrays:
+        return RunResult(json.loads(summary.read_text()), dict(arrays), None)
+
+
+def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = False) -> tuple:
+    """Every run of the study; returns (the JSON figures, {name: RunResult}, {name: Scenario}).
+    With `resume`, a run already written whole under `out_dir` is read back, not run again."""
     sinusoid = load_scenario(scenarios_dir / "wam_sinusoid.yaml")
     quadrant = load_scenario(scenarios_dir / "wam_quadrant.yaml")
     probing = load_scenario(scenarios_dir / "wam_probing.yaml")
@@ -55,11 +66,16 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print) -> tuple:
         probing_joint_pd=_variant(probing, controller="joint_pd"),
     )
     runs.update({f"probing_k{k:g}": _variant(probing, stiffness_n_per_m=k) for k in PROBING_STIFFNESS_N_PER_M})
+    # The law as the seed prints it (no acceleration feed-forward, friction on the measured rates).
+    runs.update(sinusoid_printed=_variant(sinusoid, law="printed"), quadrant_printed=_variant(quadrant, law="printed"))
+    runs.update({f"probing_printed_k{k:g}": _variant(probing, stiffness_n_per_m=k, law="printed") for k in PROBING_STIFFNESS_N_PER_M})
     results = {}
     for i, (name, scenario) in enumerate(runs.items()):
-        say(f"[{i + 1}/{len(runs)}] {name} ...")
-        results[name] = run(scenario, out_dir / name, progress=False, plots=False)
+        done = _finished_run(out_dir / name) if resume else None
+        say(f"[{i + 1}/{len(runs)}] {name} {'(read back)' if done else '...'}")
+        results[name] = done or run(scenario, out_dir / name, progress=False, plots=False)
     s = {name: r.summary for name, r in results.items()}
+    laws = {"law_corrected": law_figures(s, ""), "law_printed": law_figures(s, "_printed")}
     impulse = {k: s[f"probing_k{k:g}"]["impulse_per_cycle_n_s"] for k in PROBING_STIFFNESS_N_PER_M}
     _, intercept, r2 = linear_fit(list(impulse), list(impulse.values()))
     low = [k for k in PROBING_STIFFNESS_N_PER_M if k <= 125.0]
@@ -96,8 +112,37 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print) -> tuple:
         "impact_peak_pd_n": s["probing_joint_pd"]["impact_peak_force_n"],
         "sinusoid_rms_error_inverse_dynamics_m": s["sinusoid_inverse_dynamics"]["rms_tracking_error_m"],
         "sinusoid_rms_error_pd_m": s["sinusoid_joint_pd"]["rms_tracking_error_m"],
+        **laws,
     }
     return figures, results, runs
+
+
+def law_figures(summaries: dict, suffix: str) -> dict:
+    """One law's figures from the study's summaries (its runs' names end in `suffix` after the
+    experiment: "" for the corrected law, "_printed" for the printed one): the sinusoid at 5 N/m,
+    the quadrant, and the probing's impulse against K with its line (Fig. 6), and the force the
+    arm keeps on the block after the impact, whose mean over a cycle is the intercept's share
+    that is not the impact."""
+    sinusoid = summaries[f"sinusoid{suffix}" if suffix else "sinusoid_k5"]
+    quadrant = summaries[f"quadrant{suffix}"]
+    probing = {k: summaries[f"probing{suffix}_k{k:g}"] for k in PROBING_STIFFNESS_N_PER_M}
+    impulse = {k: p["impulse_per_cycle_n_s"] for k, p in probing.items()}
+    slope, intercept, r2 = linear_fit(list(impulse), list(impulse.values()))
+    lowest = min(PROBING_STIFFNESS_N_PER_M)
+    return {
+        "sinusoid_status": sinusoid["status"],
+        "sinusoid_end_time_s": sinusoid["end_time_s"],
+        "sinusoid_rms_error_m": sinusoid["rms_tracking_error_m"],
+        "quadrant_rms_error_m": quadrant["rms_tracking_error_m"],
+        "quadrant_corner_errors_m": quadrant["quadrant_corner_errors_m"],
+        "impulse_by_k_n_s": {f"{k:g}": v for k, v in impulse.items()},
+        "impulse_stiffness_r2": r2,
+        "impulse_slope_n_s_per_n_per_m": slope,
+        "impulse_intercept_n_s": intercept,
+        "impact_peak_force_by_k_n": {f"{k:g}": p["impact_peak_force_n"] for k, p in probing.items()},
+        "force_after_impact_n": probing[lowest]["force_after_impact_n"],
+        "force_after_impact_by_k_n": {f"{k:g}": p["force_after_impact_n"] for k, p in probing.items()},
+    }
 
 
 def _save(plt, fig, path: Path) -> Path:
@@ -121,8 +166,11 @@ def plot_study(results: dict, scenarios: dict, figures: dict, out_dir: Path) -> 
     t = log["time_s"]
     target = experiment_target(scenarios["sinusoid_k5"])
     a.plot(t - 2.0, [target(ti)[0][0] for ti in t], "k--", label="desired")
-    a.plot(t - 2.0, tip_trajectory(log)[:, 0], label="K = 5 N/m")
-    a.plot(t - 2.0, tip_trajectory(results["sinusoid_no_acceleration_feedforward"].log)[:, 0], alpha=0.7, label="K = 5, no acceleration feed-forward")
+    a.plot(t - 2.0, tip_trajectory(log)[:, 0], label="K = 5 N/m, corrected law")
+    printed = results["sinusoid_printed"]
+    ended = "" if printed.summary["status"] == "ok" else f" ({printed.summary['status']} at {printed.summary['end_time_s']:.1f} s)"
+    a.plot(printed.log["time_s"] - 2.0, tip_trajectory(printed.log)[:, 0], alpha=0.7, label=f"K = 5, printed law{ended}")
+    a.set_ylim(0.3, 1.0)
     a.set_xlabel("seed time t (s)")
     a.set_ylabel("tip x (m)")
     a.set_title("(a) x = 0.6 + 0.2 sin(pi t / 4)")
@@ -132,7 +180,9 @@ def plot_study(results: dict, scenarios: dict, figures: dict, out_dir: Path) -> 
     desired = np.array([qtarget(ti)[0] for ti in qlog["time_s"]])
     b.plot(desired[:, 0], desired[:, 2], "k--", label="desired")
     tip = tip_trajectory(qlog)
-    b.plot(tip[:, 0], tip[:, 2], label="K = 5 N/m")
+    b.plot(tip[:, 0], tip[:, 2], label="K = 5 N/m, corrected law")
+    tip = tip_trajectory(results["quadrant_printed"].log)
+    b.plot(tip[:, 0], tip[:, 2], alpha=0.7, label="K = 5 N/m, printed law")
     b.set_aspect("equal")
     b.set_xlabel("x (m)")
     b.set_ylabel("z (m)")
@@ -153,7 +203,13 @@ def plot_study(results: dict, scenarios: dict, figures: dict, out_dir: Path) -> 
     paths.append(_save(plt, fig, out_dir / "minimum_impedance_fig4_torques.png"))
 
     fig, ax = plt.subplots(figsize=(7, 4))
-    for name, label in (("probing_k5", "minimum impedance, K = 5 N/m"), ("probing_k125", "minimum impedance, K = 125 N/m (25 times)"), ("probing_joint_pd", "joint PD + gravity"), ("probing_inverse_dynamics", "InverseDynamicsController")):
+    for name, label in (
+        ("probing_k5", "minimum impedance, K = 5 N/m"),
+        ("probing_printed_k5", "minimum impedance, K = 5 N/m, printed law"),
+        ("probing_k125", "minimum impedance, K = 125 N/m (25 times)"),
+        ("probing_joint_pd", "joint PD + gravity"),
+        ("probing_inverse_dynamics", "InverseDynamicsController"),
+    ):
         plog = results[name].log
         ax.plot(plog["time_s"], filtered_force_n(plog), label=label)
     ax.set_xlabel("time (s)")
@@ -162,12 +218,14 @@ def plot_study(results: dict, scenarios: dict, figures: dict, out_dir: Path) -> 
     ax.legend(fontsize=8)
     paths.append(_save(plt, fig, out_dir / "minimum_impedance_fig5_forces.png"))
 
-    fig, ax = plt.subplots(figsize=(6, 4))
-    k = np.array([float(key) for key in figures["impulse_by_k_n_s"]])
-    impulse = np.array(list(figures["impulse_by_k_n_s"].values()))
-    slope, intercept, r2 = linear_fit(k, impulse)
-    ax.plot(k, impulse, "o", label="per cycle")
-    ax.plot([0, k.max()], [intercept, intercept + slope * k.max()], "--", label=f"fit, R^2 = {r2:.3f}, intercept {intercept:.2f} N s")
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for key, label, colour in (("law_printed", "printed law", "C0"), ("law_corrected", "corrected law", "C1")):
+        law = figures[key]
+        k = np.array([float(stiffness) for stiffness in law["impulse_by_k_n_s"]])
+        impulse = np.array(list(law["impulse_by_k_n_s"].values()))
+        slope, intercept = law["impulse_slope_n_s_per_n_per_m"], law["impulse_intercept_n_s"]
+        ax.plot(k, impulse, "o", color=colour, label=f"{label}, per cycle")
+        ax.plot([0, k.max()], [intercept, intercept + slope * k.max()], "--", color=colour, label=f"{label}: R^2 = {law['impulse_stiffness_r2']:.3f}, intercept {intercept:.2f} N s")
     ax.set_xlabel("stiffness K (N/m)")
     ax.set_ylabel("impulse (N s)")
     ax.set_title("impulse against stiffness (Fig. 6)")

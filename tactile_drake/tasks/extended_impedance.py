@@ -38,6 +38,7 @@ from tactile_drake.control.redundancy import (
     OPERATIONAL_SPACE,
     extended_inertia,
     extended_jacobian,
+    inertial_coupling,
     null_jacobian,
     null_space_basis,
     null_space_climb,
@@ -200,6 +201,27 @@ def coupling_jump_prediction(station: Station, log: dict, spec: ExtendedImpedanc
     return float(np.max(np.abs((velocity[after] - velocity[before]) @ c)))
 
 
+def plant_inertial_coupling(station: Station, log: dict, spec: ExtendedImpedanceSpec, every: int = 10) -> float | None:
+    """Eq. 25 checked against the plant (a score, not the controller's own figure): Lambda_E of the
+    extended Jacobian the controller builds (its null basis weighted by its W: its model's H, or
+    the identity) with the plant's own mass matrix, at every `every`-th logged sample; the largest
+    `inertial_coupling`. Where the controller's model is the plant, W = H decouples to rounding;
+    a model error shows here. None for the operational-space law (it has no null row)."""
+    if spec.controller == OPERATIONAL_SPACE:
+        return None
+    plant, model = station.plant, PlanarArmModel(station.arm.name)
+    context = plant.CreateDefaultContext()
+    n, worst = station.arm.num_joints, 0.0
+    for state in log["plant_state"][::every]:
+        plant.SetPositionsAndVelocities(context, state)
+        H_plant = plant.CalcMassMatrix(context)[np.ix_(station.arm.v, station.arm.v)]
+        terms = model.terms(state[station.arm.q], np.zeros(n))
+        W = terms.H if spec.weighting == INERTIA else np.eye(n)
+        J_E = extended_jacobian(terms.J, null_jacobian(null_space_basis(terms.J), W))
+        worst = max(worst, inertial_coupling(extended_inertia(J_E, H_plant), terms.J.shape[0]))
+    return worst
+
+
 def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
     """The summary: the summary keys (scoring.SUMMARY_KEYS) and the seed's figures (see the example's --json)."""
     spec = scenario.spec
@@ -253,6 +275,7 @@ def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict
         manipulability_min_m2=float(diag[:, DIAGNOSTICS["manipulability_m2"]].min()),
         manipulability_range_impact_m2=[float(diag[window, DIAGNOSTICS["manipulability_m2"]].min()), float(diag[window, DIAGNOSTICS["manipulability_m2"]].max())] if window.any() else None,
         lambda_e_offdiagonal_rel=float(diag[:, DIAGNOSTICS["inertial_coupling"]].max()),
+        lambda_e_offdiagonal_rel_from_plant=plant_inertial_coupling(station, log, spec),
         peak_torque_nm=float(np.abs(log["joint_torque_nm"]).max()),
     )
     return summary

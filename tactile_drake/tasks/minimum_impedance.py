@@ -22,7 +22,7 @@ from tactile_drake.control.minimum_impedance_controller import (
     MinimumImpedanceController,
     task_space_reference,
 )
-from tactile_drake.control.minimum_impedance_law import FrictionModel, ImpedanceGains, inverse_kinematics_rad
+from tactile_drake.control.minimum_impedance_law import FrictionModel, inverse_kinematics_rad, law_gains
 from tactile_drake.control.wam_dynamics import (
     BASE_PARAMETER_NAMES,
     GRAVITY_PARAMETERS,
@@ -120,7 +120,7 @@ def build_minimum_impedance(scenario: Scenario, meshcat=None, **options) -> Stat
     angles, rates = parts.encoders.GetOutputPort("joint_angles_rad"), parts.encoders.GetOutputPort("joint_velocities_rad_per_s")
     logs = {}
     if spec.controller == "minimum_impedance":
-        gains = ImpedanceGains(spec.stiffness_n_per_m, spec.damping_n_s_per_m, spec.acceleration_feedforward, spec.friction_feedforward)
+        gains = law_gains(spec.law, spec.stiffness_n_per_m, spec.damping_n_s_per_m, spec.acceleration_feedforward, spec.friction_feedforward)
         controller = builder.AddNamedSystem("minimum_impedance_controller", MinimumImpedanceController(model, friction, gains, target))
         builder.Connect(angles, controller.GetInputPort("joint_angles_rad"))
         builder.Connect(rates, controller.GetInputPort("joint_velocities_rad_per_s"))
@@ -219,6 +219,7 @@ def summarize_minimum_impedance(scenario: Scenario, station: Station, log: dict,
     summary.update(
         experiment=spec.experiment,
         controller=spec.controller,
+        law=spec.law if spec.controller == "minimum_impedance" else None,
         stiffness_n_per_m=spec.stiffness_n_per_m,
         contact_detected=None,  # this controller senses no contact; it only limits its force
         first_contact_time_s=at_first(t, force > 0),

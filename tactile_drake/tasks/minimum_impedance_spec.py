@@ -4,6 +4,7 @@ fields with their units, and the checks the types alone do not make."""
 import dataclasses
 import typing
 
+from tactile_drake.control.minimum_impedance_law import FRICTION_SOURCES, LAWS
 from tactile_drake.core.scenario import Scenario, check_lengths, check_one_of, check_positive
 
 
@@ -17,10 +18,15 @@ class MinimumImpedanceSpec:
     # The impedance's stiffness K and damping B (diagonal), N/m and N s/m.
     stiffness_n_per_m: float = 5.0
     damping_n_s_per_m: float = 1.5
-    # Whether the law feeds the target's acceleration forward (H J^-1 Xdd_o; eq. 3.3 has none).
-    acceleration_feedforward: bool = True
-    # The friction feed-forward's rates: desired (J^-1 Xd_o) | measured (the encoders') | none.
-    friction_feedforward: str = "desired"
+    # The minimum impedance law: corrected (ours: the target's acceleration fed forward, the
+    # friction on the desired rates J^-1 Xd_o) | printed (eq. 3.3/3.6 as the seed prints them: no
+    # acceleration feed-forward, the friction D(qd) on the measured rates).
+    law: str = "corrected"
+    # Either choice of the law overridden (unset: the law's). Whether the law feeds the target's
+    # acceleration forward (H J^-1 Xdd_o) ...
+    acceleration_feedforward: typing.Optional[bool] = None
+    # ... and the friction feed-forward's rates: desired (J^-1 Xd_o) | measured (the encoders') | none.
+    friction_feedforward: typing.Optional[str] = None
     # The controller's model: identified (noise-free recordings) | identified_noisy | true.
     model: str = "identified"
     # The inverse_dynamics controller's natural frequency (critically damped), rad/s.
@@ -38,7 +44,9 @@ def check_minimum_impedance_spec(spec: MinimumImpedanceSpec, scenario: Scenario,
     """What the types alone do not check of the minimum_impedance section; ScenarioError naming the key."""
     check_one_of(spec.experiment, "minimum_impedance.experiment", ("sinusoid", "quadrant", "probing"))
     check_one_of(spec.controller, "minimum_impedance.controller", ("minimum_impedance", "inverse_dynamics", "joint_pd"))
-    check_one_of(spec.friction_feedforward, "minimum_impedance.friction_feedforward", ("desired", "measured", "none"))
+    check_one_of(spec.law, "minimum_impedance.law", tuple(LAWS))
+    if spec.friction_feedforward is not None:
+        check_one_of(spec.friction_feedforward, "minimum_impedance.friction_feedforward", FRICTION_SOURCES)
     check_one_of(spec.model, "minimum_impedance.model", ("identified", "identified_noisy", "true"))
     check_positive(spec, "minimum_impedance", ("stiffness_n_per_m", "damping_n_s_per_m", "natural_frequency_rad_per_s", "probe_down_s"))
     check_lengths(spec, "minimum_impedance", ("joint_pd_stiffness_nm_per_rad", "joint_pd_damping_nm_s_per_rad"), 3)
