@@ -3,11 +3,14 @@ inertially decoupled impedance controller (IDIC, W = H), against the coupled alt
 
 Runs the shipped scenario (IDIC) and the same with: the general law with W = I (full Lambda_E,
 inertially coupled); a plain operational-space impedance controller without null-space control;
-the plant step halved; and (with --hydroelastic) the hydroelastic wall. Writes
-out/extended_impedance/<case>/{summary.json, log.npz, extended_impedance.png}, comparison.json
-and the comparison figure; with --images, also the README's figures under examples/images/.
+the plant step halved; and (with --hydroelastic) the hydroelastic wall. Then the studies
+(`tactile_drake/runs/extended_impedance_study.py`, unless --skip-studies): kappa over its stable
+range, alpha against the paper's alpha < 1, and the controller's link masses off by 10 %.
+Writes out/extended_impedance/<case>/{summary.json, log.npz, extended_impedance.png},
+comparison.json, the comparison figure and the studies' figure; with --images, also the README's
+figures under examples/images/. About 15 minutes with the studies, 4 without.
 
-    python examples/extended_impedance.py [--json] [--meshcat] [--hydroelastic] [--images]
+    python examples/extended_impedance.py [--json] [--meshcat] [--hydroelastic] [--images] [--skip-studies] [--resume]
 
 --json prints only the task's figures as one JSON object.
 """
@@ -22,7 +25,8 @@ from pathlib import Path
 from tactile_drake.control.redundancy import DIAGNOSTICS
 from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.core.scoring import json_ready
-from tactile_drake.runs.runner import run
+from tactile_drake.runs.extended_impedance_study import plot_studies, study_cases, study_figures
+from tactile_drake.runs.runner import read_run, run
 from tactile_drake.world.truth import TRUTH
 
 HERE = Path(__file__).resolve().parent
@@ -39,6 +43,8 @@ JSON_KEYS = (
     "lambda_e_offdiagonal_rel",
     "lambda_e_offdiagonal_rel_from_plant",
 )
+# The studies' figures (present unless --skip-studies).
+STUDY_JSON_KEYS = ("kappa_stable_range", "kappa_first_unstable", "alpha_study", "alpha_stable_max", "model_error_null_jump_rad_per_s", "exact_model_null_jump_rad_per_s")
 
 
 def with_spec(scenario, **changes):
@@ -98,6 +104,8 @@ def main(argv=None) -> int:
     parser.add_argument("--meshcat", action="store_true", help="show the IDIC run live in Meshcat (the URL is printed)")
     parser.add_argument("--hydroelastic", action="store_true", help="also run the hydroelastic wall")
     parser.add_argument("--images", action="store_true", help="copy the figures to examples/images/")
+    parser.add_argument("--skip-studies", action="store_true", help="run the comparison only, not the kappa, alpha and model-error studies")
+    parser.add_argument("--resume", action="store_true", help="read back the runs already written whole under --out instead of running them again")
     parser.add_argument("--out", default="out/extended_impedance")
     args = parser.parse_args(argv)
     say = (lambda message: print(message, file=sys.stderr)) if args.json else print
@@ -110,15 +118,20 @@ def main(argv=None) -> int:
         meshcat = Meshcat(MeshcatParams(host="localhost"))
         say(f"Meshcat is live at {meshcat.web_url()}")
     results = {}
-    for name, case in cases(scenario, args.hydroelastic).items():
-        say(f"running {name} ...")
-        results[name] = run(case, out / name, meshcat=meshcat if name == "idic" else None, progress=False, plots=name in ("idic", "w_identity", "operational_space"))
-    return report(results, out, args.images, args.json)
+    runs = cases(scenario, args.hydroelastic)
+    if not args.skip_studies:
+        runs.update(study_cases(scenario))
+    for i, (name, case) in enumerate(runs.items()):
+        done = read_run(out / name) if args.resume else None
+        say(f"[{i + 1}/{len(runs)}] {name} {'(read back)' if done else '...'}")
+        results[name] = done or run(case, out / name, meshcat=meshcat if name == "idic" else None, progress=False, plots=name in ("idic", "w_identity", "operational_space"))
+    return report(results, out, args.images, args.json, None if args.skip_studies else scenario)
 
 
-def report(results: dict, out: Path, images: bool, as_json: bool) -> int:
+def report(results: dict, out: Path, images: bool, as_json: bool, studied=None) -> int:
     """The task's figures, comparison.json, the comparison figure and (with `images`) the
-    README's figures, from the runs' results (each with .summary and .log)."""
+    README's figures, from the runs' results (each with .summary and .log); with `studied` (the
+    shipped scenario), the studies' figures and figure too."""
     h, i = results["idic"].summary, results["w_identity"].summary
     figures = {
         "free_rms_error_m": h["free_rms_error_m"],
@@ -141,13 +154,22 @@ def report(results: dict, out: Path, images: bool, as_json: bool) -> int:
         comparison["hydroelastic_steady_force_change_rel"] = round((results["idic_hydroelastic"].summary["steady_force_n"] - h["steady_force_n"]) / h["steady_force_n"], 6)
     (out / "comparison.json").write_text(json.dumps(comparison, indent=2) + "\n")
     figure = comparison_figure(results, out / "extended_impedance_compare.png")
+    json_keys = JSON_KEYS
+    if studied is not None:
+        studies = study_figures(results, studied)
+        figures.update(studies)
+        json_keys += STUDY_JSON_KEYS
+        (out / "studies.json").write_text(json.dumps(json_ready(studies), indent=2) + "\n")
+        studies_figure = plot_studies(studies, out / "extended_impedance_studies.png")
     if images:
         images = HERE / "images"
         shutil.copy(out / "idic" / "extended_impedance.png", images / "extended_impedance_idic.png")
         shutil.copy(out / "w_identity" / "extended_impedance.png", images / "extended_impedance_w_identity.png")
         shutil.copy(figure, images / "extended_impedance_compare.png")
+        if studied is not None:
+            shutil.copy(studies_figure, images / "extended_impedance_studies.png")
     if as_json:
-        print(json.dumps(json_ready({k: figures[k] for k in JSON_KEYS})))
+        print(json.dumps(json_ready({k: figures[k] for k in json_keys})))
         return 0
     print(json.dumps(json_ready(figures), indent=2))
     print(f"W = I jump / W = H jump: {comparison['jump_ratio_w_identity_over_w_h']:.1f}; W = H jump at 250 Hz / at 1 kHz: {comparison['jump_ratio_250hz_over_1khz']:.2f}")

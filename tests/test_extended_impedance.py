@@ -32,7 +32,7 @@ from tactile_drake.control.extended_impedance_controller import (
     ExtendedImpedanceController,
     ImpedanceGains,
 )
-from tactile_drake.control.redundancy import DIAGNOSTICS, impedance_command
+from tactile_drake.control.redundancy import DIAGNOSTICS, impedance_command, manipulability, null_jacobian, null_space_basis
 from tactile_drake.control.rigid_arm_model import P_TIP_S, PlanarArmModel
 from tactile_drake.core.scenario import ScenarioError
 from tactile_drake.tasks.scenario_file import load_scenario, load_scenario_text
@@ -246,6 +246,30 @@ def test_w_identity_null_motion_jumps_at_impact(idic_run, identity_run):
     assert np.array_equal(idic_run.log["time_s"][: len(t)], t)
 
 
+def test_free_motion_follows_the_null_velocity_it_asks_and_climbs_the_manipulability(idic_run):
+    """Before the wall (0.1-2.5 s), from the plant's own state every 10th sample: the null
+    velocity x_N' = J_N q' (J_N of the null basis weighted by H, at the true angles and rates)
+    follows the desired x_Nd' that the controller asked (its diagnostics) to 2 % of that
+    motion's RMS, and the manipulability sqrt(det(J J^T)) of the true angles rises by at least
+    half (0.127 to 0.269 m^2 here, the gradient's climb of eq. 27)."""
+    station, log = idic_run.station, idic_run.log
+    t = log["time_s"]
+    free = np.flatnonzero((t > 0.1) & (t < 2.5))[::10]
+    model, arm = PlanarArmModel(station.arm.name), station.arm
+    actual, manipulabilities = [], []
+    for row in free:
+        q, v = log["plant_state"][row, arm.q], log["plant_state"][row, station.plant.num_positions() + arm.v]
+        terms = model.terms(q, v)
+        actual.append((null_jacobian(null_space_basis(terms.J), terms.H) @ v).item())
+        manipulabilities.append(manipulability(terms.J))
+    desired = log["diagnostics"][free, DIAGNOSTICS["null_velocity_desired_rad_per_s"]].ravel()
+    rms = lambda x: float(np.sqrt(np.mean(np.square(x))))
+    assert rms(desired) > 0.5  # rad/s: the null motion is under way
+    assert rms(np.array(actual) - desired) <= 0.02 * rms(desired)
+    assert manipulabilities[-1] >= 1.5 * manipulabilities[0]
+    assert np.all(np.diff(manipulabilities) > -1e-4)  # and it climbs all the way
+
+
 def test_plot_and_true_tip(idic_run, tmp_path):
     from tactile_drake.tasks.extended_impedance import plot_extended_impedance
 
@@ -300,3 +324,50 @@ def test_hydroelastic_wall_moves_the_steady_force_little(idic_run, tmp_path):
     assert s["steady_penetration_m"] == pytest.approx(2 * point["steady_penetration_m"], rel=0.1)
     assert s["steady_force_n"] == pytest.approx(s["steady_force_true_n"], rel=0.005)
 
+
+
+# --- The studies' pieces ----------------------------------------------------------------------
+
+
+def test_stable_range_is_the_unbroken_run_about_the_seed():
+    from tactile_drake.runs.extended_impedance_study import stable_range
+
+    values = (25.0, 50.0, 100.0, 200.0, 400.0, 800.0)
+    stable = {25.0: False, 50.0: True, 100.0: True, 200.0: True, 400.0: False, 800.0: True}
+    assert stable_range(values, stable.get, 100.0) == [50.0, 200.0]  # 800 is stable but cut off
+    assert stable_range(values, stable.get, 25.0) is None
+    assert stable_range(values, stable.get, 150.0) is None
+
+
+def test_a_mass_error_reshapes_the_model_inertia_and_a_uniform_one_does_not_move_the_null_space():
+    """Link masses off by +10, -10, +10 %: the model's H is not a multiple of the file's, so
+    the null Jacobian it weights moves (by 0.16 of its largest entry, 1.4). The same +10 % on
+    every link scales H by 1.1 as a whole, but for the 20 g tip welded to the last link, which
+    keeps its mass (0.08 % off): the W-weighted null Jacobian J_N = (V^T W V)^-1 V^T W, which
+    a scale of W leaves, moves by under 1e-6."""
+    q, v = np.array([0.3, 1.2, 0.8]), np.array([0.2, -0.1, 0.3])
+    exact = PlanarArmModel().terms(q, v)
+    alternating = PlanarArmModel(mass_error=[0.1, -0.1, 0.1]).terms(q, v)
+    uniform = PlanarArmModel(mass_error=[0.1, 0.1, 0.1]).terms(q, v)
+    np.testing.assert_allclose(uniform.H, 1.1 * exact.H, rtol=1e-3)
+    V = null_space_basis(exact.J)
+    np.testing.assert_allclose(null_jacobian(V, uniform.H), null_jacobian(V, exact.H), atol=1e-6)
+    assert np.abs(null_jacobian(V, alternating.H) - null_jacobian(V, exact.H)).max() > 0.1
+    with pytest.raises(ValueError, match="one fraction per moving link"):
+        PlanarArmModel(mass_error=[0.1])
+    with pytest.raises(ScenarioError, match="extended_impedance.model_mass_error"):
+        load_scenario_text("arm: planar3\ntask: extended_impedance\nduration_s: 9\nextended_impedance: {model_mass_error: [0.1, 0.2]}")
+
+
+@pytest.mark.full
+def test_a_ten_percent_mass_error_couples_the_null_motion_the_plant_sees(idic_run, tmp_path):
+    """The controller's link masses off by +10, -10, +10 %: its W = H is no longer the plant's,
+    so Lambda_E, from the plant's own mass matrix, couples (eq. 25 no longer holds: 0.036 here,
+    against rounding for the exact model), and the null motion's jump at the impact changes
+    (0.099 rad/s, against 0.075). Free motion still tracks within the seed's 0.2 mm."""
+    scenario = with_spec(load_scenario(SCENARIO), model_mass_error=[0.1, -0.1, 0.1])
+    s = run(scenario, tmp_path, progress=False, plots=False).summary
+    assert s["status"] == "ok" and s["free_rms_error_m"] <= 0.2e-3
+    assert 0.01 < s["lambda_e_offdiagonal_rel_from_plant"] < 0.1
+    assert idic_run.summary["lambda_e_offdiagonal_rel_from_plant"] < 1e-9
+    assert abs(s["null_velocity_error_jump"] - idic_run.summary["null_velocity_error_jump"]) > 0.01

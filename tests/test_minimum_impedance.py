@@ -260,6 +260,49 @@ def test_trajectories_hand_worked():
     np.testing.assert_allclose(quadrant(quadrant.corner_times_s[1])[0], np.array(quadrant.corner_m) + [quadrant.a_m, 0, 0], atol=1e-12)
 
 
+def test_the_ramp_read_at_breakaway_and_at_its_two_degrees_hand_worked():
+    """A ramp of 1 N m/s whose joint holds (its bristles give 0.02 degrees) until 0.5 N m, then
+    turns past it as theta = 0.02 + (tau - 0.5)^2 / 2 degrees: it breaks away (0.1 degree) at
+    tau = 0.5 + sqrt(2 x 0.08) = 0.90 N m and reaches the seed's 2 degrees at
+    0.5 + sqrt(2 x 1.98) = 2.49 N m."""
+    from tactile_drake.identification.coulomb_ramp import breakaway_torque_nm, stop_torque_nm
+
+    torque = np.arange(0.0, 3.0, 1e-4)
+    turn_deg = np.where(torque < 0.5, 0.02 * torque / 0.5, 0.02 + (torque - 0.5) ** 2 / 2.0)
+    log = np.column_stack([torque, np.radians(turn_deg), np.zeros_like(torque)])
+    assert breakaway_torque_nm(log) == pytest.approx(0.5 + np.sqrt(2 * 0.08), abs=2e-4)
+    assert stop_torque_nm(log) == pytest.approx(0.5 + np.sqrt(2 * 1.98), abs=2e-4)
+    assert np.isnan(stop_torque_nm(log[:100]))
+
+
+def test_the_quadrant_at_the_seeds_peak_speed_hand_worked():
+    """The arc of a quarter ellipse at a constant angular rate w = v / (0.5 (a + b)) peaks at
+    w a at the end of its long axis: 0.1 pi m/s on the arc asks lines at 0.1 pi x 0.16 / 0.20 =
+    0.2513 m/s; sampled over a loop, the largest commanded speed is 0.1 pi."""
+    quadrant = Quadrant.with_peak_speed(0.1 * np.pi)
+    assert quadrant.speed_m_per_s == pytest.approx(0.08 * np.pi)
+    times = np.linspace(quadrant.rest_s, quadrant.rest_s + quadrant.loop_s, 20001)
+    speeds = [np.linalg.norm(quadrant(t)[1]) for t in times]
+    assert max(speeds) == pytest.approx(0.1 * np.pi, rel=1e-6)
+    assert Quadrant().peak_speed_m_per_s == pytest.approx(0.125)  # 0.1 m/s lines: 0.1 x 0.20 / 0.16
+
+
+def test_the_probing_raster_advances_the_base_after_each_row():
+    """Three cycles a row: cycles 0-2 step out 6.67 mm each, the last of them ends by turning the
+    base 0.02 rad instead; cycles 3-5 step back in on the turned line; the target is continuous."""
+    probing = Probing(cycles_per_row=3, base_advance_rad=0.02)
+    start, radial = np.array(probing.start_m), np.array([1.0, 0.0, 0.0])
+    assert probing.cycle_base(2)[1:] == ("base", 0.02)
+    turned = lambda p: np.array([np.cos(0.02) * p[0] - np.sin(0.02) * p[1], np.sin(0.02) * p[0] + np.cos(0.02) * p[1], p[2]])
+    np.testing.assert_allclose(probing.cycle_base(3)[0], turned(start + 2 * probing.step_m * radial), atol=1e-12)
+    np.testing.assert_allclose(probing.cycle_base(5)[0], turned(start), atol=1e-12)
+    assert probing.cycle_base(3)[1:] == ("radial", -probing.step_m)
+    for k in range(6):  # each cycle ends where the next begins
+        np.testing.assert_allclose(probing(probing.cycle_start_s(k + 1) - 1e-9)[0], probing.cycle_base(k + 1)[0], atol=1e-6)
+    # Without a raster, the old path: every cycle steps on out.
+    np.testing.assert_allclose(Probing().cycle_base(4)[0], start + 4 * probing.step_m * radial, atol=1e-12)
+
+
 @pytest.mark.parametrize("section, message", [
     ("{experiment: circle}", "minimum_impedance.experiment"),
     ("{controller: pid}", "minimum_impedance.controller"),
@@ -370,3 +413,17 @@ def test_fig6_under_the_printed_law_is_a_line_through_the_impacts_own_impulse(id
     assert intercept > 0.0
     corrected = _probe(tmp_path, "corrected_k5", stiffness_n_per_m=5.0, law="corrected")
     assert corrected["force_after_impact_n"] > printed[5.0]["force_after_impact_n"] + 1.0
+
+
+@pytestmark_e2e
+def test_quadrant_corners_within_millimetres_at_its_slower_speed(identified, tmp_path):
+    """Seed 001 Fig. 3b at K = 5 N/m, its lines at 0.1 m/s (the arc peaking at 0.125 m/s): the
+    error 50 ms after each velocity corner within 5 mm (3.5, 2.3, 3.1 mm here), the loop's RMS,
+    which the slow joints' stiction sets, within 20 mm (14.6 mm). At the seed's 0.1 pi m/s the
+    same arm lags 10-70 mm at the corners (docs/seed001_minimum_impedance.md)."""
+    scenario = load_scenario(SCENARIOS / "wam_quadrant.yaml")
+    scenario.spec.quadrant_peak_speed_m_per_s = 0.125
+    s = run(scenario, tmp_path, progress=False, plots=False).summary
+    assert s["status"] == "ok" and s["quadrant_peak_speed_m_per_s"] == pytest.approx(0.125)
+    assert len(s["quadrant_corner_errors_m"]) == 3 and max(s["quadrant_corner_errors_m"]) <= 0.005
+    assert s["rms_tracking_error_m"] <= 0.020

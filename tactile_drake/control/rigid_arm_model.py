@@ -6,7 +6,7 @@ H, H' (exactly, by automatic differentiation along q'), n and the sensor frame's
 import dataclasses
 
 import numpy as np
-from pydrake.autodiffutils import ExtractGradient, InitializeAutoDiff
+from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, InitializeAutoDiff
 from pydrake.multibody.tree import JacobianWrtVariable
 
 from tactile_drake.arms.parse import arm_model_plant
@@ -36,9 +36,14 @@ class PlanarArmModel:
 
     Args:
         arm_name: the arm of `tactile_drake.arms` to parse (its model file).
+        mass_error: a model error, the fraction by which each moving link's mass is off, base to
+            tip (+0.1: 10 % heavier), its centre of mass and unit inertia kept (a density error);
+            empty for the model file's. Bodies welded to a link (the tip) keep theirs. (The same
+            fraction on every link scales H nearly as a whole, which hardly moves the null space
+            that W = H weights.)
     """
 
-    def __init__(self, arm_name: str = "planar3"):
+    def __init__(self, arm_name: str = "planar3", mass_error=()):
         plant, instance = arm_model_plant(arm_name)
         self._plant = plant
         self._arm = rigid_arm(plant, instance)
@@ -47,6 +52,13 @@ class PlanarArmModel:
         self._plant_ad = plant.ToAutoDiffXd()
         self._context_ad = self._plant_ad.CreateDefaultContext()
         self._n = plant.num_velocities()
+        links = [plant.get_joint(index).child_body() for index in plant.GetJointIndices(instance) if plant.get_joint(index).num_velocities() > 0]
+        if len(mass_error) not in (0, len(links)):
+            raise ValueError(f"mass_error: one fraction per moving link ({len(links)}), got {len(mass_error)}")
+        for body, error in zip(links, mass_error):
+            mass = (1.0 + error) * body.default_mass()
+            body.SetMass(self._context, mass)
+            self._plant_ad.get_body(body.index()).SetMass(self._context_ad, AutoDiffXd(mass))
 
     @property
     def arm(self):

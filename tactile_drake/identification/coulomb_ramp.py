@@ -87,3 +87,10 @@ def breakaway_torque_nm(ramp_log, onset_rad: float = np.radians(0.1)) -> float:
     ramp_log = np.asarray(ramp_log)
     moved = np.abs(ramp_log[:, 1]) >= onset_rad
     return float(ramp_log[np.argmax(moved), 0]) if moved.any() else float("nan")
+
+
+def stop_torque_nm(ramp_log, stop_rad: float = np.radians(2.0)) -> float:
+    """The ramp's torque where the joint had turned `stop_rad` (the seed's reading: "steps of
+    1e-4 N m until 2 degrees"): `breakaway_torque_nm` at that turn, which carries the
+    acceleration's share past the friction level. NaN if the joint never got there."""
+    return breakaway_torque_nm(ramp_log, onset_rad=stop_rad - 1e-9)

@@ -16,7 +16,7 @@ from tactile_drake.control.wam_dynamics import BASE_PARAMETER_NAMES, WamModel
 from tactile_drake.core.simulation import SETTLE_S, collect_log, simulate
 from tactile_drake.core.station import Station, entry_in
 from tactile_drake.core.wam_station import add_wam_plant, connect_actuation, set_wam_start, wam_plant_config
-from tactile_drake.identification.coulomb_ramp import CoulombRamp, breakaway_torque_nm
+from tactile_drake.identification.coulomb_ramp import CoulombRamp, breakaway_torque_nm, stop_torque_nm
 from tactile_drake.identification.regression import (
     MeasurementNoise,
     coulomb_from_ramps,
@@ -49,8 +49,9 @@ class Identification:
     base_parameters_noisy: np.ndarray
     coulomb_nm: np.ndarray  # from the excitation's fit, noise-free
     coulomb_noisy_nm: np.ndarray
-    ramp_coulomb_nm: np.ndarray  # from the ramps
+    ramp_coulomb_nm: np.ndarray  # from the ramps, read where each joint broke away (0.1 degree)
     breakaway_nm: np.ndarray  # (joint, up/down)
+    ramp_coulomb_at_stop_nm: np.ndarray  # from the same ramps, read at their 2 degrees, as the seed
 
 
 def _run(builder, parts, loggers: dict, duration_s: float, what: str, finished=None, settle_s: float = SETTLE_S) -> dict:
@@ -65,9 +66,9 @@ def _run(builder, parts, loggers: dict, duration_s: float, what: str, finished=N
     return collect_log(station, context)
 
 
-def run_ramp(joint: int, direction: float, time_step_s: float, duration_s: float = 40.0) -> float:
+def run_ramp(joint: int, direction: float, time_step_s: float, duration_s: float = 40.0) -> tuple:
     """One torque ramp on controlled joint `joint` (0 yaw, 1 pitch, 2 elbow), up (+1) or down:
-    the torque where it broke away (N m)."""
+    the torque where it broke away and where it had turned the ramp's 2 degrees (N m)."""
     builder = DiagramBuilder()
     parts = add_wam_plant(builder, wam_plant_config(time_step_s))
     pose = RAMP_POSES_RAD[joint]
@@ -79,7 +80,7 @@ def run_ramp(joint: int, direction: float, time_step_s: float, duration_s: float
     port = ramp.GetOutputPort("ramp")
     loggers = {"ramp": LogVectorOutput(port, builder, time_step_s)}
     log = _run(builder, parts, loggers, duration_s, "ramp", finished=entry_in(port, 2, (1.0,)), settle_s=0.0)
-    return breakaway_torque_nm(log["ramp"])
+    return breakaway_torque_nm(log["ramp"]), stop_torque_nm(log["ramp"])
 
 
 def run_excitation(time_step_s: float, duration_s: float = EXCITATION_DURATION_S) -> dict:
@@ -134,7 +135,8 @@ def identify(time_step_s: float = 0.001, noise: MeasurementNoise = MeasurementNo
     """The seed's procedure on the simulated arm: Coulomb S by ramps up and down on each joint,
     then the base parameters (and S again: see `tactile_drake.identification.regression`) from the
     excitation, noise-free and noisy. Cached per process."""
-    breakaway = np.array([[run_ramp(j, d, time_step_s) for d in (1.0, -1.0)] for j in range(3)])
+    readings = np.array([[run_ramp(j, d, time_step_s) for d in (1.0, -1.0)] for j in range(3)])  # joint, up/down, reading
+    breakaway, at_stop = readings[..., 0], readings[..., 1]
     log = run_excitation(time_step_s)
     clean, noisy = fit_excitation(log), fit_excitation(log, None, noise, seed)
     n = len(BASE_PARAMETER_NAMES)
@@ -145,6 +147,7 @@ def identify(time_step_s: float = 0.001, noise: MeasurementNoise = MeasurementNo
         coulomb_noisy_nm=noisy[n:],
         ramp_coulomb_nm=coulomb_from_ramps(breakaway[:, 0], breakaway[:, 1]),
         breakaway_nm=breakaway,
+        ramp_coulomb_at_stop_nm=coulomb_from_ramps(at_stop[:, 0], at_stop[:, 1]),
     )
 
 

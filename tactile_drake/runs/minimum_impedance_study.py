@@ -3,7 +3,6 @@ Drake user would pick: every run of `examples/minimum_impedance.py`, its JSON fi
 figures to lay beside the seed's Figs. 3-6."""
 
 import copy
-import json
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +10,7 @@ import numpy as np
 from tactile_drake.base.plotting import pyplot
 from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.identification.wam_experiments import identify
-from tactile_drake.runs.runner import RunResult, run
+from tactile_drake.runs.runner import read_run, run
 from tactile_drake.tasks.minimum_impedance import COMPONENTS, experiment_target, filtered_force_n, tip_trajectory
 
 SWEEP_STIFFNESS_N_PER_M = (5.0, 10.0, 25.0, 50.0, 125.0)  # the sinusoid's, 25 times
@@ -30,20 +29,22 @@ def linear_fit(x, y):
     return float(slope), float(intercept), float(1.0 - residual @ residual / ((y - y.mean()) @ (y - y.mean())))
 
 
+# The raster's rows: the seed gives no count; three cycles a row (20 mm out) and two rows.
+RASTER_CYCLES_PER_ROW = 3
+RASTER_ROWS = 2
+
+
+def _raster(probing):
+    scenario = _variant(probing, probe_cycles_per_row=RASTER_CYCLES_PER_ROW)
+    scenario.duration_s = experiment_target(scenario).cycle_start_s(RASTER_ROWS * RASTER_CYCLES_PER_ROW) + 0.1
+    return scenario
+
+
 def _variant(base, **changes):
     scenario = copy.deepcopy(base)
     for key, value in changes.items():
         setattr(scenario.spec, key, value)
     return scenario
-
-
-def _finished_run(folder: Path):
-    """A run written whole into `folder` before (its summary and log), or None."""
-    summary, log = folder / "summary.json", folder / "log.npz"
-    if not (summary.is_file() and log.is_file()):
-        return None
-    with np.load(log) as arrays:
-        return RunResult(json.loads(summary.read_text()), dict(arrays), None)
 
 
 def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = False) -> tuple:
@@ -62,6 +63,10 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = Fals
         sinusoid_inverse_dynamics=_variant(sinusoid, controller="inverse_dynamics"),
         sinusoid_joint_pd=_variant(sinusoid, controller="joint_pd"),
         quadrant=quadrant,
+        # The seed's rerun at higher speed ("essentially unchanged"): the sinusoid at twice its speed.
+        sinusoid_fast=_variant(sinusoid, sinusoid_period_s=0.5 * sinusoid.spec.sinusoid_period_s),
+        # The seed's raster: two rows of RASTER_CYCLES_PER_ROW probing cycles, the base advanced between.
+        probing_raster=_raster(probing),
         probing_inverse_dynamics=_variant(probing, controller="inverse_dynamics"),
         probing_joint_pd=_variant(probing, controller="joint_pd"),
     )
@@ -71,7 +76,7 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = Fals
     runs.update({f"probing_printed_k{k:g}": _variant(probing, stiffness_n_per_m=k, law="printed") for k in PROBING_STIFFNESS_N_PER_M})
     results = {}
     for i, (name, scenario) in enumerate(runs.items()):
-        done = _finished_run(out_dir / name) if resume else None
+        done = read_run(out_dir / name) if resume else None
         say(f"[{i + 1}/{len(runs)}] {name} {'(read back)' if done else '...'}")
         results[name] = done or run(scenario, out_dir / name, progress=False, plots=False)
     s = {name: r.summary for name, r in results.items()}
@@ -90,6 +95,8 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = Fals
         "coulomb_max_rel_error": base["coulomb_max_rel_error"],
         "coulomb_fit_max_rel_error": base["coulomb_fit_max_rel_error"],
         "ramp_coulomb_nm": found.ramp_coulomb_nm.tolist(),
+        "ramp_coulomb_at_2deg_nm": found.ramp_coulomb_at_stop_nm.tolist(),
+        "coulomb_at_2deg_max_rel_error": base.get("coulomb_at_2deg_max_rel_error"),  # absent from runs read back from before it
         "sinusoid_rms_error_m": base["rms_tracking_error_m"],
         "sinusoid_rms_error_noisy_model_m": s["sinusoid_noisy_model"]["rms_tracking_error_m"],
         "sinusoid_rms_error_no_acceleration_feedforward_m": s["sinusoid_no_acceleration_feedforward"]["rms_tracking_error_m"],
@@ -97,6 +104,12 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = Fals
         "sinusoid_rms_error_by_k": {f"{k:g}": s[f"sinusoid_k{k:g}"]["rms_tracking_error_m"] for k in SWEEP_STIFFNESS_N_PER_M},
         "quadrant_rms_error_m": s["quadrant"]["rms_tracking_error_m"],
         "quadrant_corner_errors_m": s["quadrant"]["quadrant_corner_errors_m"],
+        "quadrant_peak_speed_m_per_s": s["quadrant"]["quadrant_peak_speed_m_per_s"],
+        "high_speed_sinusoid_rms_error_m": s["sinusoid_fast"]["rms_tracking_error_m"],
+        "high_speed_sinusoid_peak_speed_m_per_s": s["sinusoid_fast"]["sinusoid_peak_speed_m_per_s"],
+        "raster_cycles": s["probing_raster"]["raster_cycles"],
+        "raster_impulse_by_cycle_n_s": s["probing_raster"]["impulse_by_cycle_n_s"],
+        "raster_impact_peak_by_cycle_n": s["probing_raster"]["impact_peak_by_cycle_n"],
         "torque_rms_nm": {name: base["torque_rms_nm"][name] for name in ("gravity", "friction", "pd")},
         "impact_peak_force_by_k_n": {f"{k:g}": s[f"probing_k{k:g}"]["impact_peak_force_n"] for k in PROBING_STIFFNESS_N_PER_M},
         "force_after_impact_by_k_n": {f"{k:g}": s[f"probing_k{k:g}"]["force_after_impact_n"] for k in PROBING_STIFFNESS_N_PER_M},

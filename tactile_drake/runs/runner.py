@@ -58,3 +58,14 @@ def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True
 
         save_static_html(meshcat, html_path)
     return RunResult(summary, log, station)
+
+
+def read_run(out_dir):
+    """A run that `run` wrote whole into `out_dir` before, read back (its summary and log; no
+    station), or None where either file is missing."""
+    out_dir = Path(out_dir)
+    summary, log = out_dir / "summary.json", out_dir / "log.npz"
+    if not (summary.is_file() and log.is_file()):
+        return None
+    with np.load(log) as arrays:
+        return RunResult(json.loads(summary.read_text()), dict(arrays), None)

@@ -133,7 +133,7 @@ def build_extended_impedance(scenario: Scenario, meshcat=None) -> Station:
     desired = builder.AddNamedSystem("tip_path", TipTrajectorySource(path))
     controller = builder.AddNamedSystem(
         "extended_impedance_controller",
-        ExtendedImpedanceController(PlanarArmModel(scenario.arm), spec.controller, spec.weighting, gains_of(spec), period),
+        ExtendedImpedanceController(PlanarArmModel(scenario.arm, spec.model_mass_error), spec.controller, spec.weighting, gains_of(spec), period),
     )
     truth = builder.AddNamedSystem("contact_truth", ContactTruth(plant, instance))
 
@@ -203,13 +203,14 @@ def coupling_jump_prediction(station: Station, log: dict, spec: ExtendedImpedanc
 
 def plant_inertial_coupling(station: Station, log: dict, spec: ExtendedImpedanceSpec, every: int = 10) -> float | None:
     """Eq. 25 checked against the plant (a score, not the controller's own figure): Lambda_E of the
-    extended Jacobian the controller builds (its null basis weighted by its W: its model's H, or
-    the identity) with the plant's own mass matrix, at every `every`-th logged sample; the largest
-    `inertial_coupling`. Where the controller's model is the plant, W = H decouples to rounding;
-    a model error shows here. None for the operational-space law (it has no null row)."""
+    extended Jacobian the controller builds (its null basis weighted by its W: its model's H, with
+    the scenario's model error, or the identity) with the plant's own mass matrix, at every
+    `every`-th logged sample; the largest `inertial_coupling`. Where the controller's model is
+    the plant, W = H decouples to rounding; a model error shows here. None for the
+    operational-space law (it has no null row)."""
     if spec.controller == OPERATIONAL_SPACE:
         return None
-    plant, model = station.plant, PlanarArmModel(station.arm.name)
+    plant, model = station.plant, PlanarArmModel(station.arm.name, spec.model_mass_error)
     context = plant.CreateDefaultContext()
     n, worst = station.arm.num_joints, 0.0
     for state in log["plant_state"][::every]:

@@ -32,6 +32,9 @@ class ExtendedImpedanceSpec:
     kappa: float = 100.0
     # beta_N, the null velocity gain (B_N = beta_N Lambda_N), 1/s.
     beta_n_per_s: float = 20.0
+    # The controller's model error: the fraction by which each link's mass is off, base to tip
+    # (+0.1: 10 % heavier; centre of mass and unit inertia kept). Empty: the model file's.
+    model_mass_error: typing.List[float] = dataclasses.field(default_factory=list)
     # Centre of the circle, [x, y] metres.
     circle_center_m: typing.List[float] = dataclasses.field(default_factory=lambda: [0.45, 0.0])
     # Its radius, metres.
@@ -90,6 +93,10 @@ def check_extended_impedance_spec(spec: ExtendedImpedanceSpec, scenario: Scenari
     if spec.controller == "idic" and spec.weighting != "inertia":
         raise ScenarioError(f"{name}.weighting: the idic holds for W = H only (inertia); use controller: general for W = I")
     check_lengths(spec, name, ("initial_guess_deg",), num_joints)
+    if spec.model_mass_error:
+        check_lengths(spec, name, ("model_mass_error",), num_joints)
+        if min(spec.model_mass_error) <= -1.0:
+            raise ScenarioError(f"{name}.model_mass_error: a link's mass must stay positive (each fraction over -1), got {spec.model_mass_error}")
     for key in ("circle_center_m", "dwell_point_m"):
         if len(getattr(spec, key)) != 2:
             raise ScenarioError(f"{name}.{key}: expected [x, y] in metres, got {getattr(spec, key)}")

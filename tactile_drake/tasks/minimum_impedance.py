@@ -44,23 +44,25 @@ from tactile_drake.identification.wam_experiments import identify
 from tactile_drake.tasks import Task
 from tactile_drake.tasks.minimum_impedance_spec import MinimumImpedanceSpec, check_minimum_impedance_spec
 
-# The seed's Fig. 3a: RMS over one period (8 s) after t = 8 s, the run starting from rest at
-# t = -2 s, so over run time 10-18 s.
-SINUSOID = Sinusoid()
-SINUSOID_WINDOW_S = (8.0 - SINUSOID.start_s, 8.0 - SINUSOID.start_s + SINUSOID.period_s)
-QUADRANT = Quadrant()
 FORCE_FILTER_HZ = 100.0  # the seed's force plots are filtered at 100 Hz
 LOG_PERIOD_S = 0.001
 
 
 def experiment_target(scenario: Scenario):
-    """The tip target of the scenario's experiment."""
+    """The tip target of the scenario's experiment: the sinusoid starting from rest at its low
+    point a quarter period before the seed's t = 0, the quadrant at its peak speed, the probing."""
     spec = scenario.spec
     if spec.experiment == "sinusoid":
-        return SINUSOID
+        return Sinusoid(period_s=spec.sinusoid_period_s, start_s=-0.25 * spec.sinusoid_period_s)
     if spec.experiment == "quadrant":
-        return QUADRANT
-    return Probing(down_s=spec.probe_down_s, up_s=spec.probe_down_s)
+        return Quadrant.with_peak_speed(spec.quadrant_peak_speed_m_per_s)
+    return Probing(down_s=spec.probe_down_s, up_s=spec.probe_down_s, cycles_per_row=spec.probe_cycles_per_row, base_advance_rad=spec.probe_base_advance_rad)
+
+
+def sinusoid_window_s(target: Sinusoid) -> tuple:
+    """Seed Fig. 3a's error window: one period after the seed's t = one period (run time 10-18 s
+    for the seed's 8 s, the run starting from rest at t = -2 s)."""
+    return target.period_s - target.start_s, 2.0 * target.period_s - target.start_s
 
 
 def identification_options(scenario: Scenario) -> dict:
@@ -197,7 +199,7 @@ def probing_cycle_figures(scenario: Scenario, log: dict, filtered_n, cycle: int 
     window = (t >= target.cycle_start_s(cycle)) & (t < target.cycle_start_s(cycle + 1))
     raw = true_force_n(log)
     if not window.any() or raw[window].max() <= 0:
-        return {"impact_peak_force_n": 0.0, "impulse_per_cycle_n_s": 0.0, "force_after_impact_n": 0.0}
+        return {"impact_peak_force_n": 0.0, "impulse_per_cycle_n_s": 0.0, "force_after_impact_n": 0.0, "impact_time_s": None}
     inside = np.flatnonzero(window)
     touch = inside[np.argmax(raw[inside] > 0)]
     after = window & (t >= t[touch] + 0.1) & (raw > 0)
@@ -226,16 +228,25 @@ def summarize_minimum_impedance(scenario: Scenario, station: Station, log: dict,
         max_contact_force_n=float(filtered.max()),
         contact_impulse_n_s=float(np.trapezoid(force, t)),
     )
-    errors = tracking_errors_m(scenario, log)
+    errors, target = tracking_errors_m(scenario, log), experiment_target(scenario)
     if spec.experiment == "sinusoid":
-        window = (t >= SINUSOID_WINDOW_S[0]) & (t < SINUSOID_WINDOW_S[1])
+        start, end = sinusoid_window_s(target)
+        window = (t >= start) & (t < end)
+        summary["sinusoid_peak_speed_m_per_s"] = target.amplitude_m * 2.0 * np.pi / target.period_s
     elif spec.experiment == "quadrant":
-        window = (t >= QUADRANT.rest_s) & (t < QUADRANT.rest_s + QUADRANT.loop_s)
-        summary["quadrant_corner_errors_m"] = [float(errors[np.searchsorted(t, c + 0.05)]) for c in QUADRANT.corner_times_s]
+        window = (t >= target.rest_s) & (t < target.rest_s + target.loop_s)
+        summary["quadrant_corner_errors_m"] = [float(errors[np.searchsorted(t, c + 0.05)]) for c in target.corner_times_s]
         summary["quadrant_max_error_m"] = float(errors[window].max())
+        summary["quadrant_peak_speed_m_per_s"] = target.peak_speed_m_per_s
     else:
         window = np.zeros(len(t), dtype=bool)  # the probing is scored by its forces, not tracking
         summary.update(probing_cycle_figures(scenario, log, filtered))
+        cycles = [probing_cycle_figures(scenario, log, filtered, k) for k in range(int((t[-1] - target.rest_s + 1e-9) // target.cycle_s))]
+        summary.update(
+            raster_cycles=len(cycles),
+            impulse_by_cycle_n_s=[c["impulse_per_cycle_n_s"] for c in cycles],
+            impact_peak_by_cycle_n=[c["impact_peak_force_n"] for c in cycles],
+        )
     summary["rms_tracking_error_m"] = float(np.sqrt(np.mean(errors[window] ** 2))) if window.any() else None
     if "torque_components_nm" in log:
         parts = log["torque_components_nm"].reshape(len(t), len(COMPONENTS), 3)
@@ -261,6 +272,7 @@ def identification_summary(station: Station, found) -> dict:
         "identification_base_max_rel_error_noisy": max(noisy.values()),
         "identification_gravity_max_rel_error_noisy": max(noisy[BASE_PARAMETER_NAMES[i]] for i in GRAVITY_PARAMETERS),
         "coulomb_max_rel_error": coulomb_error(found.ramp_coulomb_nm),
+        "coulomb_at_2deg_max_rel_error": coulomb_error(found.ramp_coulomb_at_stop_nm),
         "coulomb_fit_max_rel_error": coulomb_error(found.coulomb_nm),
     }
 

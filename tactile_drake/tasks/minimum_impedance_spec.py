@@ -5,7 +5,7 @@ import dataclasses
 import typing
 
 from tactile_drake.control.minimum_impedance_law import FRICTION_SOURCES, LAWS
-from tactile_drake.core.scenario import Scenario, check_lengths, check_one_of, check_positive
+from tactile_drake.core.scenario import Scenario, ScenarioError, check_lengths, check_one_of, check_positive
 
 
 @dataclasses.dataclass
@@ -34,8 +34,16 @@ class MinimumImpedanceSpec:
     # The joint_pd controller's gains per controlled joint (yaw, pitch, elbow), N m/rad, N m s/rad.
     joint_pd_stiffness_nm_per_rad: typing.List[float] = dataclasses.field(default_factory=lambda: [300.0, 300.0, 100.0])
     joint_pd_damping_nm_s_per_rad: typing.List[float] = dataclasses.field(default_factory=lambda: [30.0, 30.0, 10.0])
+    # The sinusoid's period, s (the seed's 8; 4 runs it at twice the speed).
+    sinusoid_period_s: float = 8.0
+    # The quadrant's largest commanded speed, m/s (the seed's 0.1 pi, on the arc).
+    quadrant_peak_speed_m_per_s: float = 0.3141592653589793
     # The probing's descent (and ascent) time, s: its peak speed is 1.875 x 0.10 m / down_s.
     probe_down_s: float = 1.0
+    # The seed's raster: after this many cycles of radial steps the base joint advances by
+    # probe_base_advance_rad and the next row steps back; 0 steps on out (no raster).
+    probe_cycles_per_row: int = 0
+    probe_base_advance_rad: float = 0.02
     # The plant's Coulomb friction with stiction (the seed's S); false leaves viscous only.
     stiction: bool = True
 
@@ -48,5 +56,7 @@ def check_minimum_impedance_spec(spec: MinimumImpedanceSpec, scenario: Scenario,
     if spec.friction_feedforward is not None:
         check_one_of(spec.friction_feedforward, "minimum_impedance.friction_feedforward", FRICTION_SOURCES)
     check_one_of(spec.model, "minimum_impedance.model", ("identified", "identified_noisy", "true"))
-    check_positive(spec, "minimum_impedance", ("stiffness_n_per_m", "damping_n_s_per_m", "natural_frequency_rad_per_s", "probe_down_s"))
+    check_positive(spec, "minimum_impedance", ("stiffness_n_per_m", "damping_n_s_per_m", "natural_frequency_rad_per_s", "probe_down_s", "sinusoid_period_s", "quadrant_peak_speed_m_per_s"))
+    if spec.probe_cycles_per_row < 0:
+        raise ScenarioError(f"minimum_impedance.probe_cycles_per_row: expected 0 (no raster) or more, got {spec.probe_cycles_per_row}")
     check_lengths(spec, "minimum_impedance", ("joint_pd_stiffness_nm_per_rad", "joint_pd_damping_nm_s_per_rad"), 3)
