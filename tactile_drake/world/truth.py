@@ -3,12 +3,13 @@
 Nothing in perception or control may read these ports; they feed loggers and `summary.json`.
 """
 
+import math
+
 import numpy as np
 from pydrake.multibody.plant import ContactResults, MultibodyPlant
 from pydrake.systems.framework import LeafSystem
 
 from tactile_drake.base.signal_layout import SignalLayout
-from tactile_drake.base.vector3 import cross
 from tactile_drake.world.contact_probe import ContactProbe
 from tactile_drake.world.objects import PlacedObject, outward_normal_O
 
@@ -58,44 +59,61 @@ class ContactTruth(LeafSystem):
                 bodies.append(self._geometry_body[surface.id_N()])
             else:
                 continue
-            forces.append(sign * spatial.translational())
-            moments.append(sign * spatial.rotational())
-            points.append(surface.centroid())
+            forces.append([sign * f for f in spatial.translational().tolist()])
+            moments.append([sign * m for m in spatial.rotational().tolist()])
+            points.append(surface.centroid().tolist())
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
             a, b = info.bodyA_index() in self._arm_bodies, info.bodyB_index() in self._arm_bodies
             if a == b:
                 continue  # the arm touching itself, or nothing of the arm
-            f = info.contact_force()  # on body B
-            forces.append(f if b else -f)
-            moments.append(np.zeros(3))
+            f = info.contact_force().tolist()  # on body B
+            forces.append(f if b else [-x for x in f])
+            moments.append([0.0, 0.0, 0.0])
             bodies.append(int(info.bodyB_index() if b else info.bodyA_index()))
-            points.append(info.contact_point())
-        out = np.zeros(TRUTH.size)
-        out[TRUTH["body_index"]] = -1
-        if forces:
-            total = np.sum(forces, axis=0)
-            weights = np.array([np.linalg.norm(f) for f in forces])
-            weights = weights / weights.sum() if weights.sum() > 0 else np.full(len(forces), 1 / len(forces))
-            magnitude = np.linalg.norm(total)
-            out[TRUTH["force_W"]] = total
-            out[TRUTH["force_n"]] = magnitude
-            out[TRUTH["centre_of_pressure_W"]] = centre_of_pressure(np.array(forces), np.array(moments), np.array(points), weights)
-            out[TRUTH["normal_W"]] = total / magnitude if magnitude > 0 else 0.0
-            out[TRUTH["contact_count"]] = len(forces)
-            out[TRUTH["body_index"]] = bodies[int(np.argmax(weights))]
-        output.SetFromVector(out)
+            points.append(info.contact_point().tolist())
+        output.SetFromVector(truth_vector(forces, moments, points, bodies))
 
 
-def centre_of_pressure(forces, moments, points, weights):
+def truth_vector(forces, moments, points, bodies) -> np.ndarray:
+    """The TRUTH vector of the contacts on the arm, each a force (N, 3, world frame) and a moment
+    (N m) at its point (m), on an arm body (its index): the total force, its magnitude, the
+    `centre_of_pressure`, the mean normal (the total's direction), the count and the body that
+    carries the largest force (-1 and zeros without contact). Plain floats: one or two contacts
+    a tick, where numpy's per-call cost would be most of the work."""
+    out = np.zeros(TRUTH.size)
+    out[TRUTH["body_index"]] = -1
+    if not forces:
+        return out
+    total = [sum(f[k] for f in forces) for k in range(3)]
+    magnitude = math.sqrt(total[0] ** 2 + total[1] ** 2 + total[2] ** 2)
+    norms = [math.sqrt(f[0] ** 2 + f[1] ** 2 + f[2] ** 2) for f in forces]
+    weights = [w / sum(norms) for w in norms] if sum(norms) > 0 else [1.0 / len(forces)] * len(forces)
+    out[TRUTH["force_W"]] = total
+    out[TRUTH["force_n"]] = magnitude
+    out[TRUTH["centre_of_pressure_W"]] = centre_of_pressure(forces, moments, points, weights)
+    out[TRUTH["normal_W"]] = [x / magnitude for x in total] if magnitude > 0 else 0.0
+    out[TRUTH["contact_count"]] = len(forces)
+    out[TRUTH["body_index"]] = bodies[max(range(len(weights)), key=weights.__getitem__)]
+    return out
+
+
+def centre_of_pressure(forces, moments, points, weights) -> list:
     """The point of the total force's line of action nearest to the force-weighted centroid of
     the contact surfaces: where a single force would act to give the same force and moment.
-    For a large, curved (soft) contact the area centroid of the surface lies off that line."""
-    centroid = weights @ points
-    total = forces.sum(axis=0)
-    moment = np.sum(cross(points - centroid, forces), axis=0) + moments.sum(axis=0)
-    norm2 = total @ total
-    return centroid + cross(total, moment) / norm2 if norm2 > 0 else centroid
+    For a large, curved (soft) contact the area centroid of the surface lies off that line.
+    (Sequences of 3-vectors, plain floats.)"""
+    centroid = [sum(w * p[k] for w, p in zip(weights, points)) for k in range(3)]
+    total = [sum(f[k] for f in forces) for k in range(3)]
+    moment = [sum(m[k] for m in moments) for k in range(3)]
+    for f, p in zip(forces, points):
+        r = [p[k] - centroid[k] for k in range(3)]
+        moment = [moment[0] + r[1] * f[2] - r[2] * f[1], moment[1] + r[2] * f[0] - r[0] * f[2], moment[2] + r[0] * f[1] - r[1] * f[0]]
+    norm2 = total[0] ** 2 + total[1] ** 2 + total[2] ** 2
+    if norm2 <= 0:
+        return centroid
+    along = [total[1] * moment[2] - total[2] * moment[1], total[2] * moment[0] - total[0] * moment[2], total[0] * moment[1] - total[1] * moment[0]]
+    return [centroid[k] + along[k] / norm2 for k in range(3)]
 
 
 def probe_true_stiffness_n_per_m(obj: PlacedObject, centroid_W, forearm_axis_W, push_W=None, tip: bool = False):
