@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from tactile_drake.base.plotting import pyplot
+from tactile_drake.world.object_spec import CustomMaterial
 from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.identification.wam_experiments import identify
 from tactile_drake.runs.runner import read_run, run
@@ -29,6 +30,9 @@ def linear_fit(x, y):
     return float(slope), float(intercept), float(1.0 - residual @ residual / ((y - y.mean()) @ (y - y.mean())))
 
 
+# The block's stiffness, N/m, 10 times either side of the wood's (nominal, on the reference
+# block): the probing at the shipped K against each.
+BLOCK_STIFFNESS_N_PER_M = (856.29, 2707.8, 8562.9, 27078.0, 85629.0)
 # The raster's rows: the seed gives no count; three cycles a row (20 mm out) and two rows.
 RASTER_CYCLES_PER_ROW = 3
 RASTER_ROWS = 2
@@ -37,6 +41,13 @@ RASTER_ROWS = 2
 def _raster(probing):
     scenario = _variant(probing, probe_cycles_per_row=RASTER_CYCLES_PER_ROW)
     scenario.duration_s = experiment_target(scenario).cycle_start_s(RASTER_ROWS * RASTER_CYCLES_PER_ROW) + 0.1
+    return scenario
+
+
+def _block_of_stiffness(probing, stiffness_n_per_m: float):
+    """The probing against a block of the given (nominal) stiffness, its place and shape kept."""
+    scenario = copy.deepcopy(probing)
+    scenario.objects[0].material = CustomMaterial(stiffness_n_per_m)
     return scenario
 
 
@@ -74,6 +85,7 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = Fals
     # The law as the seed prints it (no acceleration feed-forward, friction on the measured rates).
     runs.update(sinusoid_printed=_variant(sinusoid, law="printed"), quadrant_printed=_variant(quadrant, law="printed"))
     runs.update({f"probing_printed_k{k:g}": _variant(probing, stiffness_n_per_m=k, law="printed") for k in PROBING_STIFFNESS_N_PER_M})
+    runs.update({f"probing_block_{k:g}": _block_of_stiffness(probing, k) for k in BLOCK_STIFFNESS_N_PER_M})
     results = {}
     for i, (name, scenario) in enumerate(runs.items()):
         done = read_run(out_dir / name) if resume else None
@@ -107,6 +119,8 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = Fals
         "quadrant_peak_speed_m_per_s": s["quadrant"]["quadrant_peak_speed_m_per_s"],
         "high_speed_sinusoid_rms_error_m": s["sinusoid_fast"]["rms_tracking_error_m"],
         "high_speed_sinusoid_peak_speed_m_per_s": s["sinusoid_fast"]["sinusoid_peak_speed_m_per_s"],
+        "impact_peak_by_block_stiffness_n": {f"{k:g}": s[f"probing_block_{k:g}"]["impact_peak_force_n"] for k in BLOCK_STIFFNESS_N_PER_M},
+        "impulse_by_block_stiffness_n_s": {f"{k:g}": s[f"probing_block_{k:g}"]["impulse_per_cycle_n_s"] for k in BLOCK_STIFFNESS_N_PER_M},
         "raster_cycles": s["probing_raster"]["raster_cycles"],
         "raster_impulse_by_cycle_n_s": s["probing_raster"]["impulse_by_cycle_n_s"],
         "raster_impact_peak_by_cycle_n": s["probing_raster"]["impact_peak_by_cycle_n"],
