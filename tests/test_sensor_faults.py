@@ -111,7 +111,7 @@ def test_motor_residual_follows_what_the_reading_leaves_out():
     for spring_nm, error_nm, joint in zip(spring, error, LIMITS.joints):
         r, integral = 0.0, 0.0
         for _ in range(100):
-            r, integral = motor_residual_step(r, integral, 0.0, 0.0, spring_nm, spring_nm + error_nm, 0.0, joint, PARAMS)
+            r, integral = motor_residual_step(r, integral, 0.0, 0.0, spring_nm, spring_nm + error_nm, 0.0, 0.0, joint, PARAMS)
         residual.append(r)
     assert residual[3] == pytest.approx(0.2 * (1.0 - math.exp(-2.0)), abs=0.003)
     assert residual[:3] == pytest.approx(np.zeros(3))

@@ -92,11 +92,11 @@ class ContactEstimator(LeafSystem):
         # discrete-state groups, so that Drake serves them in C++ (state output ports): no Python
         # call for each reader's evaluation. The abstract state holds the samples.
         self._outputs = {
-            name: self.DeclareDiscreteState(size)
-            for name, size in (("estimate", ESTIMATE.size), ("distance", 1), ("push", 3), ("force_n", 1))
+            port: self.DeclareDiscreteState(size)
+            for port, size in (("estimate", ESTIMATE.size), ("contact_distance_m", 1), ("push_direction", 3), ("contact_force_n", 1))
         }
-        for port, name in (("estimate", "estimate"), ("contact_distance_m", "distance"), ("push_direction", "push"), ("contact_force_n", "force_n")):
-            self.DeclareStateOutputPort(port, self._outputs[name])
+        for port, group in self._outputs.items():
+            self.DeclareStateOutputPort(port, group)
 
     # Samples kept from the first contact flag on (at 1 kHz, 20 s of contact).
     CAPACITY = 20000
@@ -126,8 +126,8 @@ class ContactEstimator(LeafSystem):
     def _update(self, context, state):
         outputs = self._outputs
         if not self._contact_port.Eval(context)[0]:
-            if context.get_discrete_state(outputs["force_n"]).value()[0]:
-                state.get_mutable_discrete_state(outputs["force_n"]).SetFromVector([0.0])
+            if context.get_discrete_state(outputs["contact_force_n"]).value()[0]:
+                state.get_mutable_discrete_state(outputs["contact_force_n"]).SetFromVector([0.0])
             return
         j = self._params.joint
         external = self._external_port.Eval(context)
@@ -137,9 +137,9 @@ class ContactEstimator(LeafSystem):
         # The contact's distance and direction are tracked whenever the flag is up.
         force_n = float(np.linalg.norm(force))
         push = force / max(force_n, 1e-12)
-        state.get_mutable_discrete_state(outputs["distance"]).SetFromVector([d])
-        state.get_mutable_discrete_state(outputs["push"]).SetFromVector(push)
-        state.get_mutable_discrete_state(outputs["force_n"]).SetFromVector([force_n])
+        state.get_mutable_discrete_state(outputs["contact_distance_m"]).SetFromVector([d])
+        state.get_mutable_discrete_state(outputs["push_direction"]).SetFromVector(push)
+        state.get_mutable_discrete_state(outputs["contact_force_n"]).SetFromVector([force_n])
         # Samples for the stiffness while measuring, until the estimate is made (or the buffer is full).
         memory = ReplacedEntries(context.get_abstract_state(0).get_value())
         done = context.get_discrete_state(outputs["estimate"]).value()[ESTIMATE["done"]]

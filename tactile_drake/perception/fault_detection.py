@@ -33,6 +33,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from tactile_drake.hardware.friction import coulomb_friction_nm
+
 
 @dataclasses.dataclass(frozen=True)
 class FaultDetectionParams:
@@ -106,18 +108,18 @@ def second_difference_variance(noise_nm, resolution_nm):
     return 6.0 * (np.asarray(noise_nm) ** 2 + np.asarray(resolution_nm) ** 2 / 12.0)
 
 
-def motor_residual_step(residual, integral, momentum, initial_momentum, command_nm, torque_nm, rate_rad_per_s, joint: "JointLimits", params: FaultDetectionParams):
+def motor_residual_step(residual, integral, momentum, initial_momentum, command_nm, torque_nm, rate_rad_per_s, friction_nm, joint: "JointLimits", params: FaultDetectionParams):
     """One step of one joint's motor-side momentum residual, in plain floats:
 
         r = K (J_m w - J_m w(0) - integral (tau_command - tau_measured - b w + friction(w) + r) dt)
 
     obeys r' = K (e - r), e the reading's error tau_measured - tau_spring for a healthy encoder
     (J_m w' = tau_command - tau_spring - ...): what the motor's model leaves out. The command is
-    the drive's, clipped at its limit; friction is `hardware.friction`'s smoothed Coulomb law,
-    -tau_c tanh(w / w_s). `joint` holds the joint's motor constants. Returns (residual, integral)."""
-    friction = -joint.coulomb_friction_nm * math.tanh(rate_rad_per_s / params.friction_velocity_rad_per_s)
+    the drive's, clipped at its limit; `friction_nm` is the drive's smoothed Coulomb friction at
+    the rate (`hardware.friction.coulomb_friction_nm`). `joint` holds the joint's motor
+    constants. Returns (residual, integral)."""
     command = min(max(command_nm, -joint.motor_torque_limit_nm), joint.motor_torque_limit_nm)
-    drive = command - torque_nm - joint.motor_damping_nm_s_per_rad * rate_rad_per_s + friction
+    drive = command - torque_nm - joint.motor_damping_nm_s_per_rad * rate_rad_per_s + friction_nm
     integral = integral + params.period_s * (drive + residual)
     residual = params.residual_gain_per_s * (momentum - initial_momentum - integral)
     return residual, integral
@@ -138,8 +140,7 @@ class JointLimits(NamedTuple):
     commanded_nm: float  # a command change that would turn a free rotor (encoder_stop) ...
     held_drive_nm: float  # ... and the most net drive friction holds a still rotor against
     rotor_inertia_kg_m2: float  # the motor's reflected inertia
-    motor_damping_nm_s_per_rad: float  # its drive's viscous friction ...
-    coulomb_friction_nm: float  # ... and Coulomb friction
+    motor_damping_nm_s_per_rad: float  # its drive's viscous friction
     motor_torque_limit_nm: float  # where the drive clips the command
 
 
@@ -177,7 +178,6 @@ def detection_limits(params: FaultDetectionParams) -> DetectionLimits:
         "held_drive_nm": held_drive_nm(params),
         "rotor_inertia_kg_m2": params.rotor_inertia_kg_m2,
         "motor_damping_nm_s_per_rad": params.motor_damping_nm_s_per_rad,
-        "coulomb_friction_nm": params.coulomb_friction_nm,
         "motor_torque_limit_nm": params.motor_torque_limit_nm,
     }
     per_joint["dropped_share"] = per_joint["repeat_share"] + params.repeat_margin
@@ -239,12 +239,15 @@ def detect_step(state: dict, angles_rad, torque_nm, command_nm, gravity_nm, para
     repeat_share, second_difference_mean = state["repeat_share"], state["second_difference_mean"]
     previous_angles, previous_torque, previous2_torque = state["previous_angles"], state["previous_torque"], state["previous2_torque"]
     repeat_rate, noise_rate = T / params.repeat_time_constant_s, T / params.noise_time_constant_s
+    rates = [(a - p) / T for a, p in zip(angles, previous_angles)]
+    # The drives' smoothed Coulomb friction at those rates, one call for all the joints.
+    friction = coulomb_friction_nm(rates, params.coulomb_friction_nm, params.friction_velocity_rad_per_s).tolist()
     for j, joint in enumerate(limits.joints):
-        rate = (angles[j] - previous_angles[j]) / T
+        rate = rates[j]
         momentum = joint.rotor_inertia_kg_m2 * rate
         if first:
             initial_momentum[j] = momentum
-        residual[j], integral[j] = motor_residual_step(residual[j], integral[j], momentum, initial_momentum[j], command[j], torque[j], rate, joint, params)
+        residual[j], integral[j] = motor_residual_step(residual[j], integral[j], momentum, initial_momentum[j], command[j], torque[j], rate, friction[j], joint, params)
         repeated = torque[j] == previous_torque[j]
         frozen = angles[j] == previous_angles[j]
         if not frozen:

@@ -93,10 +93,9 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = Fals
         results[name] = done or run(scenario, out_dir / name, progress=False, plots=False)
     s = {name: r.summary for name, r in results.items()}
     laws = {"law_corrected": law_figures(s, ""), "law_printed": law_figures(s, "_printed")}
-    impulse = {k: s[f"probing_k{k:g}"]["impulse_per_cycle_n_s"] for k in PROBING_STIFFNESS_N_PER_M}
-    _, intercept, r2 = linear_fit(list(impulse), list(impulse.values()))
+    corrected = laws["law_corrected"]  # the default law's figures are also the top level's
     low = [k for k in PROBING_STIFFNESS_N_PER_M if k <= 125.0]
-    r2_low = linear_fit(low, [impulse[k] for k in low])[2]
+    r2_low = linear_fit(low, [corrected["impulse_by_k_n_s"][f"{k:g}"] for k in low])[2]
     # The stiff controllers against minimum impedance at the shipped scenario's K.
     ours = s["probing_k{:g}".format(probing.spec.stiffness_n_per_m)]["impulse_per_cycle_n_s"]
     base = s["sinusoid_k5"]
@@ -109,13 +108,13 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = Fals
         "ramp_coulomb_nm": found.ramp_coulomb_nm.tolist(),
         "ramp_coulomb_at_2deg_nm": found.ramp_coulomb_at_stop_nm.tolist(),
         "coulomb_at_2deg_max_rel_error": base.get("coulomb_at_2deg_max_rel_error"),  # absent from runs read back from before it
-        "sinusoid_rms_error_m": base["rms_tracking_error_m"],
+        "sinusoid_rms_error_m": corrected["sinusoid_rms_error_m"],
         "sinusoid_rms_error_noisy_model_m": s["sinusoid_noisy_model"]["rms_tracking_error_m"],
         "sinusoid_rms_error_no_acceleration_feedforward_m": s["sinusoid_no_acceleration_feedforward"]["rms_tracking_error_m"],
         "sinusoid_rms_error_friction_on_measured_m": s["sinusoid_friction_on_measured"]["rms_tracking_error_m"],
         "sinusoid_rms_error_by_k": {f"{k:g}": s[f"sinusoid_k{k:g}"]["rms_tracking_error_m"] for k in SWEEP_STIFFNESS_N_PER_M},
-        "quadrant_rms_error_m": s["quadrant"]["rms_tracking_error_m"],
-        "quadrant_corner_errors_m": s["quadrant"]["quadrant_corner_errors_m"],
+        "quadrant_rms_error_m": corrected["quadrant_rms_error_m"],
+        "quadrant_corner_errors_m": corrected["quadrant_corner_errors_m"],
         "quadrant_peak_speed_m_per_s": s["quadrant"]["quadrant_peak_speed_m_per_s"],
         "high_speed_sinusoid_rms_error_m": s["sinusoid_fast"]["rms_tracking_error_m"],
         "high_speed_sinusoid_peak_speed_m_per_s": s["sinusoid_fast"]["sinusoid_peak_speed_m_per_s"],
@@ -125,12 +124,8 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = Fals
         "raster_impulse_by_cycle_n_s": s["probing_raster"]["impulse_by_cycle_n_s"],
         "raster_impact_peak_by_cycle_n": s["probing_raster"]["impact_peak_by_cycle_n"],
         "torque_rms_nm": {name: base["torque_rms_nm"][name] for name in ("gravity", "friction", "pd")},
-        "impact_peak_force_by_k_n": {f"{k:g}": s[f"probing_k{k:g}"]["impact_peak_force_n"] for k in PROBING_STIFFNESS_N_PER_M},
-        "force_after_impact_by_k_n": {f"{k:g}": s[f"probing_k{k:g}"]["force_after_impact_n"] for k in PROBING_STIFFNESS_N_PER_M},
-        "impulse_by_k_n_s": {f"{k:g}": v for k, v in impulse.items()},
-        "impulse_stiffness_r2": r2,
+        **{key: corrected[key] for key in ("impact_peak_force_by_k_n", "force_after_impact_by_k_n", "impulse_by_k_n_s", "impulse_stiffness_r2", "impulse_intercept_n_s")},
         "impulse_stiffness_r2_up_to_125_n_per_m": r2_low,
-        "impulse_intercept_n_s": intercept,
         "impulse_inverse_dynamics_n_s": s["probing_inverse_dynamics"]["impulse_per_cycle_n_s"],
         "impulse_pd_n_s": s["probing_joint_pd"]["impulse_per_cycle_n_s"],
         "impulse_ratio_vs_inverse_dynamics": s["probing_inverse_dynamics"]["impulse_per_cycle_n_s"] / ours,
