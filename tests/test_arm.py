@@ -186,7 +186,7 @@ def _reflected_inertia(plant, context, joint) -> float:
 
 BODY_FRAMES = {
     "tsetserukou": {"roll_link", "pitch_link", "upper_arm", "forearm"},
-    "wam": {"wam_link1", "wam_shoulder", "wam_upper_arm", "wam_forearm"},
+    "wam": {"wam_link1", "wam_shoulder", "wam_upper_arm", "wam_forearm", "wam_probe_cap"},
     "planar3": {"link1", "link2", "link3", "tip"},
 }
 
@@ -194,10 +194,10 @@ BODY_FRAMES = {
 @pytest.mark.parametrize("name", sorted(BODY_FRAMES))
 def test_every_arm_converts_to_pinocchio(name):
     """The conversion serves any arm of the registry: the WAM (joint frames turned against their
-    bodies, a massless link), the planar arm (a tip body welded to its last link, lumped into
-    it) and the elastic arm (its motor joints and rotors left out), with rotor inertias on the
-    actuators (the armature): gravity, mass matrix, bias term and every body's pose equal the
-    plant's at random angles and rates."""
+    bodies, a massless link, its probe's cap welded on the force sensor), the planar arm (a tip
+    body welded to its last link, lumped into it) and the elastic arm (its motor joints and rotors
+    left out), with rotor inertias on the actuators (the armature): gravity, mass matrix, bias
+    term and every body's pose equal the plant's at random angles and rates."""
     plant, instance = arm_model_plant(name)
     context = plant.CreateDefaultContext()
     joints = _chain(plant, instance, name)

@@ -373,6 +373,34 @@ def test_probing_impact_is_independent_of_k_and_far_below_stiff_control(identifi
 
 
 @pytestmark_e2e
+def test_the_hard_block_strike_matches_the_hand_worked_one(identified, tmp_path):
+    """The acrylic cap on hard wood (wam_probing_hard_block.yaml), to just after its strike: the
+    force sensor's filtered peak is within 12 % of the hand-worked strike's on the hydroelastic
+    law (measured: 100.0 against 93.8 N; the hand-worked dashpot is linear where SAP's
+    dissipation grows with the stiffness) and below Hertz's (132.8 N); it is five times and more
+    the soft library wood's 16 N, and the sensor's reading follows the true force within its
+    noise and steps."""
+    from tactile_drake.core.scoring import true_force_n
+    from tactile_drake.runs.hard_block_study import hand_worked_peaks, strike_of_run
+    from tactile_drake.tasks.minimum_impedance import sensor_force_n
+    from tactile_drake.world.contact_probe import shape_depth_m
+
+    scenario = load_scenario(SCENARIOS / "wam_probing_hard_block.yaml")
+    scenario.duration_s = 1.2  # the strike is at 1.0 s
+    result = run(scenario, tmp_path, progress=False, plots=False)
+    peak = result.summary["impact_peak_force_n"]
+    mass, speed, impulse = strike_of_run(result.log)
+    block = scenario.objects[0]
+    hand = hand_worked_peaks(mass, speed, impulse / (mass * speed) - 1.0, block.material.youngs_modulus_pa, shape_depth_m(block.shape, block.size_m), 0.001)
+    assert peak == pytest.approx(hand["hand_worked_filtered_peak_n"], rel=0.12)
+    assert peak < hand["hertz_filtered_peak_n"]
+    assert peak > 80.0
+    # The weld's reaction is the contact force (the cap is massless): the reading's magnitude
+    # follows the truth's within its noise and steps (0.17 N measured, through a 118 N strike).
+    assert np.max(np.abs(sensor_force_n(result.log) - true_force_n(result.log))) < 0.5
+
+
+@pytestmark_e2e
 @pytest.mark.parametrize("controller", full_tier_except(("inverse_dynamics", "joint_pd")))
 def test_stiff_controllers_track_free_space_and_push_hard(identified, tmp_path, controller):
     sinusoid = load_scenario(SCENARIOS / "wam_sinusoid.yaml")

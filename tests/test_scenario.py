@@ -27,6 +27,7 @@ def _cli(*args, cwd=None):
         ("objects: [{name: a, material: foam}]", "objects[0].material"),
         ("objects: [{name: a, material: {stiffness_n_per_m: -3000}}]", "objects[0].material.stiffness_n_per_m"),
         ("objects: [{name: a, material: {stiffness_n_per_m: .nan}}]", "objects[0].material.stiffness_n_per_m"),
+        ("objects: [{name: a, material: {youngs_modulus_pa: -1.0}}]", "objects[0].material.youngs_modulus_pa"),
         ("objects: [{name: a, shape: cone}]", "objects[0].shape"),
         ("objects: [{name: a, shape: box, size_m: [0.1, 0.1]}]", "objects[0].size_m"),
         ("press: {force_setpoint_n: -1}", "press.force_setpoint_n"),

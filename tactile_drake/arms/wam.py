@@ -28,8 +28,8 @@ WAM = ArmDescription(
     joint_names=("base_yaw", "shoulder_pitch", "shoulder_roll", "elbow"),
     joint_labels=("joint 1 (base yaw)", "joint 2 (shoulder pitch)", "shoulder roll (locked)", "joint 3 (elbow)"),
     elastic=None,
-    contact_links=("wam_forearm",),
-    sensors=(),  # the seed's wrist force/torque sensor only scores; the controller senses nothing
+    contact_links=("wam_probe_cap",),  # the only collision geometry: the cap, welded to the forearm
+    sensors=(),  # the seed's force/torque sensor (hardware.probe_force_sensor) only scores; the controller senses nothing
 )
 
 # The seed's three controlled joints (its q = [theta1, theta2, theta3]), as indices of

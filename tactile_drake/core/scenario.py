@@ -258,7 +258,9 @@ def validate_common(scenario: Scenario) -> Scenario:
         try:
             resolve_material(obj.material)
         except ValueError as e:
-            suffix = ".stiffness_n_per_m" if isinstance(obj.material, CustomMaterial) else ""
+            suffix = ""
+            if isinstance(obj.material, CustomMaterial):
+                suffix = ".stiffness_n_per_m" if math.isnan(obj.material.youngs_modulus_pa) else ".youngs_modulus_pa"
             raise ScenarioError(f"{where}.material{suffix}: {e}") from None
     if not 0 < scenario.sensor.period_s <= 0.01:
         raise ScenarioError("sensor.period_s: must be in (0, 0.01] s")

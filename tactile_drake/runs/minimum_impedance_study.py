@@ -11,6 +11,7 @@ from tactile_drake.base.plotting import pyplot
 from tactile_drake.world.object_spec import CustomMaterial
 from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.identification.wam_experiments import identify
+from tactile_drake.runs.hard_block_study import hard_block_figures, hard_block_runs, plot_hard_block
 from tactile_drake.runs.runner import read_run, run
 from tactile_drake.tasks.minimum_impedance import COMPONENTS, experiment_target, filtered_force_n, tip_trajectory
 
@@ -64,6 +65,7 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = Fals
     sinusoid = load_scenario(scenarios_dir / "wam_sinusoid.yaml")
     quadrant = load_scenario(scenarios_dir / "wam_quadrant.yaml")
     probing = load_scenario(scenarios_dir / "wam_probing.yaml")
+    hard_block = load_scenario(scenarios_dir / "wam_probing_hard_block.yaml")
     say("identifying the arm (torque ramps, excitation) ...")
     found = identify(sinusoid.plant_config.time_step)
     runs = {f"sinusoid_k{k:g}": _variant(sinusoid, stiffness_n_per_m=k) for k in SWEEP_STIFFNESS_N_PER_M}
@@ -86,6 +88,7 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = Fals
     runs.update(sinusoid_printed=_variant(sinusoid, law="printed"), quadrant_printed=_variant(quadrant, law="printed"))
     runs.update({f"probing_printed_k{k:g}": _variant(probing, stiffness_n_per_m=k, law="printed") for k in PROBING_STIFFNESS_N_PER_M})
     runs.update({f"probing_block_{k:g}": _block_of_stiffness(probing, k) for k in BLOCK_STIFFNESS_N_PER_M})
+    runs.update(hard_block_runs(hard_block))
     results = {}
     for i, (name, scenario) in enumerate(runs.items()):
         done = read_run(out_dir / name) if resume else None
@@ -135,6 +138,7 @@ def run_study(scenarios_dir: Path, out_dir: Path, say=print, resume: bool = Fals
         "sinusoid_rms_error_inverse_dynamics_m": s["sinusoid_inverse_dynamics"]["rms_tracking_error_m"],
         "sinusoid_rms_error_pd_m": s["sinusoid_joint_pd"]["rms_tracking_error_m"],
         **laws,
+        "hard_block": hard_block_figures(s, results, hard_block),
     }
     return figures, results, runs
 
@@ -235,7 +239,7 @@ def plot_study(results: dict, scenarios: dict, figures: dict, out_dir: Path) -> 
         plog = results[name].log
         ax.plot(plog["time_s"], filtered_force_n(plog), label=label)
     ax.set_xlabel("time (s)")
-    ax.set_ylabel("contact force, 100 Hz (N)")
+    ax.set_ylabel("force sensor, 100 Hz (N)")
     ax.set_title("probing a wooden block (Fig. 5)")
     ax.legend(fontsize=8)
     paths.append(_save(plt, fig, out_dir / "minimum_impedance_fig5_forces.png"))
@@ -253,5 +257,6 @@ def plot_study(results: dict, scenarios: dict, figures: dict, out_dir: Path) -> 
     ax.set_title("impulse against stiffness (Fig. 6)")
     ax.legend(fontsize=8)
     paths.append(_save(plt, fig, out_dir / "minimum_impedance_fig6_impulse.png"))
+    paths.append(_save(plt, plot_hard_block(plt, results, figures["hard_block"]), out_dir / "minimum_impedance_hard_block.png"))
     return paths
 

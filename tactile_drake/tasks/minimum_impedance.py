@@ -10,7 +10,6 @@ import numpy as np
 from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Multiplexer
-from scipy.signal import butter, lfilter
 
 from tactile_drake.arms.parse import arm_model_plant
 from tactile_drake.arms.wam import ACTIVE_JOINTS, COULOMB_FRICTION_NM, VISCOUS_FRICTION_NM_S_PER_RAD
@@ -39,12 +38,15 @@ from tactile_drake.core.scenario import Scenario
 from tactile_drake.core.scoring import at_first, base_summary, true_force_n
 from tactile_drake.core.station import Station, built_station, log_ports
 from tactile_drake.core.wam_station import add_wam_plant, connect_actuation, set_wam_start
+from tactile_drake.hardware.probe_force_sensor import SEED_FILTER_HZ, add_probe_force_sensor
 from tactile_drake.identification.regression import relative_errors
 from tactile_drake.identification.wam_experiments import identify
 from tactile_drake.tasks import Task
 from tactile_drake.tasks.minimum_impedance_spec import MinimumImpedanceSpec, check_minimum_impedance_spec
 
-FORCE_FILTER_HZ = 100.0  # the seed's force plots are filtered at 100 Hz
+FORCE_FILTER_HZ = SEED_FILTER_HZ  # the seed's force plots are filtered at 100 Hz
+# The weld between the forearm and the probe's cap whose reaction force the force sensor reads.
+FORCE_SENSOR_JOINT = "ft_sensor"
 LOG_PERIOD_S = 0.001
 
 
@@ -146,7 +148,11 @@ def build_minimum_impedance(scenario: Scenario, meshcat=None, **options) -> Stat
             builder.Connect(reference.GetOutputPort("desired_state"), controller.GetInputPort("desired_state"))
             actuation = controller.GetOutputPort("actuation_nm")
     connect_actuation(builder, parts, actuation)
+    sensor_joint = parts.plant.GetJointByName(FORCE_SENSOR_JOINT, parts.arm.model_instance).index()
+    force_sensor = add_probe_force_sensor(builder, parts.plant, sensor_joint, period_s=scenario.sensor.period_s, cutoff_hz=FORCE_FILTER_HZ)
     logs.update(
+        probe_force_reading_S_n=force_sensor.reading_S_n,
+        probe_force_filtered_S_n=force_sensor.filtered_S_n,
         plant_state=parts.plant.get_state_output_port(),
         joint_angles_rad=angles,
         actuation_nm=actuation,
@@ -173,12 +179,15 @@ def tip_trajectory(log: dict) -> np.ndarray:
     return np.array([tip_position_m(qk) for qk in q])
 
 
-def filtered_force_n(log: dict, cutoff_hz: float = FORCE_FILTER_HZ) -> np.ndarray:
-    """The true contact force's magnitude through a causal 2nd-order Butterworth low-pass, as the
+def filtered_force_n(log: dict) -> np.ndarray:
+    """The force sensor's filtered reading's magnitude (its 100 Hz Butterworth, on line), as the
     seed's force plots."""
-    t = log["time_s"]
-    b, a = butter(2, cutoff_hz, fs=1.0 / (t[1] - t[0]))
-    return lfilter(b, a, true_force_n(log))
+    return np.linalg.norm(log["probe_force_filtered_S_n"], axis=1)
+
+
+def sensor_force_n(log: dict) -> np.ndarray:
+    """The force sensor's reading's magnitude, unfiltered (quantised, with its noise)."""
+    return np.linalg.norm(log["probe_force_reading_S_n"], axis=1)
 
 
 def tracking_errors_m(scenario: Scenario, log: dict) -> np.ndarray:
@@ -189,10 +198,14 @@ def tracking_errors_m(scenario: Scenario, log: dict) -> np.ndarray:
 
 
 def probing_cycle_figures(scenario: Scenario, log: dict, filtered_n, cycle: int = 0) -> dict:
-    """The impact peak (filtered force's maximum), the impulse and the force after the impact
-    over probing cycle `cycle`. The first (0) starts from rest above the block, the same at every
-    K; a later one starts wherever the last left the arm, which at low K stiction holds
-    centimetres off the path (at K = 125 N/m the cap stays 1.6 cm low, at 5 N/m 6 cm high).
+    """The impact peak (the force sensor's filtered reading's maximum), the impulse (its reading
+    integrated over the contact) and the force after the impact (its reading's mean from 0.1 s
+    after the touch) over probing cycle `cycle`. When the cap touches comes from the contact
+    truth (bookkeeping only: the values are the sensor's; integrated over the whole cycle, its
+    noise floor, about 0.05 N, would add 0.15 N s). The first (0) starts from rest above the
+    block, the same at every K; a later one starts wherever the last left the arm, which at low K
+    stiction holds centimetres off the path (at K = 125 N/m the cap stays 1.6 cm low, at 5 N/m
+    6 cm high).
     `filtered_n` is `filtered_force_n(log)`."""
     target = experiment_target(scenario)
     t = log["time_s"]
@@ -203,10 +216,11 @@ def probing_cycle_figures(scenario: Scenario, log: dict, filtered_n, cycle: int 
     inside = np.flatnonzero(window)
     touch = inside[np.argmax(raw[inside] > 0)]
     after = window & (t >= t[touch] + 0.1) & (raw > 0)
+    read = np.where(raw > 0, sensor_force_n(log), 0.0)
     return {
         "impact_peak_force_n": float(filtered_n[window].max()),
-        "impulse_per_cycle_n_s": float(np.trapezoid(raw[window], t[window])),
-        "force_after_impact_n": float(raw[after].mean()) if after.any() else 0.0,
+        "impulse_per_cycle_n_s": float(np.trapezoid(read[window], t[window])),
+        "force_after_impact_n": float(read[after].mean()) if after.any() else 0.0,
         "impact_time_s": float(t[touch]),
     }
 
@@ -290,7 +304,7 @@ def plot_minimum_impedance(log: dict, summary: dict, out_dir, station: Station) 
     axes[0].set_ylabel("tip (m)")
     axes[0].legend()
     if summary.get("experiment") == "probing":
-        axes[1].plot(t, filtered_force_n(log), label=f"contact force, {FORCE_FILTER_HZ:.0f} Hz")
+        axes[1].plot(t, filtered_force_n(log), label=f"force sensor, {FORCE_FILTER_HZ:.0f} Hz")
         axes[1].set_ylabel("force (N)")
     elif "torque_components_nm" in log:
         parts = log["torque_components_nm"].reshape(len(t), len(COMPONENTS), 3)

@@ -37,6 +37,9 @@ class Material:
     relaxation_time_s: float  # SAP's Kelvin-Voigt dissipation (SAP ignores Hunt-Crossley)
     friction_coefficient: float  # Coulomb friction against the arm (static = dynamic)
     rgba: tuple  # colour in Meshcat
+    # Drake's hydroelastic modulus, Pa, where the material gives it (`modulus_material`); None:
+    # from the stiffness's calibrated pressure gradient times the object's depth.
+    hydroelastic_modulus_pa: float | None = None
 
 
 # Dissipation and friction are typical values (foams are lossy and grippy, metal is neither).
@@ -99,6 +102,20 @@ def custom_material(stiffness_n_per_m: float) -> Material:
     )
     relaxation = math.exp((1 - s) * math.log(soft.relaxation_time_s) + s * math.log(hard.relaxation_time_s))
     return Material(f"custom_{k:g}", k, dissipation, relaxation, 0.6, _CUSTOM_RGBA)
+
+
+def modulus_material(youngs_modulus_pa: float) -> Material:
+    """A hard material given by its Young's modulus E (Pa): Drake's hydroelastic modulus is E
+    itself, so that the object's pressure rises as E d / depth (`contact_probe.shape_depth_m`):
+    an elastic foundation as deep as the object, whatever its size (`world.impact` holds its
+    strike against Hertz's and against the simulated one). Its nominal stiffness is the
+    calibration's ceiling (MAX_STIFFNESS_N_PER_M: far stiffer than the forearm's probe resolves),
+    its dissipation and friction as a custom material of that stiffness (aluminium's)."""
+    E = float(youngs_modulus_pa)
+    if not math.isfinite(E) or not 1.0e6 <= E <= 1.0e12:
+        raise ValueError(f"youngs_modulus_pa must be a number in [1e6, 1e12] Pa, got {youngs_modulus_pa!r}")
+    hard = custom_material(MAX_STIFFNESS_N_PER_M)
+    return dataclasses.replace(hard, name=f"modulus_{E:g}", hydroelastic_modulus_pa=E)
 
 
 def material_by_name(name: str) -> Material:

@@ -68,9 +68,7 @@ def add_object(plant: MultibodyPlant, spec: ObjectSpec, resolution_scale: float 
     mesh resolution hint `mesh_resolution_m` times `resolution_scale`."""
     material = resolve_material(spec.material)
     shape = "box" if spec.shape == "table" else spec.shape
-    modulus = calibrated_pressure_gradient(material.stiffness_n_per_m) * shape_depth_m(
-        shape, spec.size_m
-    )
+    modulus = material.hydroelastic_modulus_pa or calibrated_pressure_gradient(material.stiffness_n_per_m) * shape_depth_m(shape, spec.size_m)
     resolution_m = mesh_resolution_m(shape, spec.size_m, material.stiffness_n_per_m) * resolution_scale
     props = ProximityProperties()
     AddCompliantHydroelasticProperties(resolution_m, modulus, props)
