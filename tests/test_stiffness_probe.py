@@ -73,6 +73,32 @@ def test_probe_along_the_forearm_and_custom_stiffness(tmp_path, distance_m, mate
     assert summary["contact_point_error_m"] <= 0.005
 
 
+@pytest.mark.full
+@pytest.mark.parametrize("material", ["wood", "rubber"])
+@pytest.mark.parametrize("distance_m", [0.06, 0.09, 0.12, 0.15, 0.18, 0.20])
+def test_probe_along_the_forearm_within_five_percent_or_a_bound(tmp_path, distance_m, material):
+    """From 0.06 to 0.20 m from the elbow on wood and on rubber: the estimate within 5 % of the
+    truth wherever it is reported as measured, and measured wherever the truth is at most 3 k_r
+    there (k_r falls from about 1550 to 640 N/m along the forearm, as 1 / P_C^2 at the elbow).
+    Beyond, a lower bound under the truth, classed dangerous. Measured: wood +1.4, +1.4, -4.4,
+    -2.1 % to 0.15 m (3.2 k_r), bounds at 0.18 and 0.20 m (3.8 and 4.3 k_r: 2356 and 2327 N/m
+    against 2767); rubber +0.7, +4.7, -4.0, -2.4, -4.6 % to 0.18 m (3.4 k_r), a bound at 0.20 m
+    (3.8 k_r)."""
+    scenario = load_scenario(PROBE)
+    scenario.objects[0].position_m = post_position_m(distance_m).tolist()
+    scenario.duration_s = 2.6 + 5.4 * max(1.0, 0.12 / distance_m)
+    scenario.objects[0].material = material
+    s = run(scenario, tmp_path, progress=False, plots=False).summary
+    truth, estimate, k_r = s["stiffness_true_n_per_m"], s["stiffness_estimate_n_per_m"], s["arm_stiffness_n_per_m"]
+    if s["stiffness_lower_bound"]:
+        assert truth > 3.0 * k_r
+        assert estimate < truth
+        assert s["classification"] == "dangerous"
+    else:
+        assert estimate == pytest.approx(truth, rel=0.05)
+    assert s["contact_point_error_m"] <= 0.005
+
+
 # Not sponge: its post wraps round the forearm by a centimetre at 2 N, and the slow settling of
 # that push moves the lines' meeting by its change over a 1 degree turn: 19 mm at first, then
 # 4.6-7 mm (left as it is: the rubber sponge is the softest post tested here).
