@@ -10,6 +10,7 @@ import numpy as np
 from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Multiplexer
+from scipy.signal import butter, lfilter
 
 from tactile_drake.arms.parse import arm_model_plant
 from tactile_drake.arms.wam import ACTIVE_JOINTS, COULOMB_FRICTION_NM, VISCOUS_FRICTION_NM_S_PER_RAD
@@ -185,6 +186,14 @@ def filtered_force_n(log: dict) -> np.ndarray:
     return np.linalg.norm(log["probe_force_filtered_S_n"], axis=1)
 
 
+def true_filtered_force_n(log: dict, cutoff_hz: float = FORCE_FILTER_HZ) -> np.ndarray:
+    """The true contact force's magnitude through the same 100 Hz Butterworth, off line: the
+    summary's `max_contact_force_n`, the truth as every task reports it (0 in free space, where
+    the sensor reads its noise)."""
+    b, a = butter(2, cutoff_hz, fs=1.0 / LOG_PERIOD_S)
+    return lfilter(b, a, true_force_n(log))
+
+
 def sensor_force_n(log: dict) -> np.ndarray:
     """The force sensor's reading's magnitude, unfiltered (quantised, with its noise)."""
     return np.linalg.norm(log["probe_force_reading_S_n"], axis=1)
@@ -239,7 +248,7 @@ def summarize_minimum_impedance(scenario: Scenario, station: Station, log: dict,
         stiffness_n_per_m=spec.stiffness_n_per_m,
         contact_detected=None,  # this controller senses no contact; it only limits its force
         first_contact_time_s=at_first(t, force > 0),
-        max_contact_force_n=float(filtered.max()),
+        max_contact_force_n=float(true_filtered_force_n(log).max()),
         contact_impulse_n_s=float(np.trapezoid(force, t)),
     )
     errors, target = tracking_errors_m(scenario, log), experiment_target(scenario)
