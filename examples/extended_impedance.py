@@ -44,7 +44,7 @@ JSON_KEYS = (
     "lambda_e_offdiagonal_rel_from_plant",
 )
 # The studies' figures (present unless --skip-studies).
-STUDY_JSON_KEYS = ("kappa_stable_range", "kappa_first_unstable", "alpha_study", "alpha_stable_max", "model_error_null_jump_rad_per_s", "exact_model_null_jump_rad_per_s")
+STUDY_JSON_KEYS = ("kappa_stable_range", "kappa_first_unstable", "alpha_study", "alpha_stable_max", "model_error_null_jump_rad_per_s", "exact_model_null_jump_rad_per_s", "chosen_inertia_study")
 
 
 def with_spec(scenario, **changes):

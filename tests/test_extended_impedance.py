@@ -32,7 +32,8 @@ from tactile_drake.control.extended_impedance_controller import (
     ExtendedImpedanceController,
     ImpedanceGains,
 )
-from tactile_drake.control.redundancy import DIAGNOSTICS, impedance_command, manipulability, null_jacobian, null_space_basis
+from tactile_drake.control.extended_impedance_law import DIAGNOSTICS, impedance_command
+from tactile_drake.control.redundancy import manipulability, null_jacobian, null_space_basis
 from tactile_drake.control.rigid_arm_model import P_TIP_S, PlanarArmModel
 from tactile_drake.core.scenario import ScenarioError
 from tactile_drake.tasks.scenario_file import load_scenario, load_scenario_text
@@ -194,6 +195,8 @@ def test_idic_needs_w_equal_h():
         load_scenario_text("arm: planar3\ntask: extended_impedance\nduration_s: 9\nplant_config: {contact_model: soft}")
     with pytest.raises(ScenarioError, match="^plant_config.time_step: the plant must step at least 10 times"):
         load_scenario_text("arm: planar3\ntask: extended_impedance\nduration_s: 9\nplant_config: {time_step: 0.001}")
+    with pytest.raises(ScenarioError, match="^extended_impedance.desired_tip_mass_kg: a chosen tip inertia is eq. 22"):
+        load_scenario_text("arm: planar3\ntask: extended_impedance\nduration_s: 9\nextended_impedance: {desired_tip_mass_kg: 3.0}")
 
 
 # --- The task end to end (default tier: the IDIC and the W = I runs) --------------------------
@@ -371,3 +374,15 @@ def test_a_ten_percent_mass_error_couples_the_null_motion_the_plant_sees(idic_ru
     assert 0.01 < s["lambda_e_offdiagonal_rel_from_plant"] < 0.1
     assert idic_run.summary["lambda_e_offdiagonal_rel_from_plant"] < 1e-9
     assert abs(s["null_velocity_error_jump"] - idic_run.summary["null_velocity_error_jump"]) > 0.01
+
+
+def test_a_chosen_tip_inertia_meets_the_seeds_criteria(idic_run, tmp_path):
+    """Eq. 22 with the tip's desired inertia chosen, 3 kg (M_Ed = diag(3 I, Lambda_N)), under the
+    general law: free motion within the seed's 0.2 mm, and the dwell force on its static law
+    within 3 % (the impedance's statics do not depend on M_Ed); its torque is not eq. 23's, so the
+    run differs from the IDIC's (measured: a peak of 289 N against 300 N)."""
+    scenario = with_spec(load_scenario(SCENARIO), controller="general", desired_tip_mass_kg=3.0)
+    s = run(scenario, tmp_path, progress=False, plots=False).summary
+    assert s["status"] == "ok" and s["free_rms_error_m"] <= 0.2e-3
+    assert abs(s["steady_force_n"] - s["steady_force_formula_n"]) <= 0.03 * s["steady_force_formula_n"]
+    assert abs(s["peak_force_n"] - idic_run.summary["peak_force_n"]) > 1.0

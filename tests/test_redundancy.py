@@ -1,18 +1,22 @@
-"""Seed 002's formulas (tactile_drake/control/redundancy.py, control/trajectories.py) against hand-worked numbers,
-finite differences and the controller's model plant of the planar3 arm."""
+"""Seed 002's formulas (tactile_drake/control/redundancy.py, control/extended_impedance_law.py,
+control/trajectories.py) against hand-worked numbers, finite differences and the controller's
+model plant of the planar3 arm."""
 
 import numpy as np
 import pytest
 
 from tactile_drake.arms.planar3 import PLANAR3_LINK_LENGTHS_M, planar3_tip_m
+from tactile_drake.control.extended_impedance_law import (
+    extended_impedance_torque,
+    idic_torque,
+    static_contact_force_n,
+)
 from tactile_drake.control.redundancy import (
     desired_null_acceleration,
     desired_null_velocity,
-    extended_impedance_torque,
     extended_inertia,
     extended_jacobian,
     extended_jacobian_inverse,
-    idic_torque,
     inertial_coupling,
     manipulability,
     manipulability_gradient,
@@ -23,7 +27,6 @@ from tactile_drake.control.redundancy import (
     null_space_basis_rate,
     null_space_climb,
     planar_jacobian_derivatives,
-    static_contact_force_n,
     task_inertia,
     weighted_pseudo_inverse,
 )
@@ -217,15 +220,22 @@ def test_null_space_climb_stops_on_the_ridge(model):
         assert manipulability(model.tip_and_jacobian(q_moved)[1]) < manipulability(J)
 
 
-def test_general_law_equals_idic_for_w_equal_h_and_differs_for_identity(model):
+def _law_inputs(model):
+    """A sample's inputs to the laws at q = (-0.9, 1.2, 0.8) rad, q' = (0.2, -0.4, 0.6) rad/s:
+    (the model's terms, q', V, V', the laws' keyword arguments: made-up errors and a 40 N push)."""
     q, v = np.array([-0.9, 1.2, 0.8]), np.array([0.2, -0.4, 0.6])
     terms = model.terms(q, v)
-    J, H = terms.J, terms.H
-    V = null_space_basis(J)
-    dJ, _ = planar_jacobian_derivatives(J)
-    V_dot = null_space_basis_rate(J, np.tensordot(v, dJ, axes=1))
+    V = null_space_basis(terms.J)
+    dJ, _ = planar_jacobian_derivatives(terms.J)
+    V_dot = null_space_basis_rate(terms.J, np.tensordot(v, dJ, axes=1))
     args = dict(xdd_d=np.array([0.3, -0.2]), e=np.array([1e-3, -2e-3]), e_dot=np.array([0.01, 0.02]), f=np.array([40.0, 1.0]),
                 xdd_Nd=np.array([0.5]), eN_dot=np.array([0.1]), alpha=0.8, B_d=60 * np.eye(2), K_d=900 * np.eye(2), beta_N=20.0)
+    return terms, v, V, V_dot, args
+
+
+def test_general_law_equals_idic_for_w_equal_h_and_differs_for_identity(model):
+    terms, v, V, V_dot, args = _law_inputs(model)
+    J, H = terms.J, terms.H
     h_N_H = null_jacobian_rate(V, V_dot, H, terms.H_dot) @ v
     tau_idic = idic_torque(J, H, terms.n, terms.h, V, h_N_H, **args)[0]
     tau_general = extended_impedance_torque(J, null_jacobian(V, H), H, terms.n, terms.h, h_N_H, **args)
@@ -244,6 +254,28 @@ def test_general_law_equals_idic_for_w_equal_h_and_differs_for_identity(model):
         B = np.block([[args["B_d"], np.zeros((2, 1))], [np.zeros((1, 2)), args["beta_N"] * Lambda_E[2:, 2:]]])
         lhs = Lambda_E @ e_ddot + B @ np.concatenate([args["e_dot"], args["eN_dot"]]) + np.concatenate([args["K_d"] @ args["e"], [0.0]])
         np.testing.assert_allclose(lhs, args["alpha"] * np.concatenate([args["f"], [0.0]]), atol=1e-9)
+
+
+def test_a_chosen_tip_inertia_closes_the_loop_of_eq_22(model):
+    """Eq. 22 with M_Ed = diag(m_d I_2, Lambda_N): with the arm's acceleration q'' = H^-1 (tau - n
+    - J^T f), M_Ed e_E'' + B_Ed e_E' + K_Ed e = alpha f_E, for W = H and W = I (m_d = 2 kg); the
+    torque is not eq. 23's, and the general law's `tip_mass_kg` gives the same."""
+    from tactile_drake.control.extended_impedance_law import chosen_inertia_command
+
+    terms, v, V, V_dot, args = _law_inputs(model)
+    J, H = terms.J, terms.H
+    for W, W_dot in ((H, terms.H_dot), (np.eye(3), np.zeros((3, 3)))):
+        J_N, h_N = null_jacobian(V, W), null_jacobian_rate(V, V_dot, W, W_dot) @ v
+        tau = chosen_inertia_command(J, J_N, H, terms.n, terms.h, h_N, **args, tip_mass_kg=2.0)
+        np.testing.assert_allclose(extended_impedance_torque(J, J_N, H, terms.n, terms.h, h_N, **args, tip_mass_kg=2.0), tau, atol=1e-12)
+        q_ddot = np.linalg.solve(H, tau - terms.n - J.T @ args["f"])
+        e_ddot = np.concatenate([args["xdd_d"], args["xdd_Nd"]]) - np.concatenate([J @ q_ddot + terms.h, J_N @ q_ddot + h_N])
+        Lambda_N = extended_inertia(extended_jacobian(J, J_N), H)[2:, 2:]
+        M_Ed = np.block([[2.0 * np.eye(2), np.zeros((2, 1))], [np.zeros((1, 2)), Lambda_N]])
+        B = np.block([[args["B_d"], np.zeros((2, 1))], [np.zeros((1, 2)), args["beta_N"] * Lambda_N]])
+        lhs = M_Ed @ e_ddot + B @ np.concatenate([args["e_dot"], args["eN_dot"]]) + np.concatenate([args["K_d"] @ args["e"], [0.0]])
+        np.testing.assert_allclose(lhs, args["alpha"] * np.concatenate([args["f"], [0.0]]), atol=1e-9)
+        assert np.abs(tau - extended_impedance_torque(J, J_N, H, terms.n, terms.h, h_N, **args)).max() > 0.1
 
 
 def test_static_force_formula():

@@ -1,14 +1,15 @@
 """The extended impedance controllers of seed 002 (Oh, Chung and Youm) as sampled Drake systems:
 the inertially decoupled impedance controller (IDIC, eqs. 28-29, W = H), the general law
 (eq. 23, full Lambda_E, any W) and a plain operational-space impedance controller without
-null-space control. The math is in `tactile_drake.control.redundancy`."""
+null-space control. The math is in `tactile_drake.control.extended_impedance_law` (the laws) and
+`tactile_drake.control.redundancy` (the decomposition)."""
 
 import dataclasses
 
 import numpy as np
 
 from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
-from tactile_drake.control.redundancy import (
+from tactile_drake.control.extended_impedance_law import (
     DIAGNOSTICS,
     IDIC,
     INERTIA,
@@ -28,6 +29,9 @@ class ImpedanceGains:
     stiffness_n_per_m: float = 900.0  # K_d = this times I_2
     kappa: float = 100.0  # null-motion gain: x_Nd' = kappa Lambda_N^-1 V^T grad m
     beta_n_per_s: float = 20.0  # null velocity gain: B_N = beta_N Lambda_N
+    # The general law's desired tip inertia m_d (eq. 22: M_Ed = diag(m_d I_2, Lambda_N)), kg;
+    # None: the arm's own, M_Ed = Lambda_E (eq. 23).
+    tip_mass_kg: float | None = None
 
 
 class ExtendedImpedanceController(DiscreteBlocksSystem):
@@ -35,13 +39,14 @@ class ExtendedImpedanceController(DiscreteBlocksSystem):
 
     At each sample it reads the encoders and the wrist sensor, evaluates its own model of the arm
     (`PlanarArmModel`, parsed from the arm's model file) and computes the law's torque
-    (`redundancy.impedance_command`), which it holds until the next sample. A discrete plant
+    (`extended_impedance_law.impedance_command`), which it holds until the next sample. A discrete plant
     updating at the same instant still steps once with the previous torque: a computation delay
     of one plant step (40 us, 1 % of the seed's period).
 
     Args:
         model: the controller's model of the arm.
-        law: "idic" (eqs. 28-29, W = H), "general" (eq. 23 with weighting W) or
+        law: "idic" (eqs. 28-29, W = H), "general" (eq. 23 with weighting W, or eq. 22 with
+            the gains' `tip_mass_kg`) or
             "operational_space" (no null-space control).
         weighting: "inertia" (W = H) or "identity" (W = I).
         gains: ImpedanceGains.
@@ -53,7 +58,7 @@ class ExtendedImpedanceController(DiscreteBlocksSystem):
         tip_desired: [x_d (m), x_d' (m/s), x_d'' (m/s^2)], 2 each.
     Output ports:
         joint_torque_nm: the held torque command (N m).
-        diagnostics: the sample's figures, laid out by `redundancy.DIAGNOSTICS`.
+        diagnostics: the sample's figures, laid out by `extended_impedance_law.DIAGNOSTICS`.
     """
 
     def __init__(self, model: PlanarArmModel, law: str = IDIC, weighting: str = INERTIA, gains: ImpedanceGains = ImpedanceGains(), period_s: float = 0.004):
@@ -83,6 +88,6 @@ class ExtendedImpedanceController(DiscreteBlocksSystem):
         g = self._gains
         tau, diagnostics = impedance_command(
             terms, v, desired[0:2], desired[2:4], desired[4:6], f_W, self._law, self._weighting,
-            g.alpha, self._B_d, self._K_d, g.kappa, g.beta_n_per_s,
+            g.alpha, self._B_d, self._K_d, g.kappa, g.beta_n_per_s, g.tip_mass_kg,
         )
         self._write_blocks(discrete_state, {"torque": tau, "diagnostics": diagnostics})

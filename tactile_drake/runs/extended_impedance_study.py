@@ -1,8 +1,9 @@
 """The studies that seed 002's claims need, run on its wall scenario by
 `examples/extended_impedance.py`: kappa (the null motion's gain) over its stable range at the
-controller's 250 Hz, the force scaling alpha against the paper's condition alpha < 1, and a
-controller model whose link masses are off by 10 %, with what each does to the contact force,
-to stability and to the null motion's jump at the impact."""
+controller's 250 Hz, the force scaling alpha against the paper's condition alpha < 1, a
+controller model whose link masses are off by 10 %, and eq. 22's chosen tip inertia m_d against
+eq. 23's (the arm's own), with what each does to the contact force, to stability and to the
+null motion's jump at the impact."""
 
 import dataclasses
 
@@ -17,6 +18,9 @@ ALPHAS = (0.5, 0.8, 1.0, 1.2, 1.5, 2.0, 3.0, 5.0)
 # The controller's link masses off by 10 %, base to tip, with alternating signs: the same
 # fraction on every link scales H as a whole, which leaves the null space W = H weights.
 MASS_ERRORS = {"heavier_base": [0.1, -0.1, 0.1], "lighter_base": [-0.1, 0.1, -0.1]}
+# Eq. 22's desired tip inertia m_d, kg, under the general law (W = H): lighter and heavier than
+# the tip's own inertia over the run (Lambda's eigenvalues 2.9-3.0 and 9.3-12.3 kg).
+TIP_MASSES_KG = (1.0, 3.0, 10.0)
 # Stable contact: the run ends whole, and over the dwell the force's mean keeps within this of
 # its law and its standard deviation within this of the law (a chattering contact can average
 # to its law: at alpha = 1.2 the mean is 0.6 % off, the deviation 36 N).
@@ -34,6 +38,7 @@ def study_cases(scenario) -> dict:
     cases = {f"kappa_{k:g}": _with_spec(scenario, kappa=k) for k in KAPPAS if k != spec.kappa}
     cases.update({f"alpha_{a:g}": _with_spec(scenario, alpha=a) for a in ALPHAS if a != spec.alpha})
     cases.update({f"mass_error_{name}": _with_spec(scenario, model_mass_error=error) for name, error in MASS_ERRORS.items()})
+    cases.update({f"tip_mass_{m:g}": _with_spec(scenario, controller="general", desired_tip_mass_kg=m) for m in TIP_MASSES_KG})
     return cases
 
 
@@ -107,17 +112,20 @@ def study_figures(results: dict, scenario) -> dict:
         "model_error_study": model_error,
         "model_error_null_jump_rad_per_s": max(m["null_velocity_error_jump_rad_per_s"] for m in model_error.values()),
         "exact_model_null_jump_rad_per_s": exact["null_velocity_error_jump"],
+        # Eq. 22 with M_Ed = diag(m_d I, Lambda_N), and (key "arm") eq. 23's M_Ed = Lambda_E.
+        "chosen_inertia_study": {"arm": _contact_figures(results["idic"], dwell), **{f"{m:g}": _contact_figures(results[f"tip_mass_{m:g}"], dwell) for m in TIP_MASSES_KG}},
     }
 
 
 def plot_studies(figures: dict, path):
     """One figure of the three studies: the null motion's jump at the impact against kappa (the
     diverged ones marked), the dwell force against its law and its spread against alpha (the
-    paper's alpha < 1 shaded), and the jump under each model error."""
+    paper's alpha < 1 shaded), the jump under each model error, and the peak force and the
+    dwell's spread under eq. 22's chosen tip inertia against eq. 23's."""
     from tactile_drake.base.plotting import pyplot, save_figure
 
     plt = pyplot()
-    fig, (a, b, c) = plt.subplots(1, 3, figsize=(15, 4))
+    fig, (a, b, c, d) = plt.subplots(1, 4, figsize=(20, 4))
     kappa = figures["kappa_study"]
     values = [float(k) for k in kappa]
     whole = [float(k) for k, f in kappa.items() if f["status"] == "ok"]
@@ -146,4 +154,14 @@ def plot_studies(figures: dict, path):
     c.bar(names, jumps, color=["C0", "C1", "C2"])
     c.set_ylabel("null velocity error's jump at the impact [rad/s]")
     c.set_title("(c) the controller's link masses off by 10 %")
+    chosen = figures["chosen_inertia_study"]
+    labels = ["eq. 23\n(M_Ed = Lambda_E)", *[f"m_d = {m} kg" for m in chosen if m != "arm"]]
+    x = np.arange(len(chosen))
+    d.bar(x - 0.2, [f["peak_force_n"] for f in chosen.values()], 0.4, label="peak force at the impact")
+    d.bar(x + 0.2, [f["dwell_force_spread_n"] for f in chosen.values()], 0.4, label="dwell force's s.d.")
+    d.set_xticks(x, labels)
+    d.set_yscale("log")
+    d.set_ylabel("force [N]")
+    d.set_title("(d) eq. 22: a chosen tip inertia m_d")
+    d.legend(fontsize=7)
     return save_figure(fig, path)

@@ -32,17 +32,19 @@ from tactile_drake.control.extended_impedance_controller import (
     ExtendedImpedanceController,
     ImpedanceGains,
 )
-from tactile_drake.control.redundancy import (
+from tactile_drake.control.extended_impedance_law import (
     DIAGNOSTICS,
     INERTIA,
     OPERATIONAL_SPACE,
+    static_contact_force_n,
+)
+from tactile_drake.control.redundancy import (
     extended_inertia,
     extended_jacobian,
     inertial_coupling,
     null_jacobian,
     null_space_basis,
     null_space_climb,
-    static_contact_force_n,
 )
 from tactile_drake.control.rigid_arm_model import PlanarArmModel
 from tactile_drake.control.tip_trajectory_source import TipTrajectorySource
@@ -80,7 +82,7 @@ def seed_path(spec: ExtendedImpedanceSpec) -> CircleThenDwell:
 
 
 def gains_of(spec: ExtendedImpedanceSpec) -> ImpedanceGains:
-    return ImpedanceGains(spec.alpha, spec.damping_n_s_per_m, spec.stiffness_n_per_m, spec.kappa, spec.beta_n_per_s)
+    return ImpedanceGains(spec.alpha, spec.damping_n_s_per_m, spec.stiffness_n_per_m, spec.kappa, spec.beta_n_per_s, spec.desired_tip_mass_kg)
 
 
 @functools.lru_cache(maxsize=8)

@@ -32,6 +32,9 @@ class ExtendedImpedanceSpec:
     kappa: float = 100.0
     # beta_N, the null velocity gain (B_N = beta_N Lambda_N), 1/s.
     beta_n_per_s: float = 20.0
+    # With controller: general, the desired tip inertia m_d of eq. 22 (M_Ed = diag(m_d I_2,
+    # Lambda_N); the wrist sensor's force is then fed back), kg; unset: the arm's own (eq. 23).
+    desired_tip_mass_kg: typing.Optional[float] = None
     # The controller's model error: the fraction by which each link's mass is off, base to tip
     # (+0.1: 10 % heavier; centre of mass and unit inertia kept). Empty: the model file's.
     model_mass_error: typing.List[float] = dataclasses.field(default_factory=list)
@@ -107,6 +110,11 @@ def check_extended_impedance_spec(spec: ExtendedImpedanceSpec, scenario: Scenari
     for key in ("kappa", "beta_n_per_s", "force_noise_n", "torque_noise_nm", "angle_resolution_rad", "velocity_resolution_rad_per_s"):
         if not getattr(spec, key) >= 0:
             raise ScenarioError(f"{name}.{key}: must not be negative, got {getattr(spec, key)!r}")
+    if spec.desired_tip_mass_kg is not None:
+        if spec.controller != "general":
+            raise ScenarioError(f"{name}.desired_tip_mass_kg: a chosen tip inertia is eq. 22, the general law's; set controller: general")
+        if not spec.desired_tip_mass_kg > 0:
+            raise ScenarioError(f"{name}.desired_tip_mass_kg: must be positive, got {spec.desired_tip_mass_kg!r}")
     if not spec.alpha <= 1.0:
         raise ScenarioError(f"{name}.alpha: the seed's stable contact needs alpha <= 1, got {spec.alpha!r}")
     if scenario.objects:
