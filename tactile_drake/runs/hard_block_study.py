@@ -15,8 +15,8 @@ strike, 4.17 kg (1 / n^T J M^-1 J^T n at the touch), at the log's 0.098 m/s:
 - Hydroelastic: the law of a rigid sphere into the block's pressure field, F = pi G R delta^2,
   with the dashpot that gives the run's own restitution, through the sensor's filter: the study's
   `hand_worked_filtered_peak_n`. With the block's dissipation set to none (the arm's joints then
-  leave a restitution of 0.67), that was 111.4 N against 111.8 N simulated with the cap's mesh at
-  1 mm, 103.0 N at its shipped 6 mm: the contact patch at the peak is 4.6 mm across, smaller
+  leave a restitution of 0.67), that was 111.2 N against 110.0 N simulated with the cap's mesh at
+  1 mm, 101.5 N at its shipped 6 mm: the contact patch at the peak is 4.6 mm across, smaller
   than a 6 mm facet, so the hard-block scenario refines the arm's meshes six times
   (contact_resolution_scale). The plant's step moves it by 8.5 %: 100.0 N at the shipped 1 ms,
   108.5 N at 0.25 ms, where SAP's discrete dissipation leaves a restitution of 0.60 against 0.49.
