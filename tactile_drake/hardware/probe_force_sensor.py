@@ -13,12 +13,15 @@ InverseDynamicsController's integrator gives this task.
 The rating (`GAMMA_130_10`) is ATI's datasheet for the Gamma SI-130-10 on a 16-bit acquisition:
 ranges 130 N (x, y) and 400 N (z), 10 N m; resolutions 1/40 N (x, y), 1/20 N (z), 1/800 N m. The
 noise is one count's standard deviation (ATI quotes the resolution as the noise-limited step).
+These are the datasheet's figures as known here, not checked against a copy of it; a
+third-party table lists the dual gain's other half, the SI-32-2.5, at 6.25 mN (1/160 N), the
+figure known here for it.
 
-The sensor's own stiffness (ATI: 1.8e7 N/m along z, 9.1e6 N/m across) is not simulated: the weld
-is rigid. Hand-worked, against an acrylic cap (radius 30 mm) striking hard wood at 0.1 m/s, the
-Hertz contact's stiffness at its peak is about 2.3e6 N/m, so the sensor in series makes the
-contact 11 % softer and the impact's peak (about sqrt(k m) v) 6 % lower; against the library's
-wood (8.6 kN/m) it changes nothing measurable.
+The sensor's own stiffness (ATI's, known here likewise: 1.8e7 N/m along z, 9.1e6 N/m across) is
+not simulated: the weld is rigid. Hand-worked, against an acrylic cap (radius 30 mm) striking
+hard wood at 0.1 m/s, the Hertz contact's stiffness at its peak is about 2.3e6 N/m, so the
+sensor in series makes the contact 11 % softer and the impact's peak (about sqrt(k m) v) 6 %
+lower; against the library's wood (8.6 kN/m) it changes nothing measurable.
 """
 
 import dataclasses
