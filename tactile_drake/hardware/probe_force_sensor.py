@@ -18,10 +18,11 @@ third-party table lists the dual gain's other half, the SI-32-2.5, at 6.25 mN (1
 figure known here for it.
 
 The sensor's own stiffness (ATI's, known here likewise: 1.8e7 N/m along z, 9.1e6 N/m across) is
-not simulated: the weld is rigid. Hand-worked, against an acrylic cap (radius 30 mm) striking
-hard wood at 0.1 m/s, the Hertz contact's stiffness at its peak is about 2.3e6 N/m, so the
-sensor in series makes the contact 11 % softer and the impact's peak (about sqrt(k m) v) 6 %
-lower; against the library's wood (8.6 kN/m) it changes nothing measurable.
+not simulated: the weld is rigid. Hand-worked, against the acrylic cap (radius 30 mm) striking
+the hard block with 4.17 kg at 0.098 m/s, the Hertz contact's stiffness at its peak is
+1.5 F / delta = 1.5 x 313 N / 160 um = 2.9e6 N/m, so the sensor in series makes the contact 14 %
+softer and the impact's peak (about sqrt(k m) v) 7 % lower; against the library's wood
+(8.6 kN/m) it changes nothing measurable.
 """
 
 import dataclasses
