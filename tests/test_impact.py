@@ -80,3 +80,15 @@ def test_the_sensors_filter_matches_scipys():
         z = A @ z + B[:, 0] * uk
         held.append((C @ z).item())
     assert np.max(np.abs(np.array(held) - np.array(y))) < 1e-12
+
+
+def test_the_hard_block_scenario_carries_the_cited_materials_pair():
+    """wam_probing_hard_block.yaml's block modulus is E* of the cited acrylic and beech
+    (runs/hard_block_study.py): 0.669 GPa, to three digits."""
+    from conftest import ROOT
+
+    from tactile_drake.runs.hard_block_study import pair_modulus_pa
+    from tactile_drake.tasks.scenario_file import load_scenario
+
+    block = load_scenario(ROOT / "examples" / "scenarios" / "wam_probing_hard_block.yaml").objects[0]
+    assert block.material.youngs_modulus_pa == pytest.approx(pair_modulus_pa(), rel=1e-3)
