@@ -16,7 +16,6 @@ from tactile_drake.world.impact import (
     foundation_peak,
     hertz_force_n,
     hertz_peak,
-    strike_history,
     strike_with_dashpot,
 )
 
@@ -39,9 +38,10 @@ def test_the_strike_reaches_the_closed_forms_peak(name):
     expected = {"hertz": (160.3e-6, 313.5), "foundation": (363.0e-6, 166.1)}[name]
     assert peak[0] == pytest.approx(expected[0], rel=2e-3)
     assert peak[1] == pytest.approx(expected[1], rel=2e-3)
-    t, force = strike_history(m, v, law)
+    t, force, restitution = strike_with_dashpot(m, v, law, 0.0)
     assert force.max() == pytest.approx(peak[1], rel=1e-3)
     assert np.trapezoid(force, t) == pytest.approx(2 * m * v, rel=1e-3)
+    assert restitution == pytest.approx(1.0, abs=1e-3)
 
 
 def test_a_dashpot_gives_the_asked_restitution_and_the_filter_lowers_the_peak():

@@ -63,18 +63,26 @@ def extended_impedance_torque(J, J_N, H, n, h, h_N, xdd_d, e, e_dot, f, xdd_Nd, 
     """
     if tip_mass_kg is not None:
         return chosen_inertia_command(J, J_N, H, n, h, h_N, xdd_d, e, e_dot, f, xdd_Nd, eN_dot, alpha, B_d, K_d, beta_N, tip_mass_kg)
+    J_E, Lambda_E, xdd_Ed, h_E, damping, stiffness, f_E = _extended_terms(J, J_N, H, h, h_N, xdd_d, e, e_dot, f, xdd_Nd, eN_dot, B_d, K_d, beta_N)
+    f_Ec = Lambda_E @ (xdd_Ed - h_E) + damping + stiffness + (1.0 - alpha) * f_E + np.linalg.solve(J_E.T, n)
+    return J_E.T @ f_Ec
+
+
+def _extended_terms(J, J_N, H, h, h_N, xdd_d, e, e_dot, f, xdd_Nd, eN_dot, B_d, K_d, beta_N):
+    """What eqs. 22 and 23 share, in extended coordinates: (J_E, Lambda_E, x_Ed'', h_E,
+    B_Ed e_E' with B_N = beta_N Lambda_N, K_Ed e, f_E = [f; 0])."""
     J = np.asarray(J, dtype=float)
     m = J.shape[0]
     J_E = extended_jacobian(J, J_N)
     Lambda_E = extended_inertia(J_E, H)
     Lambda_N = Lambda_E[m:, m:]
+    r = len(Lambda_N)
     xdd_Ed = np.concatenate([xdd_d, np.atleast_1d(xdd_Nd)])
     h_E = np.concatenate([h, np.atleast_1d(h_N)])
     damping = np.concatenate([B_d @ e_dot, beta_N * Lambda_N @ np.atleast_1d(eN_dot)])
-    stiffness = np.concatenate([K_d @ e, np.zeros(len(Lambda_N))])
-    force = np.concatenate([(1.0 - alpha) * np.asarray(f, dtype=float), np.zeros(len(Lambda_N))])
-    f_Ec = Lambda_E @ (xdd_Ed - h_E) + damping + stiffness + force + np.linalg.solve(J_E.T, n)
-    return J_E.T @ f_Ec
+    stiffness = np.concatenate([K_d @ e, np.zeros(r)])
+    f_E = np.concatenate([np.asarray(f, dtype=float), np.zeros(r)])
+    return J_E, Lambda_E, xdd_Ed, h_E, damping, stiffness, f_E
 
 
 def chosen_inertia_command(J, J_N, H, n, h, h_N, xdd_d, e, e_dot, f, xdd_Nd, eN_dot, alpha, B_d, K_d, beta_N, tip_mass_kg: float):
@@ -92,18 +100,11 @@ def chosen_inertia_command(J, J_N, H, n, h, h_N, xdd_d, e, e_dot, f, xdd_Nd, eN_
     J_E^-T n - Lambda_E h_E. With M_Ed = Lambda_E it is eq. 23; with another M_Ed the force f is
     fed back (the wrist sensor's), which eq. 23 avoids: the seed's reason for choosing Lambda_E
     (Newman's passivity condition). Returns tau, N m."""
-    J = np.asarray(J, dtype=float)
-    m = J.shape[0]
-    J_E = extended_jacobian(J, J_N)
-    Lambda_E = extended_inertia(J_E, H)
+    J_E, Lambda_E, xdd_Ed, h_E, damping, stiffness, f_E = _extended_terms(J, J_N, H, h, h_N, xdd_d, e, e_dot, f, xdd_Nd, eN_dot, B_d, K_d, beta_N)
+    m = len(xdd_d)
     Lambda_N = Lambda_E[m:, m:]
     r = len(Lambda_N)
     M_Ed = np.block([[tip_mass_kg * np.eye(m), np.zeros((m, r))], [np.zeros((r, m)), Lambda_N]])
-    f_E = np.concatenate([np.asarray(f, dtype=float), np.zeros(r)])
-    xdd_Ed = np.concatenate([xdd_d, np.atleast_1d(xdd_Nd)])
-    h_E = np.concatenate([h, np.atleast_1d(h_N)])
-    damping = np.concatenate([B_d @ e_dot, beta_N * Lambda_N @ np.atleast_1d(eN_dot)])
-    stiffness = np.concatenate([K_d @ e, np.zeros(r)])
     f_Ec = Lambda_E @ (xdd_Ed - h_E + np.linalg.solve(M_Ed, damping + stiffness - alpha * f_E)) + np.linalg.solve(J_E.T, n) + f_E
     return J_E.T @ f_Ec
 

@@ -47,19 +47,6 @@ def foundation_peak(mass_kg: float, speed_m_per_s: float, pressure_gradient_pa_p
     return float(delta), float(foundation_force_n(delta, pressure_gradient_pa_per_m, radius_m))
 
 
-def strike_history(mass_kg: float, speed_m_per_s: float, law, step_s: float = 1e-6, duration_s: float = 0.05):
-    """The force of a mass m striking `law` (force from indentation) at speed v and bouncing off,
-    by semi-implicit Euler at `step_s`: (times s, forces N), from the touch."""
-    n = int(round(duration_s / step_s))
-    delta, rate = 0.0, float(speed_m_per_s)
-    force = np.zeros(n)
-    for k in range(n):
-        force[k] = law(delta)
-        rate -= step_s * force[k] / mass_kg
-        delta += step_s * rate
-    return np.arange(n) * step_s, force
-
-
 def filtered_peak_n(times_s, force_n, sample_period_s: float, cutoff_hz: float, offset_s: float = 0.0) -> float:
     """The peak of `force_n` as a sensor sampling every `sample_period_s` (the touch `offset_s`
     after a sample) shows it through a 2nd-order Butterworth low-pass at `cutoff_hz`."""
@@ -70,8 +57,10 @@ def filtered_peak_n(times_s, force_n, sample_period_s: float, cutoff_hz: float, 
 
 
 def strike_with_dashpot(mass_kg: float, speed_m_per_s: float, law, dashpot_n_s_per_m: float, step_s: float = 1e-6, duration_s: float = 0.05):
-    """`strike_history` with a linear dashpot in parallel while in contact (the force never
-    pulls): (times s, forces N, restitution: the rebound speed over the strike's)."""
+    """The force of a mass m striking `law` (force from indentation) at speed v, with a linear
+    dashpot in parallel while in contact (the force never pulls; 0 for an elastic strike), and
+    bouncing off, by semi-implicit Euler at `step_s`: (times s from the touch, forces N,
+    restitution: the rebound speed over the strike's)."""
     n = int(round(duration_s / step_s))
     delta, rate, rebound = 0.0, float(speed_m_per_s), None
     force = np.zeros(n)
