@@ -3,12 +3,13 @@ inertially decoupled impedance controller (IDIC, W = H), against the coupled alt
 
 Runs the shipped scenario (IDIC) and the same with: the general law with W = I (full Lambda_E,
 inertially coupled); a plain operational-space impedance controller without null-space control;
-the plant step halved; and (with --hydroelastic) the hydroelastic wall. Then the studies
+the plant step halved; and (with --hydroelastic) the hydroelastic wall. Then the planar 4-link
+arm (two degrees of redundancy) on the same task, under the IDIC and under W = I. Then the studies
 (`tactile_drake/runs/extended_impedance_study.py`, unless --skip-studies): kappa over its stable
 range, alpha against the paper's alpha < 1, and the controller's link masses off by 10 %.
 Writes out/extended_impedance/<case>/{summary.json, log.npz, extended_impedance.png},
 comparison.json, the comparison figure and the studies' figure; with --images, also the README's
-figures under examples/images/. About 15 minutes with the studies, 4 without.
+figures under examples/images/. About 17 minutes with the studies, 5 without.
 
     python examples/extended_impedance.py [--json] [--meshcat] [--hydroelastic] [--images] [--skip-studies] [--resume]
 
@@ -22,7 +23,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from tactile_drake.control.redundancy import DIAGNOSTICS
+from tactile_drake.control.extended_impedance_law import DIAGNOSTICS
 from tactile_drake.tasks.scenario_file import load_scenario
 from tactile_drake.core.scoring import json_ready
 from tactile_drake.runs.extended_impedance_study import plot_studies, study_cases, study_figures
@@ -31,6 +32,7 @@ from tactile_drake.world.truth import TRUTH
 
 HERE = Path(__file__).resolve().parent
 SCENARIO = HERE / "scenarios" / "extended_impedance_wall.yaml"
+SCENARIO_4LINK = HERE / "scenarios" / "extended_impedance_wall_4link.yaml"
 JSON_KEYS = (
     "free_rms_error_m",
     "steady_force_n",
@@ -42,6 +44,7 @@ JSON_KEYS = (
     "step_halving_force_change_rel",
     "lambda_e_offdiagonal_rel",
     "lambda_e_offdiagonal_rel_from_plant",
+    "arm_4link",
 )
 # The studies' figures (present unless --skip-studies).
 STUDY_JSON_KEYS = ("kappa_stable_range", "kappa_first_unstable", "alpha_study", "alpha_stable_max", "model_error_null_jump_rad_per_s", "exact_model_null_jump_rad_per_s", "chosen_inertia_study")
@@ -62,7 +65,33 @@ def cases(scenario, hydroelastic: bool) -> dict:
     }
     if hydroelastic:
         found["idic_hydroelastic"] = scenario.with_plant_config(contact_model="hydroelastic_with_fallback")
+    four = load_scenario(SCENARIO_4LINK)
+    found["arm_4link"] = four
+    found["arm_4link_w_identity"] = with_spec(four, controller="general", weighting="identity")
     return found
+
+
+def four_link_figures(results: dict) -> dict:
+    """The 4-link arm's figures (r = 2) beside the 3-link's criteria: its IDIC run's free RMS
+    error, dwell force against its law, Lambda_E's coupling from the plant's own mass matrix and
+    the null motion's jump at the impact; and the same under W = I."""
+    def figures_of(summary):
+        law = summary["steady_force_formula_n"]
+        return {
+            "status": summary["status"],
+            "free_rms_error_m": summary["free_rms_error_m"],
+            "dwell_force_n": summary["steady_force_n"],
+            "dwell_force_law_n": law,
+            "dwell_force_error_rel": (summary["steady_force_n"] - law) / law,
+            "peak_force_n": summary["peak_force_n"],
+            "lambda_e_offdiagonal_rel_from_plant": summary["lambda_e_offdiagonal_rel_from_plant"],
+            "null_velocity_error_jump": summary["null_velocity_error_jump"],
+            "manipulability_min_m2": summary["manipulability_min_m2"],
+        }
+
+    figures = figures_of(results["arm_4link"].summary)
+    figures["w_identity"] = figures_of(results["arm_4link_w_identity"].summary)
+    return figures
 
 
 def comparison_figure(results: dict, path: Path) -> Path:
@@ -124,7 +153,7 @@ def main(argv=None) -> int:
     for i, (name, case) in enumerate(runs.items()):
         done = read_run(out / name) if args.resume else None
         say(f"[{i + 1}/{len(runs)}] {name} {'(read back)' if done else '...'}")
-        results[name] = done or run(case, out / name, meshcat=meshcat if name == "idic" else None, progress=False, plots=name in ("idic", "w_identity", "operational_space"))
+        results[name] = done or run(case, out / name, meshcat=meshcat if name == "idic" else None, progress=False, plots=name in ("idic", "w_identity", "operational_space", "arm_4link"))
     return report(results, out, args.images, args.json, None if args.skip_studies else scenario)
 
 
@@ -144,6 +173,7 @@ def report(results: dict, out: Path, images: bool, as_json: bool, studied=None) 
         "step_halving_force_change_rel": abs(results["idic_half_step"].summary["steady_force_n"] - h["steady_force_n"]) / h["steady_force_n"],
         "lambda_e_offdiagonal_rel": h["lambda_e_offdiagonal_rel"],
         "lambda_e_offdiagonal_rel_from_plant": h["lambda_e_offdiagonal_rel_from_plant"],
+        "arm_4link": four_link_figures(results),
     }
     keys = ("free_rms_error_m", "free_max_error_m", "steady_force_n", "steady_force_true_n", "steady_force_formula_n", "steady_penetration_m", "peak_force_n", "null_velocity_error_jump", "null_velocity_error_jump_coupling_prediction", "null_velocity_error_drift_before", "null_velocity_error_jump_inertia_coordinates", "null_velocity_error_jump_identity_coordinates", "manipulability_range_impact_m2", "lambda_e_offdiagonal_rel", "lambda_e_offdiagonal_rel_from_plant", "peak_torque_nm", "real_time_factor")
     comparison = {name: json_ready({k: r.summary.get(k) for k in keys}) for name, r in results.items()}
@@ -166,6 +196,7 @@ def report(results: dict, out: Path, images: bool, as_json: bool, studied=None) 
         shutil.copy(out / "idic" / "extended_impedance.png", images / "extended_impedance_idic.png")
         shutil.copy(out / "w_identity" / "extended_impedance.png", images / "extended_impedance_w_identity.png")
         shutil.copy(figure, images / "extended_impedance_compare.png")
+        shutil.copy(out / "arm_4link" / "extended_impedance.png", images / "extended_impedance_4link.png")
         if studied is not None:
             shutil.copy(studies_figure, images / "extended_impedance_studies.png")
     if as_json:

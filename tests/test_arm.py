@@ -188,6 +188,7 @@ BODY_FRAMES = {
     "tsetserukou": {"roll_link", "pitch_link", "upper_arm", "forearm"},
     "wam": {"wam_link1", "wam_shoulder", "wam_upper_arm", "wam_forearm", "wam_probe_cap"},
     "planar3": {"link1", "link2", "link3", "tip"},
+    "planar4": {"link1", "link2", "link3", "link4", "tip"},
 }
 
 

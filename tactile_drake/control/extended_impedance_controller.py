@@ -10,11 +10,11 @@ import numpy as np
 
 from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.control.extended_impedance_law import (
-    DIAGNOSTICS,
     IDIC,
     INERTIA,
     LAWS,
     WEIGHTINGS,
+    diagnostics_layout,
     impedance_command,
 )
 from tactile_drake.control.rigid_arm_model import PlanarArmModel
@@ -35,7 +35,8 @@ class ImpedanceGains:
 
 
 class ExtendedImpedanceController(DiscreteBlocksSystem):
-    """A planar redundant arm's tip impedance and self-motion, sampled every `period_s` and held.
+    """A planar redundant arm's tip impedance and self-motion (any n > 2 joints: r = n - 2 degrees of
+    redundancy for the 2-D tip task), sampled every `period_s` and held.
 
     At each sample it reads the encoders and the wrist sensor, evaluates its own model of the arm
     (`PlanarArmModel`, parsed from the arm's model file) and computes the law's torque
@@ -58,7 +59,8 @@ class ExtendedImpedanceController(DiscreteBlocksSystem):
         tip_desired: [x_d (m), x_d' (m/s), x_d'' (m/s^2)], 2 each.
     Output ports:
         joint_torque_nm: the held torque command (N m).
-        diagnostics: the sample's figures, laid out by `extended_impedance_law.DIAGNOSTICS`.
+        diagnostics: the sample's figures, laid out by `extended_impedance_law.diagnostics_layout`
+            for the arm's r = n - 2 degrees of redundancy.
     """
 
     def __init__(self, model: PlanarArmModel, law: str = IDIC, weighting: str = INERTIA, gains: ImpedanceGains = ImpedanceGains(), period_s: float = 0.004):
@@ -74,7 +76,7 @@ class ExtendedImpedanceController(DiscreteBlocksSystem):
         self._v_port = self.DeclareVectorInputPort("joint_velocities_rad_per_s", n)
         self._force_port = self.DeclareVectorInputPort("force_S_n", 3)
         self._desired_port = self.DeclareVectorInputPort("tip_desired", 6)
-        self._declare_blocks({"torque": n, "diagnostics": DIAGNOSTICS.size}, outputs={"joint_torque_nm": "torque", "diagnostics": "diagnostics"})
+        self._declare_blocks({"torque": n, "diagnostics": diagnostics_layout(n - 2).size}, outputs={"joint_torque_nm": "torque", "diagnostics": "diagnostics"})
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
         # The first sample at initialization too, so that the held torque and the diagnostics
         # are the law's from t = 0 on.

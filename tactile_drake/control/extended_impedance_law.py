@@ -138,21 +138,30 @@ INERTIA = "inertia"  # W = H(q)
 IDENTITY = "identity"  # W = I
 WEIGHTINGS = (INERTIA, IDENTITY)
 
-# The entries of `impedance_command`'s diagnostics, by name. The null velocities are in unit-V
-# coordinates (rad/s): x_N' = J_N q' with J_N of W = H and of W = I; `null_velocity_error` is
-# x_Nd' - x_N' with the controller's own W (W = H for the operational-space law, which has none).
-DIAGNOSTICS = SignalLayout(
-    ("tip_m", 2),
-    ("tip_velocity_m_per_s", 2),
-    "null_velocity_inertia_rad_per_s",
-    "null_velocity_identity_rad_per_s",
-    "null_velocity_desired_rad_per_s",
-    "null_velocity_error_rad_per_s",
-    "manipulability_m2",
-    "inertial_coupling",
-    ("force_W_n", 2),
-    "null_inertia_kg_m2",
-)
+# The entries of `impedance_command`'s diagnostics, by name, for r degrees of redundancy. The null
+# velocities are in unit-V coordinates (rad/s, one per column of V): x_N' = J_N q' with J_N of
+# W = H and of W = I; `null_velocity_error` is x_Nd' - x_N' with the controller's own W (W = H for
+# the operational-space law, which has none); `null_inertia_kg_m2` the diagonal of Lambda_N.
+def diagnostics_layout(r: int = 1) -> SignalLayout:
+    """The diagnostics' layout of a controller with r degrees of redundancy (r = 1: one element a
+    null field, as `DIAGNOSTICS`; r > 1: a block of r)."""
+    null = lambda name: name if r == 1 else (name, r)
+    return SignalLayout(
+        ("tip_m", 2),
+        ("tip_velocity_m_per_s", 2),
+        null("null_velocity_inertia_rad_per_s"),
+        null("null_velocity_identity_rad_per_s"),
+        null("null_velocity_desired_rad_per_s"),
+        null("null_velocity_error_rad_per_s"),
+        "manipulability_m2",
+        "inertial_coupling",
+        ("force_W_n", 2),
+        null("null_inertia_kg_m2"),
+    )
+
+
+# The 3-link arm's (r = 1).
+DIAGNOSTICS = diagnostics_layout(1)
 
 
 def impedance_command(terms, q_dot, x_d, xd_d, xdd_d, f_W, law: str, weighting: str, alpha, B_d, K_d, kappa, beta_N, tip_mass_kg=None):
@@ -169,7 +178,7 @@ def impedance_command(terms, q_dot, x_d, xd_d, xdd_d, f_W, law: str, weighting: 
         tip_mass_kg: the general law's desired tip inertia (eq. 22, `chosen_inertia_command`);
             None: the arm's own (eq. 23).
     Returns:
-        (tau (n,), N m; diagnostics, laid out by DIAGNOSTICS).
+        (tau (n,), N m; diagnostics, laid out by `diagnostics_layout(n - 2)`).
     """
     J, H, H_dot, n = terms.J, terms.H, terms.H_dot, terms.n
     dJ, d2J = planar_jacobian_derivatives(J)
@@ -196,15 +205,17 @@ def impedance_command(terms, q_dot, x_d, xd_d, xdd_d, f_W, law: str, weighting: 
     else:
         raise ValueError(f"unknown law {law!r}; expected one of {', '.join(LAWS)}")
     J_N_inertia = J_N if weighting == INERTIA else null_jacobian(V, H)
-    diagnostics = np.zeros(DIAGNOSTICS.size)
-    diagnostics[DIAGNOSTICS["tip_m"]] = terms.tip_m
-    diagnostics[DIAGNOSTICS["tip_velocity_m_per_s"]] = terms.tip_velocity_m_per_s
-    diagnostics[DIAGNOSTICS["null_velocity_inertia_rad_per_s"]] = (J_N_inertia @ q_dot)[0]
-    diagnostics[DIAGNOSTICS["null_velocity_identity_rad_per_s"]] = (V.T @ q_dot)[0]
-    diagnostics[DIAGNOSTICS["null_velocity_desired_rad_per_s"]] = xd_Nd[0]
-    diagnostics[DIAGNOSTICS["null_velocity_error_rad_per_s"]] = eN_dot[0]
-    diagnostics[DIAGNOSTICS["manipulability_m2"]] = manipulability(J)
-    diagnostics[DIAGNOSTICS["inertial_coupling"]] = inertial_coupling(extended_inertia(extended_jacobian(J, J_N), H), len(x_d))
-    diagnostics[DIAGNOSTICS["force_W_n"]] = f_W
-    diagnostics[DIAGNOSTICS["null_inertia_kg_m2"]] = (V.T @ H @ V)[0, 0]
+    layout = diagnostics_layout(V.shape[1])
+    null = lambda value: value if V.shape[1] > 1 else value[0]
+    diagnostics = np.zeros(layout.size)
+    diagnostics[layout["tip_m"]] = terms.tip_m
+    diagnostics[layout["tip_velocity_m_per_s"]] = terms.tip_velocity_m_per_s
+    diagnostics[layout["null_velocity_inertia_rad_per_s"]] = null(J_N_inertia @ q_dot)
+    diagnostics[layout["null_velocity_identity_rad_per_s"]] = null(null_jacobian(V, eye) @ q_dot)
+    diagnostics[layout["null_velocity_desired_rad_per_s"]] = null(xd_Nd)
+    diagnostics[layout["null_velocity_error_rad_per_s"]] = null(eN_dot)
+    diagnostics[layout["manipulability_m2"]] = manipulability(J)
+    diagnostics[layout["inertial_coupling"]] = inertial_coupling(extended_inertia(extended_jacobian(J, J_N), H), len(x_d))
+    diagnostics[layout["force_W_n"]] = f_W
+    diagnostics[layout["null_inertia_kg_m2"]] = null(np.diag(V.T @ H @ V))
     return tau, diagnostics

@@ -18,9 +18,13 @@ the function's docstring says so. The re-derivations:
   q'' = J_E^-1 (x_E'' - h_E). For W = H the null row reads e_N'' + beta_N e_N' = 0, untouched
   by f; for W = I it carries -Lambda_N^-1 Lambda_Nx e'', which an impact makes large.
 
-The null-space basis here is for one degree of redundancy (r = 1), the seed's planar 3-link
-arm: V is the unit vector along the generalised cross product of J's rows (see
-`null_space_basis`), so that x_N' is the joint-space speed of the self-motion, rad/s.
+The null-space basis (`null_space_basis`) has unit columns, so that x_N' is the joint-space speed
+of the self-motion along each, rad/s. For one degree of redundancy (r = 1, the seed's planar
+3-link arm) V is the unit vector along the generalised cross product of J's rows; for r > 1 (the
+planar 4-link arm) its columns are those of [-J_a^-1 J_b; I_r], J = [J_a J_b] split after the
+first m joints, each scaled to unit length. Every formula above holds for any full-rank V (n x r):
+J_N, Lambda_E and the laws take V as it is, and the self-motion they ask, V x_Nd', does not depend
+on the basis chosen.
 """
 
 import numpy as np
@@ -39,30 +43,57 @@ def weighted_pseudo_inverse(J, W):
 
 
 def null_space_basis(J):
-    """V (3 x 1) with J V = 0 for a 2 x 3 Jacobian (r = 1), normalised to unit Euclidean length.
+    """V (n x r) with J V = 0 for an m x n Jacobian of full rank m (r = n - m >= 1), each column of
+    unit Euclidean length, smooth in q.
 
-    V is the cross product of J's two rows (the generalised cross product, c_i = (-1)^i times
-    the minor of J without column i), divided by its length. By the Cauchy-Binet formula that
-    length is sqrt(det(J J^T)), the manipulability m: V is smooth and keeps its sign wherever
-    the arm is not singular, so x_N' = J_N q' is a continuous signal. Unit length makes x_N
-    an angle (rad) of joint-space self-motion, whatever the metric W.
+    r = 1 with m = 2 (the 3-link arm): V is the cross product of J's two rows (the generalised
+    cross product, c_i = (-1)^i times the minor of J without column i), divided by its length. By
+    the Cauchy-Binet formula that length is sqrt(det(J J^T)), the manipulability m: V is smooth
+    and keeps its sign wherever the arm is not singular, so x_N' = J_N q' is a continuous signal.
+
+    Otherwise (r = 2 on the 4-link arm): J = [J_a J_b] split after the first m joints; the columns
+    of V0 = [-J_a^-1 J_b; I_r] span the null space (J V0 = J_b - J_b = 0) and are independent
+    (their last r rows are I_r); each is scaled to unit length. Column k is the self-motion that
+    turns joint m + k alone of the last r, the first m joints keeping the tip still. It is smooth
+    wherever J_a is regular: for a planar arm, wherever the tip does not lie on the line of link 1
+    (joints 1 and 2 and the tip collinear). For r = 1 it is the cross product's unit vector times
+    the sign of det J_a. Unit columns make each x_N an angle (rad) of joint-space self-motion,
+    whatever the metric W.
     """
     J = np.asarray(J, dtype=float)
-    if J.shape != (2, 3):
-        raise ValueError(f"null_space_basis: expected a 2 x 3 Jacobian (one degree of redundancy), got {J.shape}")
-    c = cross(J[0], J[1])
-    return (c / np.linalg.norm(c))[:, None]
+    m, n = J.shape
+    if n <= m:
+        raise ValueError(f"null_space_basis: a {m} x {n} Jacobian leaves no redundancy (n must exceed m)")
+    if (m, n) == (2, 3):
+        c = cross(J[0], J[1])
+        return (c / np.linalg.norm(c))[:, None]
+    V0 = np.vstack([-np.linalg.solve(J[:, :m], J[:, m:]), np.eye(n - m)])
+    return V0 / np.linalg.norm(V0, axis=0)
 
 
 def null_space_basis_rate(J, J_dot):
-    """V' along the motion, for V of `null_space_basis`: with c = J_1 x J_2,
-    c' = J_1' x J_2 + J_1 x J_2' and V' = (I - V V^T) c' / |c|."""
+    """V' along the motion, for V of `null_space_basis`.
+
+    r = 1, m = 2: with c = J_1 x J_2, c' = J_1' x J_2 + J_1 x J_2' and V' = (I - V V^T) c' / |c|.
+    Otherwise: X = -J_a^-1 J_b solves J_a X + J_b = 0, so J_a' X + J_a X' + J_b' = 0 and
+    X' = -J_a^-1 (J_b' + J_a' X); V0' = [X'; 0], and each unit column v = v0 / |v0| has
+    v' = (I - v v^T) v0' / |v0|.
+    """
     J, J_dot = np.asarray(J, dtype=float), np.asarray(J_dot, dtype=float)
-    c = cross(J[0], J[1])
-    c_dot = cross(J_dot[0], J[1]) + cross(J[0], J_dot[1])
-    norm = np.linalg.norm(c)
-    v = c / norm
-    return ((c_dot - v * (v @ c_dot)) / norm)[:, None]
+    m, n = J.shape
+    if (m, n) == (2, 3):
+        c = cross(J[0], J[1])
+        c_dot = cross(J_dot[0], J[1]) + cross(J[0], J_dot[1])
+        norm = np.linalg.norm(c)
+        v = c / norm
+        return ((c_dot - v * (v @ c_dot)) / norm)[:, None]
+    J_a, J_b = J[:, :m], J[:, m:]
+    X = -np.linalg.solve(J_a, J_b)
+    V0 = np.vstack([X, np.eye(n - m)])
+    V0_dot = np.vstack([-np.linalg.solve(J_a, J_dot[:, m:] + J_dot[:, :m] @ X), np.zeros((n - m, n - m))])
+    norms = np.linalg.norm(V0, axis=0)
+    V = V0 / norms
+    return (V0_dot - V * np.sum(V * V0_dot, axis=0)) / norms
 
 
 def null_jacobian(V, W):

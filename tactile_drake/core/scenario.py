@@ -70,7 +70,7 @@ class FaultSpec:
 
 @dataclasses.dataclass
 class Scenario:
-    # The arm (tactile_drake/arms/): tsetserukou | wam | planar3.
+    # The arm (tactile_drake/arms/): tsetserukou | wam | planar3 | planar4.
     arm: str = "tsetserukou"
     # The task (tactile_drake/tasks/): press | stiffness_probe | tactile_avoidance |
     # minimum_impedance | extended_impedance.

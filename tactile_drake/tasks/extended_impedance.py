@@ -26,6 +26,7 @@ from tactile_drake.arms.planar3 import (
     TIP_BODY,
     TIP_SPHERE_RADIUS_M,
 )
+from tactile_drake.arms.planar4 import PLANAR4_LINK_LENGTHS_M
 from tactile_drake.arms.rigid import rigid_arm
 from tactile_drake.base.plotting import pyplot, save_figure
 from tactile_drake.control.extended_impedance_controller import (
@@ -33,9 +34,9 @@ from tactile_drake.control.extended_impedance_controller import (
     ImpedanceGains,
 )
 from tactile_drake.control.extended_impedance_law import (
-    DIAGNOSTICS,
     INERTIA,
     OPERATIONAL_SPACE,
+    diagnostics_layout,
     static_contact_force_n,
 )
 from tactile_drake.control.redundancy import (
@@ -66,6 +67,22 @@ from tactile_drake.world.wall_contact import (
 
 # The wrist sensor's normal force above this counts as contact, N (20 times its noise).
 CONTACT_THRESHOLD_N = 1.0
+# The planar arms the task runs on, and their link lengths (joint to joint, the last to the tip
+# point), m: the model files' (tests/test_redundancy.py and test_redundancy_two.py check them
+# against the plants).
+LINK_LENGTHS_M = {"planar3": PLANAR3_LINK_LENGTHS_M, "planar4": PLANAR4_LINK_LENGTHS_M}
+
+
+def diagnostics_of(station: Station):
+    """The controller's diagnostics layout for the station's arm (r = n - 2)."""
+    return diagnostics_layout(station.arm.num_joints - 2)
+
+
+def null_norm(signal) -> np.ndarray:
+    """A null-space signal's size per sample: its magnitude for r = 1 (a column of the log), its
+    Euclidean norm over the r coordinates otherwise."""
+    signal = np.asarray(signal, dtype=float)
+    return np.abs(signal) if signal.ndim == 1 else np.linalg.norm(signal, axis=1)
 
 
 def seed_path(spec: ExtendedImpedanceSpec) -> CircleThenDwell:
@@ -167,28 +184,32 @@ def true_tip_m(station: Station, log: dict) -> np.ndarray:
     """The true tip point at every logged sample (ground truth, for scores), from the plant's
     joint angles and the model file's lengths."""
     angles = np.cumsum(log["plant_state"][:, station.arm.q], axis=1)
-    return np.stack([np.cos(angles) @ PLANAR3_LINK_LENGTHS_M, np.sin(angles) @ PLANAR3_LINK_LENGTHS_M], axis=1)
+    lengths = LINK_LENGTHS_M[station.arm.name]
+    return np.stack([np.cos(angles) @ lengths, np.sin(angles) @ lengths], axis=1)
 
 
 def jump_after(t, signal, t_event, window_s):
     """max |signal(t) - signal(t_event-)| over [t_event, t_event + window]: the largest change
-    from the last value before the event. None without an event."""
+    from the last value before the event (a vector signal, one row a sample: the change's
+    Euclidean norm). None without an event."""
     if t_event is None:
         return None
+    signal = np.asarray(signal, dtype=float)
     before = np.flatnonzero(t < t_event)
     after = (t >= t_event) & (t <= t_event + window_s)
     reference = signal[before[-1]] if len(before) else signal[0]
-    return float(np.max(np.abs(signal[after] - reference)))
+    return float(np.max(null_norm(signal[after] - reference)))
 
 
 def coupling_jump_prediction(station: Station, log: dict, spec: ExtendedImpedanceSpec, t_event, window_s):
     """What Lambda_E's coupling predicts for the null velocity error's jump at an impact. The
-    general law's closed loop (eq. 20, M_Ed = Lambda_E) has the null row
+    general law's closed loop (eq. 20, M_Ed = Lambda_E) has the null rows
     Lambda_Nx e'' + Lambda_N (e_N'' + beta_N e_N') = 0, so over an impact short against 1/beta_N
     e_N' changes by -Lambda_N^-1 Lambda_Nx times the change of e' = x_d' - x', i.e. by
-    c (x' - x'(t_event-)), c = Lambda_N^-1 Lambda_Nx at the configuration before the impact
-    (0 for W = H). Returns max |c (x'(t) - x'(t_event-))| over the window; None for the
-    operational-space law (it has no null row) or without an impact."""
+    C (x' - x'(t_event-)), C = Lambda_N^-1 Lambda_Nx (r x 2) at the configuration before the
+    impact (0 for W = H). Returns max |C (x'(t) - x'(t_event-))| over the window (the Euclidean
+    norm for r > 1); None for the operational-space law (it has no null rows) or without an
+    impact."""
     if t_event is None or spec.controller == OPERATIONAL_SPACE:
         return None
     t = log["time_s"]
@@ -197,10 +218,10 @@ def coupling_jump_prediction(station: Station, log: dict, spec: ExtendedImpedanc
     V = null_space_basis(terms.J)
     W = terms.H if spec.weighting == INERTIA else np.eye(station.arm.num_joints)
     Lambda_E = extended_inertia(extended_jacobian(terms.J, null_jacobian(V, W)), terms.H)
-    c = Lambda_E[2, :2] / Lambda_E[2, 2]
-    velocity = log["diagnostics"][:, DIAGNOSTICS["tip_velocity_m_per_s"]]
+    C = np.linalg.solve(Lambda_E[2:, 2:], Lambda_E[2:, :2])
+    velocity = log["diagnostics"][:, diagnostics_of(station)["tip_velocity_m_per_s"]]
     after = (t >= t_event) & (t <= t_event + window_s)
-    return float(np.max(np.abs((velocity[after] - velocity[before]) @ c)))
+    return float(np.max(np.linalg.norm((velocity[after] - velocity[before]) @ C.T, axis=1)))
 
 
 def plant_inertial_coupling(station: Station, log: dict, spec: ExtendedImpedanceSpec, every: int = 10) -> float | None:
@@ -230,8 +251,9 @@ def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict
     spec = scenario.spec
     t = log["time_s"]
     diag = log["diagnostics"]
+    layout = diagnostics_of(station)
     true_force = true_force_n(log)
-    sensor_force = diag[:, DIAGNOSTICS["force_W_n"]][:, 0]  # the normal (x) force, world frame
+    sensor_force = diag[:, layout["force_W_n"]][:, 0]  # the normal (x) force, world frame
     tip = true_tip_m(station, log)
     error = np.linalg.norm(log["tip_desired"][:, :2] - tip, axis=1)
     in_contact = true_force > 0
@@ -240,8 +262,8 @@ def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict
     dwell = t >= t[-1] - spec.dwell_average_s
     formula = static_contact_force_n(spec.stiffness_n_per_m, spec.contact_stiffness_n_per_m, spec.alpha, spec.dwell_point_m[0], spec.wall_x_m)
     flagged = sensor_force > CONTACT_THRESHOLD_N
-    e_N = diag[:, DIAGNOSTICS["null_velocity_error_rad_per_s"]]
-    desired_N = diag[:, DIAGNOSTICS["null_velocity_desired_rad_per_s"]]
+    e_N = diag[:, layout["null_velocity_error_rad_per_s"]]
+    desired_N = diag[:, layout["null_velocity_desired_rad_per_s"]]
     w = spec.impact_window_s
     window = (t >= t_contact - w) & (t <= t_contact + w) if t_contact is not None else np.zeros(len(t), bool)
     summary = base_summary(scenario, status, rtf)
@@ -272,12 +294,12 @@ def summarize_extended_impedance(scenario: Scenario, station: Station, log: dict
         null_velocity_error_jump=jump_after(t, e_N, t_contact, w),
         null_velocity_error_jump_coupling_prediction=coupling_jump_prediction(station, log, spec, t_contact, w),
         null_velocity_error_drift_before=jump_after(t, e_N, t_contact - w, w) if t_contact is not None else None,
-        null_velocity_error_jump_inertia_coordinates=jump_after(t, desired_N - diag[:, DIAGNOSTICS["null_velocity_inertia_rad_per_s"]], t_contact, w),
-        null_velocity_error_jump_identity_coordinates=jump_after(t, desired_N - diag[:, DIAGNOSTICS["null_velocity_identity_rad_per_s"]], t_contact, w),
-        null_velocity_error_max_rad_per_s=float(np.abs(e_N).max()),
-        manipulability_min_m2=float(diag[:, DIAGNOSTICS["manipulability_m2"]].min()),
-        manipulability_range_impact_m2=[float(diag[window, DIAGNOSTICS["manipulability_m2"]].min()), float(diag[window, DIAGNOSTICS["manipulability_m2"]].max())] if window.any() else None,
-        lambda_e_offdiagonal_rel=float(diag[:, DIAGNOSTICS["inertial_coupling"]].max()),
+        null_velocity_error_jump_inertia_coordinates=jump_after(t, desired_N - diag[:, layout["null_velocity_inertia_rad_per_s"]], t_contact, w),
+        null_velocity_error_jump_identity_coordinates=jump_after(t, desired_N - diag[:, layout["null_velocity_identity_rad_per_s"]], t_contact, w),
+        null_velocity_error_max_rad_per_s=float(null_norm(e_N).max()),
+        manipulability_min_m2=float(diag[:, layout["manipulability_m2"]].min()),
+        manipulability_range_impact_m2=[float(diag[window, layout["manipulability_m2"]].min()), float(diag[window, layout["manipulability_m2"]].max())] if window.any() else None,
+        lambda_e_offdiagonal_rel=float(diag[:, layout["inertial_coupling"]].max()),
         lambda_e_offdiagonal_rel_from_plant=plant_inertial_coupling(station, log, spec),
         peak_torque_nm=float(np.abs(log["joint_torque_nm"]).max()),
     )
@@ -290,6 +312,7 @@ def plot_extended_impedance(log: dict, summary: dict, out_dir, station: Station)
     force from the wrist sensor and from the truth."""
     t = log["time_s"]
     diag = log["diagnostics"]
+    layout = diagnostics_of(station)
     tip = true_tip_m(station, log)
     plt = pyplot()
     fig, axes = plt.subplots(3, 2, figsize=(11, 9), sharex=True)
@@ -302,7 +325,7 @@ def plot_extended_impedance(log: dict, summary: dict, out_dir, station: Station)
     ax.set_title("(a) tip position")
     ax.legend(fontsize=7, ncol=3)
     ax = axes[0, 1]
-    velocity = diag[:, DIAGNOSTICS["tip_velocity_m_per_s"]]
+    velocity = diag[:, layout["tip_velocity_m_per_s"]]
     for i, (name, style) in enumerate((("x'", "C0"), ("y'", "C1"))):
         ax.plot(t, log["tip_desired"][:, 2 + i], style + "--", lw=1, label=f"{name}_d")
         ax.plot(t, velocity[:, i], style, lw=1.2, label=f"{name} (encoders)")
@@ -311,13 +334,16 @@ def plot_extended_impedance(log: dict, summary: dict, out_dir, station: Station)
     ax.legend(fontsize=7, ncol=2)
     ax = axes[1, 0]
     measured = "null_velocity_identity_rad_per_s" if summary.get("weighting") == "identity" else "null_velocity_inertia_rad_per_s"
-    ax.plot(t, diag[:, DIAGNOSTICS["null_velocity_desired_rad_per_s"]], "k--", lw=1, label="x_N'_d")
-    ax.plot(t, diag[:, DIAGNOSTICS[measured]], "C2", lw=1.2, label="x_N' (unit V)")
+    desired, actual = diag[:, layout["null_velocity_desired_rad_per_s"]], diag[:, layout[measured]]
+    for k, (d, a) in enumerate(zip(desired.reshape(len(t), -1).T, actual.reshape(len(t), -1).T)):
+        suffix = "" if desired.ndim == 1 else f",{k + 1}"
+        ax.plot(t, d, "k--" if desired.ndim == 1 else f"C{2 + 3 * k}--", lw=1, label=f"x_N{suffix}'_d")
+        ax.plot(t, a, f"C{2 + 3 * k}", lw=1.2, label=f"x_N{suffix}' (unit V)")
     ax.set_ylabel("null velocity [rad/s]")
     ax.set_title("(c) null motion")
     ax.legend(fontsize=7)
     ax = axes[1, 1]
-    ax.plot(t, diag[:, DIAGNOSTICS["manipulability_m2"]], "C4")
+    ax.plot(t, diag[:, layout["manipulability_m2"]], "C4")
     ax.set_ylabel("m = sqrt(det J J^T) [m^2]")
     ax.set_title("(d) manipulability")
     ax = axes[2, 0]
@@ -328,7 +354,7 @@ def plot_extended_impedance(log: dict, summary: dict, out_dir, station: Station)
     ax.set_xlabel("time [s]")
     ax.legend(fontsize=7)
     ax = axes[2, 1]
-    ax.plot(t, diag[:, DIAGNOSTICS["force_W_n"]][:, 0], "C0", lw=1, label="wrist sensor (x)")
+    ax.plot(t, diag[:, layout["force_W_n"]][:, 0], "C0", lw=1, label="wrist sensor (x)")
     ax.plot(t, true_force_n(log), "C3--", lw=1, label="truth")
     ax.axhline(summary["steady_force_formula_n"], color="k", lw=0.6, ls=":", label="K_d K_e (x_d - x_w) / (K_d + alpha K_e)")
     ax.set_ylabel("normal force [N]")
@@ -348,6 +374,6 @@ TASK = Task(
     build=build_extended_impedance,
     summarize=summarize_extended_impedance,
     plot=plot_extended_impedance,
-    arms=("planar3",),
+    arms=tuple(LINK_LENGTHS_M),
     shipped_scenario="extended_impedance_wall.yaml",
 )

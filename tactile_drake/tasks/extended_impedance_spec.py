@@ -35,7 +35,7 @@ class ExtendedImpedanceSpec:
     # With controller: general, the desired tip inertia m_d of eq. 22 (M_Ed = diag(m_d I_2,
     # Lambda_N); the wrist sensor's force is then fed back), kg; unset: the arm's own (eq. 23).
     desired_tip_mass_kg: typing.Optional[float] = None
-    # The controller's model error: the fraction by which each link's mass is off, base to tip
+    # The controller's model error: the fraction by which each link's mass is off (one per link), base to tip
     # (+0.1: 10 % heavier; centre of mass and unit inertia kept). Empty: the model file's.
     model_mass_error: typing.List[float] = dataclasses.field(default_factory=list)
     # Centre of the circle, [x, y] metres.
@@ -54,7 +54,8 @@ class ExtendedImpedanceSpec:
     dwell_point_m: typing.List[float] = dataclasses.field(default_factory=lambda: [0.70, 0.0])
     # The steady force is the mean over this last part of the run, seconds.
     dwell_average_s: float = 1.0
-    # The guess the initial configuration's manipulability climb starts from (one per joint), degrees.
+    # The guess the initial configuration's manipulability climb starts from (one per joint: 3 on
+    # planar3, 4 on planar4), degrees.
     initial_guess_deg: typing.List[float] = dataclasses.field(default_factory=lambda: [0.0, 120.0, 90.0])
     # The null-motion jump at impact is measured over this long after the first contact, seconds.
     impact_window_s: float = 0.1
@@ -67,6 +68,9 @@ class ExtendedImpedanceSpec:
     # Sample period of the logs, seconds (a multiple of plant_config.time_step resolves the impact).
     log_period_s: float = 0.0004
 
+
+# The arms the task runs on: the planar redundant arms (r = 1 and r = 2 for the 2-D tip task).
+PLANAR_ARMS = ("planar3", "planar4")
 
 # The plant's contact model (plant_config.contact_model) and the wall it makes: point, the
 # seed's linear spring f = K_e delta (no dissipation, no friction); hydroelastic, a compliant
@@ -83,8 +87,8 @@ def check_extended_impedance_spec(spec: ExtendedImpedanceSpec, scenario: Scenari
     """What the types alone do not check of the extended_impedance section, and the plant it
     needs; ScenarioError naming the key."""
     name = "extended_impedance"
-    if scenario.arm != "planar3":
-        raise ScenarioError(f"arm: the extended_impedance task runs on planar3, not {scenario.arm}")
+    if scenario.arm not in PLANAR_ARMS:
+        raise ScenarioError(f"arm: the extended_impedance task runs on {' | '.join(PLANAR_ARMS)}, not {scenario.arm}")
     choices = {
         "controller": ("idic", "general", "operational_space"),
         "weighting": ("inertia", "identity"),
