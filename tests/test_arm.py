@@ -189,6 +189,7 @@ BODY_FRAMES = {
     "wam": {"wam_link1", "wam_shoulder", "wam_upper_arm", "wam_forearm", "wam_probe_cap"},
     "planar3": {"link1", "link2", "link3", "tip"},
     "planar4": {"link1", "link2", "link3", "link4", "tip"},
+    "panda": {f"panda_link{k}" for k in range(1, 9)} | {"panda_hand", "panda_hand_tcp", "panda_leftfinger", "panda_rightfinger"},
 }
 
 

@@ -5,12 +5,13 @@ It may import `base` only: every layer above reads the arms.
 """
 
 from tactile_drake.arms.description import ArmDescription
+from tactile_drake.arms.panda import PANDA
 from tactile_drake.arms.planar3 import PLANAR3
 from tactile_drake.arms.planar4 import PLANAR4
 from tactile_drake.arms.tsetserukou import TSETSERUKOU
 from tactile_drake.arms.wam import WAM
 
-ARMS = {description.name: description for description in (TSETSERUKOU, WAM, PLANAR3, PLANAR4)}
+ARMS = {description.name: description for description in (TSETSERUKOU, WAM, PLANAR3, PLANAR4, PANDA)}
 ARM_NAMES = tuple(ARMS)
 
 

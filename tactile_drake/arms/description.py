@@ -6,6 +6,7 @@ per-joint lists against `num_joints`.
 """
 
 import dataclasses
+import typing
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlantConfig
@@ -53,7 +54,7 @@ class ArmDescription:
     may touch the world, what it senses, and its default gains."""
 
     name: str  # the scenario's `arm:` value
-    model_url: str  # package://tactile_drake/... of its SDFormat or URDF
+    model_url: str  # package://tactile_drake/... (or a package of `package_map`) of its SDFormat or URDF
     base_frame: str  # the frame welded to the world at the origin
     joint_names: tuple  # link-side joints, base to tip
     joint_labels: tuple  # for plots, one per joint
@@ -69,6 +70,20 @@ class ArmDescription:
     time_step_s: float = 0.001
     contact_model: str = "hydroelastic_with_fallback"
     discrete_contact_approximation: str = "sap"
+    # An arm whose model file lives outside this package (a model nobody here wrote, installed
+    # with pip): () -> {package name: folder} for the `package://` URLs its file names, called
+    # when the arm is parsed (so that a missing optional install fails there, saying what to
+    # install); None for the package's own models.
+    package_map: typing.Callable[[], dict] | None = None
+    # Joints of the model file replaced by welds at their zero position (a gripper's fingers),
+    # with the constraints that couple them (a URDF's mimic).
+    welded_joints: tuple = ()
+    # Where the model file declares no actuators: one on each of `joint_names`, with these
+    # limits (N m, one per joint); None where the file declares them.
+    joint_torque_limits_nm: tuple | None = None
+    # Whether the arm's own collision geometries may touch each other (beyond the adjacent bodies,
+    # which Drake filters); False excludes every pair within the arm (`parse.exclude_self_collisions`).
+    self_collisions: bool = True
 
     def default_plant_config(self) -> MultibodyPlantConfig:
         """A fresh MultibodyPlantConfig with this arm's plant defaults."""
@@ -87,6 +102,8 @@ class ArmDescription:
             raise ValueError(f"arm {self.name}: {len(self.joint_labels)} joint labels for {self.num_joints} joints")
         if self.elastic is not None and tuple(self.elastic.joint_names) != tuple(self.joint_names):
             raise ValueError(f"arm {self.name}: the elastic parameters name other joints")
+        if self.joint_torque_limits_nm is not None and len(self.joint_torque_limits_nm) != self.num_joints:
+            raise ValueError(f"arm {self.name}: {len(self.joint_torque_limits_nm)} torque limits for {self.num_joints} joints")
         if self.pressing_joint is not None and not 0 <= self.pressing_joint < self.num_joints:
             raise ValueError(f"arm {self.name}: pressing_joint {self.pressing_joint} is not a joint")
         unknown = set(self.sensors) - {JOINT_TORQUE, WRIST_FORCE_TORQUE}

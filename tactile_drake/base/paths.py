@@ -21,12 +21,16 @@ def models_dir() -> Path:
     )
 
 
-def make_parser(plant) -> Parser:
-    """A Parser for `plant` that resolves `package://tactile_drake/...` URLs."""
+def make_parser(plant, packages: dict | None = None) -> Parser:
+    """A Parser for `plant` that resolves `package://tactile_drake/...` URLs, and those of
+    `packages` ({package name: folder}) where given."""
     parser = Parser(plant)
     package_map = parser.package_map()
     if not package_map.Contains("tactile_drake"):
         package_map.AddPackageXml(str(models_dir() / "package.xml"))
+    for name, folder in (packages or {}).items():
+        if not package_map.Contains(name):
+            package_map.Add(name, str(folder))
     return parser
 
 

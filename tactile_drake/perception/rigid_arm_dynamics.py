@@ -1,0 +1,96 @@
+"""A rigid arm's joint-space dynamics as an observer's model of it: M(q), C(q, v)^T v and g(q),
+through pinocchio, on a model plant parsed from the arm's model file (any arm of the registry),
+its links' masses and centres of mass off by stated fractions where asked: the model error a real
+arm's controller has.
+
+The per-link gravity torques g_l(q) (each link's body's weight alone) bound what such an error does to
+an observer at rest (`perception.rigid_momentum_observer.model_error_bound_nm`).
+"""
+
+import numpy as np
+import pinocchio as pin
+from pydrake.multibody.tree import SpatialInertia, UnitInertia
+
+from tactile_drake.arms import arm_description
+from tactile_drake.arms.parse import arm_model_plant
+from tactile_drake.perception.pinocchio_model import pinocchio_model
+
+
+def with_inertial_error(inertia: SpatialInertia, mass_error: float, com_error: float) -> SpatialInertia:
+    """A body's spatial inertia (about its origin, in its frame) with its mass off by the fraction
+    `mass_error`, its centre of mass's distance from the body's origin off by `com_error` (along
+    the same direction) and its rotational inertia about the centre of mass scaled with the mass
+    (a density error)."""
+    mass = inertia.get_mass() * (1.0 + mass_error)
+    com = inertia.get_com() * (1.0 + com_error)
+    central = inertia.Shift(inertia.get_com()).CalcRotationalInertia().CopyToFullMatrix3() * (1.0 + mass_error)
+    unit_central = central / mass
+    unit = UnitInertia(*np.diag(unit_central), unit_central[0, 1], unit_central[0, 2], unit_central[1, 2])
+    return SpatialInertia(mass, np.zeros(3), unit).Shift(-com)
+
+
+class RigidArmDynamics:
+    """The model of the rigid arm `arm_name`.
+
+    Args:
+        arm_name: an arm of `tactile_drake.arms` with rigid joints.
+        mass_error, com_error: per joint, base to tip, the fraction by which the mass and the
+            centre of mass (from its body's origin) of the link that joint moves are off (+0.1:
+            10 % heavier, or 10 % further out); empty: the model file's. Bodies welded to a link
+            keep theirs.
+    """
+
+    def __init__(self, arm_name: str, mass_error=(), com_error=()):
+        description = arm_description(arm_name)
+        if description.elastic is not None:
+            raise ValueError(f"arm {arm_name} has elastic joints: RigidArmDynamics models rigid ones")
+        plant, instance = arm_model_plant(arm_name)
+        context = plant.CreateDefaultContext()
+        joints = [plant.GetJointByName(name, instance) for name in description.joint_names]
+        n = len(joints)
+        for key, errors in (("mass_error", mass_error), ("com_error", com_error)):
+            if len(errors) not in (0, n):
+                raise ValueError(f"{key}: one fraction per joint ({n}), got {len(errors)}")
+        mass_error = np.asarray(mass_error, dtype=float) if len(mass_error) else np.zeros(n)
+        com_error = np.asarray(com_error, dtype=float) if len(com_error) else np.zeros(n)
+        for joint, e_m, e_c in zip(joints, mass_error, com_error):
+            body = joint.child_body()
+            body.SetSpatialInertiaInBodyFrame(context, with_inertial_error(body.CalcSpatialInertiaInBodyFrame(context), e_m, e_c))
+        self.num_joints = n
+        self.mass_error, self.com_error = mass_error, com_error
+        self._model = pinocchio_model(plant, context, joints)
+        self._data = self._model.createData()
+        # One model per link holding that link's body alone (every other body of the plant
+        # weightless, the bodies welded to it too): g_l(q), what that link's error acts on.
+        self._link_models = []
+        bodies = [plant.get_body(index) for index in plant.GetBodyIndices(instance)]
+        for joint in joints:
+            alone = plant.CreateDefaultContext()
+            for body in bodies:
+                inertia = body.CalcSpatialInertiaInBodyFrame(context) if body.index() == joint.child_body().index() else SpatialInertia.Zero()
+                body.SetSpatialInertiaInBodyFrame(alone, inertia)
+            model = pinocchio_model(plant, alone, joints)
+            self._link_models.append((model, model.createData()))
+
+    @property
+    def model(self) -> pin.Model:
+        return self._model
+
+    def terms(self, q_rad, v_rad_per_s):
+        """(M (n x n), C(q, v)^T v (n), g(q) (n)) at joint angles `q_rad` and rates `v_rad_per_s`:
+        H q'' + C v + g = tau with pinocchio's C, for which M' = C + C^T; g is the torque that
+        holds the arm against gravity (N m)."""
+        model, data = self._model, self._data
+        q, v = np.asarray(q_rad, dtype=float), np.asarray(v_rad_per_s, dtype=float)
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        C = pin.computeCoriolisMatrix(model, data, q, v)
+        g = pin.computeGeneralizedGravity(model, data, q)
+        return M, C.T @ v, np.array(g)
+
+    def gravity_by_link_nm(self, q_rad) -> np.ndarray:
+        """(n links, n joints): row l is the torque that holds the weight of link l's body alone at
+        `q_rad` (the bodies welded to it apart: a hand on the last link keeps its own model); the
+        rows and the welded bodies' torques sum to g(q)."""
+        q = np.asarray(q_rad, dtype=float)
+        return np.array([pin.computeGeneralizedGravity(model, data, q) for model, data in self._link_models])

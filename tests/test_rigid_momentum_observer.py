@@ -1,0 +1,214 @@
+"""The rigid arm's momentum observer (perception/rigid_momentum_observer.py) on the Franka Panda
+from its own model file: its formulas against numbers, and the observer inside a small diagram
+(the arm held by a PD with model gravity, joint-torque sensors, encoders, a push on one link)
+against the plant's truth.
+
+Tolerances: before the push, no flag; 0.3 s after it (7.5 time constants of K = 25 1/s) the
+residual within each joint's threshold of J^T F (the plant's Jacobian at the push point, the
+truth); the flag within 30 ms; the touched link the pushed one. With the model's links off by
+10 % (masses) and 5 % (centres of mass), the threshold that allows for that error raises no flag
+before the push, names a link no further out than the pushed one, and the threshold from the
+noise alone flags the free arm.
+"""
+
+import numpy as np
+import pytest
+from pydrake.common import RandomDistribution
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.math import SpatialForce
+from pydrake.multibody.plant import AddMultibodyPlant, ExternallyAppliedSpatialForce
+from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOutput, MatrixGain, Multiplexer, RandomSource
+
+from tactile_drake.arms import arm_description
+from tactile_drake.arms.panda import PANDA_TORQUE_LIMITS_NM
+from tactile_drake.arms.parse import add_arm, arm_model_plant, exclude_self_collisions
+from tactile_drake.arms.rigid import rigid_arm
+from tactile_drake.hardware.direct_drive_encoders import JointEncoders
+from tactile_drake.hardware.sensor_model import TorqueSensorModel
+from tactile_drake.hardware.torque_sensor import sensor_reading_system
+from tactile_drake.perception.rigid_arm_dynamics import RigidArmDynamics
+from tactile_drake.perception.rigid_momentum_observer import (
+    RigidMomentumObserver,
+    detection_threshold_nm,
+    model_error_bound_nm,
+    momentum_noise_nm_s,
+    residual_noise_nm,
+    touched_link,
+)
+
+
+POSE_RAD = np.array([0.0, -0.4, 0.0, -2.0, 0.0, 1.7, 0.8])
+KP = np.array([600.0, 600.0, 600.0, 600.0, 250.0, 150.0, 50.0])
+KD = np.array([50.0, 50.0, 50.0, 20.0, 20.0, 20.0, 10.0])
+SENSORS = TorqueSensorModel(full_scale_nm=np.array(PANDA_TORQUE_LIMITS_NM), nonlinearity_fraction=0.001, noise_fraction=0.0005, quantization_bits=16)
+ANGLE_RESOLUTION_RAD, VELOCITY_RESOLUTION_RAD_PER_S = 2 * np.pi / 2**19, 1e-3
+PUSH_TIME_S = 1.0
+
+
+# --- Formulas -------------------------------------------------------------------------------
+
+
+def test_residual_noise_is_the_ar1_processes():
+    """sigma_r^2 = (K T sigma_tau^2 + 2 K^2 sigma_p^2) / (2 - K T), against the recursion
+    r_k = (1 - K T) r_(k-1) - K T n_k + K (nu_k - nu_(k-1)) run on 200 000 samples; and by hand,
+    K = 25 1/s, T = 1 ms, sigma_tau = 0.1 N m, sigma_p = 0: sqrt(0.025 * 0.01 / 1.975) = 0.01125."""
+    assert residual_noise_nm(0.1, 0.0, 25.0, 0.001) == pytest.approx(0.011251, rel=1e-4)
+    rng = np.random.default_rng(5)
+    K, T, sigma_tau, sigma_p = 25.0, 0.001, 0.04, 0.002
+    n, nu = rng.normal(0, sigma_tau, 200_000), rng.normal(0, sigma_p, 200_000)
+    r, previous, samples = 0.0, 0.0, []
+    for n_k, nu_k in zip(n, nu):
+        r = (1 - K * T) * r - K * T * n_k + K * (nu_k - previous)
+        previous = nu_k
+        samples.append(r)
+    assert np.std(samples[1000:]) == pytest.approx(residual_noise_nm(sigma_tau, sigma_p, K, T), rel=0.02)
+    with pytest.raises(ValueError, match="stable"):
+        residual_noise_nm(0.1, 0.0, 2500.0, 0.001)
+
+
+def test_momentum_noise_and_the_model_bound_by_hand():
+    M = np.array([[2.0, 0.5], [0.5, 1.0]])
+    np.testing.assert_allclose(momentum_noise_nm_s(M, 0.01), [0.01 * np.sqrt(4.25), 0.01 * np.sqrt(1.25)])
+    # Two links: g_1 = (3, 0) and g_2 = (-1, 2) N m; masses off by 10 % and -20 %, centres by 5 % and 0:
+    # factors 1.1 * 1.05 - 1 = 0.155 and 0.2; bound = 0.155 |g_1| + 0.2 |g_2| = (0.665, 0.4).
+    np.testing.assert_allclose(model_error_bound_nm([[3.0, 0.0], [-1.0, 2.0]], [0.1, -0.2], [0.05, 0.0]), [0.665, 0.4])
+    np.testing.assert_allclose(detection_threshold_nm([0.01, 0.02], [0.1, 0.0]), [0.16, 0.12])
+
+
+def test_touched_link_is_the_most_distal_joint_over_its_threshold():
+    threshold = np.full(7, 0.1)
+    assert touched_link(np.zeros(7), threshold) == -1
+    assert touched_link([0.5, 0.3, 0.0, 0.2, 0.05, 0.0, 0.0], threshold) == 3
+    assert touched_link([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -0.2], threshold) == 6
+
+
+def test_the_models_error_is_the_stated_one():
+    """Every link 10 % heavier, no centre error: at rest the model holds a torque off by exactly
+    10 % of the links' own (the per-link torques, their bodies alone); the hand, welded to link 7,
+    keeps its mass, so the whole g moves by less than 10 % of itself at the wrist. Centres of mass
+    5 % further out as well: the difference stays within the bound of `model_error_bound_nm`."""
+    exact = RigidArmDynamics("panda")
+    G = exact.gravity_by_link_nm(POSE_RAD)
+    g = exact.terms(POSE_RAD, np.zeros(7))[2]
+    heavier = RigidArmDynamics("panda", mass_error=[0.1] * 7).terms(POSE_RAD, np.zeros(7))[2]
+    np.testing.assert_allclose(heavier - g, 0.1 * G.sum(axis=0), atol=1e-12)
+    assert np.abs(heavier - g).max() > 0.5
+    both = RigidArmDynamics("panda", mass_error=[0.1] * 7, com_error=[0.05] * 7).terms(POSE_RAD, np.zeros(7))[2]
+    bound = model_error_bound_nm(G, [0.1] * 7, [0.05] * 7)
+    assert np.all(np.abs(both - g) <= bound + 1e-12) and np.abs(both - g).max() > np.abs(heavier - g).max()
+
+
+# --- The observer in a small diagram ---------------------------------------------------------
+
+
+class StepPush(LeafSystem):
+    """From `start_s` on, the force `force_W` (N, world frame) on `body` at `p_B` (m, its frame)."""
+
+    def __init__(self, body, p_B, force_W, start_s):
+        super().__init__()
+        self._push = ExternallyAppliedSpatialForce()
+        self._push.body_index, self._push.p_BoBq_B = body.index(), np.asarray(p_B, dtype=float)
+        self._force, self._start = np.asarray(force_W, dtype=float), start_s
+        self.DeclareAbstractOutputPort("forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]), self._calc)
+
+    def _calc(self, context, output):
+        self._push.F_Bq_W = SpatialForce(np.zeros(3), self._force if context.get_time() >= self._start else np.zeros(3))
+        output.set_value([self._push])
+
+
+def held_panda_with_push(link: str, p_B, force_W, dynamics: RigidArmDynamics, model_error=((), ()), duration_s: float = 1.4):
+    """Simulates the Panda held at POSE_RAD, pushed on `link` from PUSH_TIME_S; returns the log and
+    the plant's J^T F at the end (the truth)."""
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlant(arm_description("panda").default_plant_config(), builder)
+    instance = add_arm(plant, "panda")
+    exclude_self_collisions(plant, scene_graph, instance)
+    plant.Finalize()
+    plant.SetDefaultPositions(instance, POSE_RAD)
+    arm = rigid_arm(plant, instance)
+    encoders = builder.AddSystem(JointEncoders(arm, ANGLE_RESOLUTION_RAD, VELOCITY_RESOLUTION_RAD_PER_S))
+    builder.Connect(plant.get_state_output_port(), encoders.GetInputPort("plant_state"))
+    # The hold: tau = K_p (q_d - q) - K_d v + g_model(q), all of Drake's C++ systems.
+    estimated = builder.AddSystem(Multiplexer([7, 7]))
+    builder.Connect(encoders.GetOutputPort("joint_angles_rad"), estimated.get_input_port(0))
+    builder.Connect(encoders.GetOutputPort("joint_velocities_rad_per_s"), estimated.get_input_port(1))
+    model_plant, _ = arm_model_plant("panda")
+    gravity = builder.AddSystem(InverseDynamics(model_plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation))
+    pd = builder.AddSystem(MatrixGain(-np.hstack([np.diag(KP), np.diag(KD)])))
+    setpoint = builder.AddSystem(ConstantVectorSource(KP * POSE_RAD))
+    torque = builder.AddSystem(Adder(3, 7))
+    builder.Connect(estimated.get_output_port(), gravity.get_input_port_estimated_state())
+    builder.Connect(estimated.get_output_port(), pd.get_input_port())
+    for k, port in enumerate((gravity.get_output_port_generalized_force(), pd.get_output_port(), setpoint.get_output_port())):
+        builder.Connect(port, torque.get_input_port(k))
+    builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
+    # The joint-torque sensors read the torque the drives put through to the links.
+    reading_in = builder.AddSystem(Multiplexer([7, 7]))
+    noise = builder.AddSystem(RandomSource(RandomDistribution.kGaussian, 7, 0.001))
+    sensors = builder.AddSystem(sensor_reading_system(SENSORS))
+    builder.Connect(torque.get_output_port(), reading_in.get_input_port(0))
+    builder.Connect(noise.get_output_port(), reading_in.get_input_port(1))
+    builder.Connect(reading_in.get_output_port(), sensors.get_input_port())
+    observer = builder.AddSystem(RigidMomentumObserver(
+        dynamics, SENSORS.noise_fraction * SENSORS.full_scale_nm, VELOCITY_RESOLUTION_RAD_PER_S / np.sqrt(12.0), model_error,
+        sensor_bias_nm=SENSORS.nonlinearity_fraction * SENSORS.full_scale_nm,
+    ))
+    builder.Connect(encoders.GetOutputPort("joint_angles_rad"), observer.GetInputPort("joint_angles_rad"))
+    builder.Connect(encoders.GetOutputPort("joint_velocities_rad_per_s"), observer.GetInputPort("joint_velocities_rad_per_s"))
+    builder.Connect(sensors.get_output_port(), observer.GetInputPort("measured_torque_nm"))
+    body = plant.GetBodyByName(link, instance)
+    push = builder.AddSystem(StepPush(body, p_B, force_W, PUSH_TIME_S))
+    builder.Connect(push.get_output_port(), plant.get_applied_spatial_force_input_port())
+    loggers = {name: LogVectorOutput(observer.GetOutputPort(name), builder, 0.001) for name in ("external_torque_nm", "threshold_nm", "contact", "touched_link")}
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(duration_s)
+    root = simulator.get_context()
+    plant_context = plant.GetMyContextFromRoot(root)
+    J = plant.CalcJacobianTranslationalVelocity(plant_context, JacobianWrtVariable.kV, body.body_frame(), np.asarray(p_B, dtype=float), plant.world_frame(), plant.world_frame())
+    log = {name: logger.FindLog(root).data().T for name, logger in loggers.items()}
+    log["time_s"] = loggers["contact"].FindLog(root).sample_times()
+    return log, J[:, arm.v].T @ np.asarray(force_W, dtype=float)
+
+
+@pytest.mark.parametrize("link, index, p_B, force_W", [
+    # 15 N pushes, 8 cm out along each link's x: 3.65 and 1.20 N m at joints 2 and 4; 6.28,
+    # -6.99 and -1.19 N m at joints 2, 4 and 6 (J^T F at the pose).
+    ("panda_link4", 3, [0.08, 0.0, 0.0], [15.0, 0.0, 0.0]),
+    ("panda_link6", 5, [0.08, 0.0, 0.0], [0.0, 0.0, -15.0]),
+])
+def test_a_push_is_seen_on_its_link_and_its_torques_match_the_truth(link, index, p_B, force_W):
+    log, truth = held_panda_with_push(link, p_B, force_W, RigidArmDynamics("panda"))
+    t, r, threshold = log["time_s"], log["external_torque_nm"], log["threshold_nm"]
+    before = (t > 0.1) & (t < PUSH_TIME_S)
+    assert not log["contact"][before].any()
+    settled = t >= PUSH_TIME_S + 0.3
+    assert np.all(np.abs(r[settled] - truth) <= threshold[settled])
+    assert np.abs(truth).max() > 5 * threshold[-1].max()  # the push is well over the noise
+    flagged = t[(t >= PUSH_TIME_S) & (log["contact"][:, 0] > 0)]
+    assert flagged.size and flagged[0] - PUSH_TIME_S <= 0.03
+    assert np.all(log["touched_link"][settled, 0] == index)
+
+
+def test_the_threshold_allows_for_the_models_stated_error():
+    """The observer's model with masses off by +-10 % and centres of mass by +-5 % (alternating).
+    Its residual on the free, held arm is off by up to 0.56 N m (joints 2 and 4). Its threshold,
+    told that tolerance, rises to about 3 N m there (the bound adds each link's share at its
+    worst sign) and raises no flag before the push. The push's 3.65 N m at joint 2 is still seen;
+    its 1.2 N m at joint 4 is within what the model cannot tell from its own error, so the
+    observer names link 2, the most distal it is sure of: nearer the base than the pushed link 4,
+    never beyond it. Told no tolerance (noise alone), it flags the free arm."""
+    error = ([0.1, -0.1, 0.1, -0.1, 0.1, -0.1, 0.1], [0.05, -0.05, 0.05, -0.05, 0.05, -0.05, 0.05])
+    dynamics = RigidArmDynamics("panda", *error)
+    log, _ = held_panda_with_push("panda_link4", [0.08, 0.0, 0.0], [15.0, 0.0, 0.0], dynamics, model_error=error)
+    t = log["time_s"]
+    before = (t > 0.1) & (t < PUSH_TIME_S)
+    assert not log["contact"][before].any()
+    assert 0.3 < np.abs(log["external_torque_nm"][before]).max() < np.abs(log["threshold_nm"][before]).max()
+    assert np.all(log["touched_link"][t >= PUSH_TIME_S + 0.3, 0] == 1)
+    log, _ = held_panda_with_push("panda_link4", [0.08, 0.0, 0.0], [15.0, 0.0, 0.0], dynamics, duration_s=0.6)
+    assert log["contact"][log["time_s"] > 0.1].any()
