@@ -17,7 +17,7 @@ import importlib
 import typing
 
 # The scenario's `task:` values, each a module under tasks/ that the registry loads by this name.
-TASK_NAMES = ("press", "stiffness_probe", "tactile_avoidance", "minimum_impedance", "extended_impedance")
+TASK_NAMES = ("press", "stiffness_probe", "tactile_avoidance", "minimum_impedance", "extended_impedance", "contact_isolation")
 
 
 def _no_options(scenario) -> dict:
