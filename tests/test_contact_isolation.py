@@ -5,7 +5,9 @@ plant's truth.
 Tolerances: each of the three pushes detected within 30 ms of the truth's first contact; its link
 named as the truth's; the observer's external torques within 0.15 N m of the truth's (the
 generalized contact forces on the arm) over the held part of each push, against 3.3-3.5 N m of
-torque; no flag raised away from a contact.
+torque; no flag raised away from a contact. The contact point: on the hand within 2 cm of the
+truth's centre of pressure and its force within 20 %; on links 3 and 4 flagged ambiguous, with a
+candidate within 1 cm of the truth.
 """
 
 import dataclasses
@@ -91,6 +93,21 @@ def test_each_push_is_detected_on_its_link_and_its_torques_match_the_truth(isola
         assert p["external_torque_error_max_nm"] <= 0.15 and p["external_torque_true_max_nm"] >= 3.0
     assert [p["link_index_true"] for p in s["pushes"]] == [2, 3, 6]  # link 3, link 4, the hand on link 7
     assert s["false_alarm_times_s"] == [] and s["pushes_detected"] == s["pushes_link_exact"] == 3
+
+
+def test_the_contact_point_is_found_where_the_torques_tell_and_flagged_where_they_do_not(isolation_run):
+    """The hand (seven joints before the contact): one point, within 2 cm of the truth's centre of
+    pressure (the surface is sampled every 1 cm, and the centre of pressure lies in the
+    hydroelastic overlap), its force within 20 % of the truth's. Links 3 and 4 (three and four
+    joints, five unknowns): ambiguous, their candidate sets spread over more than 2 cm and
+    holding a point within 1 cm of the truth."""
+    link3, link4, hand = isolation_run.summary["pushes"]
+    assert not hand["point_ambiguous"] and hand["point_error_m"] <= 0.02
+    force, true_force = np.array(hand["force_estimated_W_n"]), np.array(hand["force_true_W_n"])
+    assert np.linalg.norm(force - true_force) <= 0.2 * np.linalg.norm(true_force)
+    for push in (link3, link4):
+        assert push["point_ambiguous"] and push["point_candidates_spread_m"] > 0.02 and push["point_candidates"] > 1
+        assert push["point_candidate_nearest_truth_m"] <= 0.01
 
 
 def test_the_observer_never_flags_the_free_arm(isolation_run):

@@ -58,6 +58,7 @@ class RigidArmDynamics:
             body.SetSpatialInertiaInBodyFrame(context, with_inertial_error(body.CalcSpatialInertiaInBodyFrame(context), e_m, e_c))
         self.num_joints = n
         self.mass_error, self.com_error = mass_error, com_error
+        self.link_bodies = tuple(joint.child_body().name() for joint in joints)
         self._model = pinocchio_model(plant, context, joints)
         self._data = self._model.createData()
         # One model per link holding that link's body alone (every other body of the plant
@@ -87,6 +88,19 @@ class RigidArmDynamics:
         C = pin.computeCoriolisMatrix(model, data, q, v)
         g = pin.computeGeneralizedGravity(model, data, q)
         return M, C.T @ v, np.array(g)
+
+    def link_pose_and_jacobian(self, q_rad, link: int):
+        """(R_WL (3 x 3), p_WL (3), J (6 x n)) of link `link` (0-based) at `q_rad`: its body frame's
+        pose in the world and the Jacobian of that frame's origin, [angular; translational] rows
+        in world-aligned axes (pinocchio's LOCAL_WORLD_ALIGNED)."""
+        model, data = self._model, self._data
+        q = np.asarray(q_rad, dtype=float)
+        frame = model.getFrameId(self.link_bodies[link])
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacements(model, data)
+        J = pin.computeFrameJacobian(model, data, q, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        X = data.oMf[frame]
+        return np.array(X.rotation), np.array(X.translation), np.vstack([J[3:], J[:3]])
 
     def gravity_by_link_nm(self, q_rad) -> np.ndarray:
         """(n links, n joints): row l is the torque that holds the weight of link l's body alone at

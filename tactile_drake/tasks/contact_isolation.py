@@ -28,8 +28,11 @@ from tactile_drake.core.station import Station, built_station, log_ports
 from tactile_drake.hardware.direct_drive_encoders import JointEncoders
 from tactile_drake.hardware.sensor_model import TorqueSensorModel
 from tactile_drake.hardware.torque_sensor import sensor_reading_system
+from tactile_drake.perception.contact_point_isolation import isolate
+from tactile_drake.perception.contact_point_isolator import ISOLATION, ContactPointIsolator, point_jacobians_T
+from tactile_drake.perception.link_surface import link_surfaces
 from tactile_drake.perception.rigid_arm_dynamics import RigidArmDynamics
-from tactile_drake.perception.rigid_momentum_observer import RigidMomentumObserver
+from tactile_drake.perception.rigid_momentum_observer import THRESHOLD_SIGMAS, RigidMomentumObserver
 from tactile_drake.tasks import Task
 from tactile_drake.tasks.contact_isolation_spec import ContactIsolationSpec, check_contact_isolation_spec
 from tactile_drake.world.arm_surface import ARM_MESH_RESOLUTION_M, make_arm_rigid_hydroelastic
@@ -41,6 +44,9 @@ from tactile_drake.world.truth import TRUTH, ContactTruth
 DETECTION_WINDOW_S = 0.05
 # The pushing spheres' mesh (a 2 cm sphere: eight cells across).
 PUSHER_MESH_RESOLUTION_M = 0.005
+# The contact point's search: the link surfaces' point spacing, m, and its rate, s.
+SURFACE_SPACING_M = 0.01
+ISOLATION_PERIOD_S = 0.05
 
 
 def pushes_of(spec: ContactIsolationSpec) -> list:
@@ -176,8 +182,9 @@ def build_contact_isolation(scenario: Scenario, meshcat=None) -> Station:
     builder.Connect(sensor_in.get_output_port(), sensors.get_input_port())
 
     model_error = (spec.model_mass_error, spec.model_com_error)
+    dynamics = RigidArmDynamics(scenario.arm, *model_error)
     observer = builder.AddNamedSystem("momentum_observer", RigidMomentumObserver(
-        RigidArmDynamics(scenario.arm, *model_error),
+        dynamics,
         sensors_model.noise_fraction * sensors_model.full_scale_nm,
         spec.velocity_resolution_rad_per_s / np.sqrt(12.0),
         model_error,
@@ -188,6 +195,10 @@ def build_contact_isolation(scenario: Scenario, meshcat=None) -> Station:
     for port in ("joint_angles_rad", "joint_velocities_rad_per_s"):
         builder.Connect(encoders.GetOutputPort(port), observer.GetInputPort(port))
     builder.Connect(sensors.get_output_port(), observer.GetInputPort("measured_torque_nm"))
+    isolator = builder.AddNamedSystem("contact_point_isolator", ContactPointIsolator(dynamics, link_surfaces(scenario.arm, SURFACE_SPACING_M), period_s=ISOLATION_PERIOD_S))
+    builder.Connect(encoders.GetOutputPort("joint_angles_rad"), isolator.GetInputPort("joint_angles_rad"))
+    for port in ("external_torque_nm", "threshold_nm", "touched_link", "contact"):
+        builder.Connect(observer.GetOutputPort(port), isolator.GetInputPort(port))
     for pusher in pushers:
         add_pusher_drive(builder, plant, pusher)
     truth = builder.AddNamedSystem("contact_truth", ContactTruth(plant, instance))
@@ -198,6 +209,8 @@ def build_contact_isolation(scenario: Scenario, meshcat=None) -> Station:
         "plant_state": plant.get_state_output_port(instance),
         "measured_torque_nm": sensors.get_output_port(),
         **{name: observer.GetOutputPort(name) for name in ("external_torque_nm", "threshold_nm", "contact_flags", "contact", "touched_link")},
+        "isolation": isolator.GetOutputPort("isolation"),
+        "joint_angles_rad": encoders.GetOutputPort("joint_angles_rad"),
         "contact_truth": truth.GetOutputPort("truth"),
         # The truth's external torque: what the contacts do to the arm's joints (scores only).
         "true_external_torque_nm": plant.get_generalized_contact_forces_output_port(instance),
@@ -241,6 +254,7 @@ def push_figures(station: Station, log: dict, push, window_s: float = DETECTION_
     true_end = float(t[np.flatnonzero(touching)[-1]])
     after = (t > true_end) & (t <= push.start_s + push.duration_s + 1.0)
     lowered = at_first(t[after], ~flag[after]) if after.any() else None
+    figures.update(point_figures(station, log, held))
     figures.update(
         contact_end_true_s=true_end,
         flag_after_release_s=None if lowered is None else lowered - true_end,
@@ -253,6 +267,42 @@ def push_figures(station: Station, log: dict, push, window_s: float = DETECTION_
         external_torque_true_max_nm=float(np.abs(true_tau).max()) if held.any() else None,
     )
     return figures
+
+
+def point_figures(station: Station, log: dict, held) -> dict:
+    """The contact point's figures over a push's held part: the isolator's last estimate there
+    against the truth's centre of pressure, whether it was ambiguous and how far its candidate set
+    spread; and, searched again at that sample from the logged encoder angles and observer outputs
+    (what the isolator read), how near the candidate set comes to the truth."""
+    estimates = np.flatnonzero(held & (log["isolation"][:, ISOLATION["link"]] >= 0))
+    if not len(estimates):
+        return {"point_estimated": False}
+    i = int(estimates[-1])
+    row = log["isolation"][i]
+    truth_W = log["contact_truth"][i, TRUTH["centre_of_pressure_W"]]
+    link = int(row[ISOLATION["link"]])
+    dynamics = RigidArmDynamics(station.arm.name)
+    points, normals, jacobians_T = point_jacobians_T(dynamics, log["joint_angles_rad"][i], link, *surfaces_of(station.arm.name)[link])
+    weights = log["threshold_nm"][i, : link + 1] / THRESHOLD_SIGMAS
+    found = isolate(points, normals, jacobians_T, log["external_torque_nm"][i, : link + 1], weights)
+    return {
+        "point_estimated": True,
+        "point_estimated_W_m": row[ISOLATION["point_W_m"]].tolist(),
+        "point_true_W_m": truth_W.tolist(),
+        "point_error_m": float(np.linalg.norm(row[ISOLATION["point_W_m"]] - truth_W)),
+        "point_ambiguous": bool(row[ISOLATION["ambiguous"]]),
+        "point_candidates_spread_m": float(row[ISOLATION["spread_m"]]),
+        "point_candidates": len(found.candidates_W),
+        "point_candidate_nearest_truth_m": float(np.min(np.linalg.norm(found.candidates_W - truth_W, axis=1))),
+        "force_estimated_W_n": row[ISOLATION["force_W_n"]].tolist(),
+        "force_true_W_n": log["contact_truth"][i, TRUTH["force_W"]].tolist(),  # the world's on the arm, as the estimate
+    }
+
+
+@functools.lru_cache(maxsize=4)
+def surfaces_of(arm_name: str) -> dict:
+    """The arm's link surfaces as the isolator searches them (for the scores' second search)."""
+    return link_surfaces(arm_name, SURFACE_SPACING_M)
 
 
 def false_alarms(log: dict, window_s: float = DETECTION_WINDOW_S) -> list:
