@@ -12,7 +12,21 @@ from tactile_drake.arms.tsetserukou import TSETSERUKOU
 from tactile_drake.arms.wam import WAM
 
 ARMS = {description.name: description for description in (TSETSERUKOU, WAM, PLANAR3, PLANAR4, PANDA)}
-ARM_NAMES = tuple(ARMS)
+# The arms this package describes, which a scenario's `arm_model:` may not replace.
+BUILT_IN_ARMS = tuple(ARMS)
+
+
+def arm_names() -> tuple:
+    """Every registered arm's name: the built-in ones and those registered since."""
+    return tuple(ARMS)
+
+
+def register_arm(description: ArmDescription) -> None:
+    """Adds `description` to the registry (a scenario's `arm_model:`, `arms/model_file.py`), or
+    replaces an arm registered so under the same name; ValueError for a built-in arm's name."""
+    if description.name in BUILT_IN_ARMS:
+        raise ValueError(f"{description.name!r} is a built-in arm; name the arm another way")
+    ARMS[description.name] = description
 
 
 def arm_description(name: str) -> ArmDescription:
@@ -20,4 +34,4 @@ def arm_description(name: str) -> ArmDescription:
     try:
         return ARMS[name]
     except KeyError:
-        raise ValueError(f"unknown arm {name!r}; available: {', '.join(ARM_NAMES)}") from None
+        raise ValueError(f"unknown arm {name!r}; available: {', '.join(arm_names())}") from None

@@ -78,8 +78,9 @@ class ArmDescription:
     # Joints of the model file replaced by welds at their zero position (a gripper's fingers),
     # with the constraints that couple them (a URDF's mimic).
     welded_joints: tuple = ()
-    # Where the model file declares no actuators: one on each of `joint_names`, with these
-    # limits (N m, one per joint); None where the file declares them.
+    # The rated joint torques (N m, one per joint): the torque sensors' full scale for a rigid arm
+    # with joint-torque sensors, and an actuator with this limit on each joint the file leaves
+    # unactuated; None where the file declares them all.
     joint_torque_limits_nm: tuple | None = None
     # Whether the arm's own collision geometries may touch each other (beyond the adjacent bodies,
     # which Drake filters); False excludes every pair within the arm (`parse.exclude_self_collisions`).

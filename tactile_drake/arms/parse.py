@@ -33,8 +33,10 @@ def add_arm(plant: MultibodyPlant, name: str = "tsetserukou") -> object:
         plant.RemoveJoint(joint)
         plant.WeldFrames(parent, child, RigidTransform())  # the joint at zero: its frames coincide
     if description.joint_torque_limits_nm is not None:
+        actuated = {plant.get_joint_actuator(a).joint().name() for a in plant.GetJointActuatorIndices(instance)}
         for joint_name, limit in zip(description.joint_names, description.joint_torque_limits_nm):
-            plant.AddJointActuator(f"{joint_name}_actuator", plant.GetJointByName(joint_name, instance), float(limit))
+            if joint_name not in actuated:
+                plant.AddJointActuator(f"{joint_name}_actuator", plant.GetJointByName(joint_name, instance), float(limit))
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(description.base_frame, instance), RigidTransform())
     return instance
 

@@ -14,6 +14,7 @@ from tactile_drake.core.scoring import json_ready
 from tactile_drake.core.simulation import collect_log, simulate
 from tactile_drake.core.start_check import check_start_clear, check_target_clear
 from tactile_drake.core.station import Station
+from tactile_drake.tasks import arms_phrase, runs_on
 from tactile_drake.tasks import task as find_task
 
 
@@ -34,8 +35,8 @@ def run(scenario: Scenario, out_dir, meshcat=None, html_path=None, progress=True
         plots: write the task's figures.
     """
     task = find_task(scenario.task)
-    if scenario.arm not in task.arms:
-        raise ScenarioError(f"arm: the task {task.name} runs on {', '.join(task.arms)}, not {scenario.arm}")
+    if not runs_on(task, scenario):
+        raise ScenarioError(f"arm: the task {task.name} runs on {arms_phrase(task)}, not {scenario.arm}")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     options = task.prepare(scenario)

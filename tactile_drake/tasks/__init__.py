@@ -44,6 +44,8 @@ class Task:
             summary (a calibration, say); none by default.
         monitors_faults: whether its diagram carries the sensor fault injection and the fault
             monitor (a scenario's `faults:` are allowed only there).
+        model_file_arms: whether it also runs on an arm a scenario describes by its model file
+            (`arm_model:`).
     """
 
     name: str
@@ -57,6 +59,18 @@ class Task:
     shipped_scenario: str
     prepare: typing.Callable = _no_options
     monitors_faults: bool = False
+    model_file_arms: bool = False
+
+
+def runs_on(found: Task, scenario) -> bool:
+    """Whether the task `found` runs on the scenario's arm: one of its arms, or an arm the
+    scenario describes by its model file where the task takes those."""
+    return scenario.arm in found.arms or (found.model_file_arms and scenario.arm_model is not None)
+
+
+def arms_phrase(found: Task) -> str:
+    """The arms a task runs on, for an error."""
+    return ", ".join(found.arms) + (" or an arm_model: of your own" if found.model_file_arms else "")
 
 
 def task(name: str) -> Task:

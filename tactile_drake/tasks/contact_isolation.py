@@ -19,6 +19,7 @@ from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, ConstantVectorSource, MatrixGain, Multiplexer, RandomSource, TrajectorySource
 
+from tactile_drake.arms import arm_description
 from tactile_drake.arms.parse import add_arm, arm_model_plant, exclude_self_collisions
 from tactile_drake.arms.rigid import rigid_arm
 from tactile_drake.base.plotting import pyplot, save_figure
@@ -104,10 +105,15 @@ def surface_entries_W(scenario: Scenario, pushes, pose_rad) -> list:
 
 
 @functools.lru_cache(maxsize=None)
+def _gravity_model_plant(description):
+    return arm_model_plant(description.name)[0]
+
+
 def gravity_model_plant(arm_name: str):
-    """The hold's model of the arm (its model file's plant), kept for the life of the process:
-    Drake's InverseDynamics holds a pointer to it, not the plant itself."""
-    return arm_model_plant(arm_name)[0]
+    """The hold's model of the arm (its model file's plant), kept for the life of the process
+    (Drake's InverseDynamics holds a pointer to it, not the plant itself), one per description
+    (an arm a scenario re-registers under the same name gets its own)."""
+    return _gravity_model_plant(arm_description(arm_name))
 
 
 def add_hold(builder, arm_name: str, spec: ContactIsolationSpec, encoders, pose_rad):
@@ -300,9 +306,13 @@ def point_figures(station: Station, log: dict, held) -> dict:
 
 
 @functools.lru_cache(maxsize=4)
+def _surfaces_of(description) -> dict:
+    return link_surfaces(description.name, SURFACE_SPACING_M)
+
+
 def surfaces_of(arm_name: str) -> dict:
     """The arm's link surfaces as the isolator searches them (for the scores' second search)."""
-    return link_surfaces(arm_name, SURFACE_SPACING_M)
+    return _surfaces_of(arm_description(arm_name))
 
 
 def false_alarms(log: dict, window_s: float = DETECTION_WINDOW_S) -> list:
@@ -380,4 +390,5 @@ TASK = Task(
     plot=plot_contact_isolation,
     arms=("panda",),
     shipped_scenario="panda_contact_isolation.yaml",
+    model_file_arms=True,
 )

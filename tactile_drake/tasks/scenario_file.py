@@ -18,7 +18,7 @@ from tactile_drake.core.scenario import (
     parse_scenario_text,
     read_scenario_text,
 )
-from tactile_drake.tasks import TASK_NAMES, all_tasks, task
+from tactile_drake.tasks import TASK_NAMES, all_tasks, arms_phrase, runs_on, task
 
 # Keys of the old form, and where each has moved.
 MOVED_KEYS = {
@@ -59,8 +59,8 @@ def load_scenario_text(text: str, source: str = "scenario") -> Scenario:
     section = raw.pop(own.section, None) or {}
     check_schema(section, own.spec_type, own.section)
     scenario = load_common(raw, source)
-    if scenario.arm not in own.arms:
-        raise ScenarioError(f"arm: the {own.name} task runs on {', '.join(own.arms)}, not {scenario.arm}")
+    if not runs_on(own, scenario):
+        raise ScenarioError(f"arm: the {own.name} task runs on {arms_phrase(own)}, not {scenario.arm}")
     if scenario.faults and not own.monitors_faults:
         monitored = ", ".join(t.name for t in all_tasks() if t.monitors_faults)
         raise ScenarioError(f"faults: injected on the tasks {monitored} (the elastic arm's torque sensors and encoders), not {own.name}")
