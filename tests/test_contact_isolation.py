@@ -82,6 +82,7 @@ def isolation_run(tmp_path_factory):
     return run(load_scenario(SCENARIO), tmp_path_factory.mktemp("isolation"), progress=False)
 
 
+@pytest.mark.xdist_group("isolation_run")  # one run of the scenario per worker: keep its readers on one
 def test_each_push_is_detected_on_its_link_and_its_torques_match_the_truth(isolation_run):
     s = isolation_run.summary
     assert s["status"] == "ok" and s["contact_isolation_success"]
@@ -95,6 +96,7 @@ def test_each_push_is_detected_on_its_link_and_its_torques_match_the_truth(isola
     assert s["false_alarm_times_s"] == [] and s["pushes_detected"] == s["pushes_link_exact"] == 3
 
 
+@pytest.mark.xdist_group("isolation_run")  # one run of the scenario per worker: keep its readers on one
 def test_the_contact_point_is_found_where_the_torques_tell_and_flagged_where_they_do_not(isolation_run):
     """The hand (seven joints before the contact): one point, within 2 cm of the truth's centre of
     pressure (the surface is sampled every 1 cm, and the centre of pressure lies in the
@@ -110,6 +112,7 @@ def test_the_contact_point_is_found_where_the_torques_tell_and_flagged_where_the
         assert push["point_candidate_nearest_truth_m"] <= 0.01
 
 
+@pytest.mark.xdist_group("isolation_run")  # one run of the scenario per worker: keep its readers on one
 def test_the_observer_never_flags_the_free_arm(isolation_run):
     """Before the first push and between pushes (away from each contact's ends by 0.3 s, the
     residual's decay), no joint is flagged and every residual stays under its threshold."""

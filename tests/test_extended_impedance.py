@@ -33,8 +33,9 @@ from tactile_drake.control.extended_impedance_controller import (
     ImpedanceGains,
 )
 from tactile_drake.control.extended_impedance_law import DIAGNOSTICS, impedance_command
-from tactile_drake.control.redundancy import manipulability, null_jacobian, null_space_basis
+from tactile_drake.control.redundancy import null_jacobian, null_space_basis
 from tactile_drake.control.rigid_arm_model import P_TIP_S, PlanarArmModel
+from planar_null_motion import true_null_motion
 from tactile_drake.core.scenario import ScenarioError
 from tactile_drake.tasks.scenario_file import load_scenario, load_scenario_text
 from tactile_drake.core.scoring import SUMMARY_KEYS
@@ -255,20 +256,11 @@ def test_free_motion_follows_the_null_velocity_it_asks_and_climbs_the_manipulabi
     follows the desired x_Nd' that the controller asked (its diagnostics) to 2 % of that
     motion's RMS, and the manipulability sqrt(det(J J^T)) of the true angles rises by at least
     half (0.127 to 0.269 m^2 here, the gradient's climb of eq. 27)."""
-    station, log = idic_run.station, idic_run.log
-    t = log["time_s"]
-    free = np.flatnonzero((t > 0.1) & (t < 2.5))[::10]
-    model, arm = PlanarArmModel(station.arm.name), station.arm
-    actual, manipulabilities = [], []
-    for row in free:
-        q, v = log["plant_state"][row, arm.q], log["plant_state"][row, station.plant.num_positions() + arm.v]
-        terms = model.terms(q, v)
-        actual.append((null_jacobian(null_space_basis(terms.J), terms.H) @ v).item())
-        manipulabilities.append(manipulability(terms.J))
-    desired = log["diagnostics"][free, DIAGNOSTICS["null_velocity_desired_rad_per_s"]].ravel()
+    free, actual, manipulabilities = true_null_motion(idic_run, 0.1, 2.5)
+    desired = idic_run.log["diagnostics"][free, DIAGNOSTICS["null_velocity_desired_rad_per_s"]].ravel()
     rms = lambda x: float(np.sqrt(np.mean(np.square(x))))
     assert rms(desired) > 0.5  # rad/s: the null motion is under way
-    assert rms(np.array(actual) - desired) <= 0.02 * rms(desired)
+    assert rms(actual[:, 0] - desired) <= 0.02 * rms(desired)
     assert manipulabilities[-1] >= 1.5 * manipulabilities[0]
     assert np.all(np.diff(manipulabilities) > -1e-4)  # and it climbs all the way
 

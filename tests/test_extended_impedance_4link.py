@@ -12,10 +12,9 @@ import dataclasses
 import numpy as np
 import pytest
 
+from planar_null_motion import true_null_motion
 from tactile_drake.base.paths import examples_dir
 from tactile_drake.control.extended_impedance_law import diagnostics_layout
-from tactile_drake.control.redundancy import manipulability, null_jacobian, null_space_basis
-from tactile_drake.control.rigid_arm_model import PlanarArmModel
 from tactile_drake.runs.runner import run
 from tactile_drake.tasks.extended_impedance import true_tip_m
 from tactile_drake.tasks.scenario_file import load_scenario
@@ -29,6 +28,7 @@ def idic_4link(tmp_path_factory):
     return run(load_scenario(SCENARIO), tmp_path_factory.mktemp("idic_4link"), progress=False, plots=False)
 
 
+@pytest.mark.xdist_group("idic_4link")  # one run of the scenario per worker: keep its readers on one
 def test_the_4link_arm_meets_the_3link_arms_criteria(idic_4link):
     s, log = idic_4link.summary, idic_4link.log
     assert s["status"] == "ok" and idic_4link.station.arm.num_joints == 4
@@ -44,28 +44,21 @@ def test_the_4link_arm_meets_the_3link_arms_criteria(idic_4link):
     np.testing.assert_allclose(true_tip_m(idic_4link.station, log)[-1], [0.65 + s["steady_penetration_m"], 0.0], atol=1e-3)
 
 
+@pytest.mark.xdist_group("idic_4link")  # one run of the scenario per worker: keep its readers on one
 def test_both_null_coordinates_follow_what_the_controller_asked(idic_4link):
     """Before the wall (0.1-2.5 s), from the plant's own state every 10th sample: x_N' = J_N q'
     (2 coordinates, the null basis weighted by H at the true angles and rates) follows the
     desired x_Nd' of the controller's diagnostics to 2 % of its RMS, each coordinate, and the
     manipulability of the true angles rises by at least half (0.16 to 0.32 m^2 here)."""
-    station, log = idic_4link.station, idic_4link.log
-    t = log["time_s"]
-    free = np.flatnonzero((t > 0.1) & (t < 2.5))[::10]
-    model, arm = PlanarArmModel(station.arm.name), station.arm
-    actual, manipulabilities = [], []
-    for row in free:
-        q, v = log["plant_state"][row, arm.q], log["plant_state"][row, station.plant.num_positions() + arm.v]
-        terms = model.terms(q, v)
-        actual.append(null_jacobian(null_space_basis(terms.J), terms.H) @ v)
-        manipulabilities.append(manipulability(terms.J))
-    desired = log["diagnostics"][free][:, LAYOUT["null_velocity_desired_rad_per_s"]]
+    free, actual, manipulabilities = true_null_motion(idic_4link, 0.1, 2.5)
+    desired = idic_4link.log["diagnostics"][free][:, LAYOUT["null_velocity_desired_rad_per_s"]]
     rms = lambda x: np.sqrt(np.mean(np.square(x), axis=0))
     assert np.all(rms(desired) > 0.2)  # rad/s: both coordinates are under way
-    assert np.all(rms(np.array(actual) - desired) <= 0.02 * rms(desired))
+    assert np.all(rms(actual - desired) <= 0.02 * rms(desired))
     assert manipulabilities[-1] >= 1.5 * manipulabilities[0]
 
 
+@pytest.mark.xdist_group("idic_4link")  # one run of the scenario per worker: keep its readers on one
 def test_w_identity_couples_the_4link_arms_null_motion(idic_4link, tmp_path):
     """The general law with W = I (up to 0.5 s past the first impact): Lambda_E's coupling block,
     seen with the plant's mass matrix, is not zero, and the impact reaches the null motion: a

@@ -5,7 +5,7 @@ model plant of the planar3 arm."""
 import numpy as np
 import pytest
 
-from tactile_drake.arms.planar3 import PLANAR3_LINK_LENGTHS_M, planar3_tip_m
+from tactile_drake.arms.planar3 import PLANAR3_LINK_LENGTHS_M, planar3_tip_m, planar_jacobian_from_lengths
 from tactile_drake.control.extended_impedance_law import (
     extended_impedance_torque,
     idic_torque,
@@ -49,11 +49,8 @@ def model():
 
 
 def jacobian_from_lengths(q):
-    """J of the planar arm from the lengths alone (independent of Drake): with c_j = q_1 + ... +
-    q_j, J_xi = -sum_{j >= i} L_j sin(c_j), J_yi = sum_{j >= i} L_j cos(c_j)."""
-    c = np.cumsum(q)
-    L = PLANAR3_LINK_LENGTHS_M
-    return np.array([[-(L[i:] @ np.sin(c[i:])) for i in range(3)], [L[i:] @ np.cos(c[i:]) for i in range(3)]])
+    """J of the 3-link arm from the lengths alone (`planar3.planar_jacobian_from_lengths`)."""
+    return planar_jacobian_from_lengths(q, PLANAR3_LINK_LENGTHS_M)
 
 
 def test_the_plant_is_the_planar_arm_of_the_stated_lengths(model):

@@ -6,6 +6,7 @@ null flow's rate at 250 Hz, on the controller's model plant of the planar4 arm."
 import numpy as np
 import pytest
 
+from tactile_drake.arms.planar3 import planar3_tip_m, planar_jacobian_from_lengths
 from tactile_drake.arms.planar4 import PLANAR4_LINK_LENGTHS_M
 from tactile_drake.control.extended_impedance_law import (
     diagnostics_layout,
@@ -46,14 +47,11 @@ def model():
 
 
 def tip_from_lengths(q):
-    c = np.cumsum(q)
-    return np.array([PLANAR4_LINK_LENGTHS_M @ np.cos(c), PLANAR4_LINK_LENGTHS_M @ np.sin(c)])
+    return planar3_tip_m(q, PLANAR4_LINK_LENGTHS_M)
 
 
 def jacobian_from_lengths(q):
-    c = np.cumsum(q)
-    L = PLANAR4_LINK_LENGTHS_M
-    return np.array([[-(L[i:] @ np.sin(c[i:])) for i in range(4)], [L[i:] @ np.cos(c[i:]) for i in range(4)]])
+    return planar_jacobian_from_lengths(q, PLANAR4_LINK_LENGTHS_M)
 
 
 def test_the_plant_is_the_planar_arm_of_the_stated_lengths(model):

@@ -40,7 +40,15 @@ PLANAR3 = ArmDescription(
 
 
 def planar3_tip_m(q_rad, lengths_m=PLANAR3_LINK_LENGTHS_M) -> np.ndarray:
-    """The tip point (x, y) of the planar arm at joint angles `q_rad`, from the lengths alone:
-    x = sum_i L_i cos(q_1 + ... + q_i), y = sum_i L_i sin(q_1 + ... + q_i)."""
+    """The tip point (x, y) of a planar arm (this one's lengths by default) at joint angles
+    `q_rad`, from the lengths alone: x = sum_i L_i cos(q_1 + ... + q_i), y = sum_i L_i sin(...)."""
     angles = np.cumsum(q_rad)
     return np.array([lengths_m @ np.cos(angles), lengths_m @ np.sin(angles)])
+
+
+def planar_jacobian_from_lengths(q_rad, lengths_m=PLANAR3_LINK_LENGTHS_M) -> np.ndarray:
+    """J (2 x n) of a planar arm's tip from the lengths alone (independent of Drake): with
+    c_j = q_1 + ... + q_j, J_xi = -sum_{j >= i} L_j sin(c_j), J_yi = sum_{j >= i} L_j cos(c_j)."""
+    c = np.cumsum(q_rad)
+    L = np.asarray(lengths_m, dtype=float)
+    return np.array([[-(L[i:] @ np.sin(c[i:])) for i in range(len(L))], [L[i:] @ np.cos(c[i:]) for i in range(len(L))]])
