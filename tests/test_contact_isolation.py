@@ -18,7 +18,7 @@ import pytest
 from tactile_drake.base.paths import examples_dir
 from tactile_drake.core.scenario import ScenarioError
 from tactile_drake.runs.runner import run
-from tactile_drake.tasks.contact_isolation import false_alarms
+from tactile_drake.tasks.contact_isolation_scores import false_alarms
 from tactile_drake.tasks.contact_isolation_spec import PushSpec
 from tactile_drake.tasks.scenario_file import load_scenario, load_scenario_text
 from tactile_drake.world.pushers import Push, pusher_target_m, surface_entry_m

@@ -18,8 +18,8 @@ from pydrake.common.yaml import yaml_load_typed
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
-from tactile_drake.arms import arm_description, arm_names, register_arm
-from tactile_drake.arms.model_file import ArmModelSpec, model_file_description
+from tactile_drake.arms import arm_description, arm_names
+from tactile_drake.arms.model_file import ArmModelSpec
 from tactile_drake.hardware.sensor_faults import FAULT_KINDS
 from tactile_drake.world.object_spec import CustomMaterial, ObjectSpec, resolve_material
 
@@ -326,56 +326,12 @@ def load_typed(raw: dict, schema, source: str, defaults=None):
         raise ScenarioError(f"{source}: {str(e).splitlines()[0]}") from None
 
 
-def register_model_file_arm(name, raw_model: dict, source: str) -> None:
-    """Registers the arm a scenario's `arm_model:` section describes under the scenario's `arm:`
-    name, its relative paths from the scenario file's folder (the working folder for a scenario
-    given as text); ScenarioError naming the key. Its model file is parsed here, so that a joint
-    or a body it does not have is refused before the run."""
-    from pydrake.multibody.plant import MultibodyPlant
-
-    from tactile_drake.arms.parse import arm_model_plant
-    from tactile_drake.base.paths import make_parser
-
-    if not isinstance(name, str) or not name:
-        raise ScenarioError("arm: name the arm that arm_model describes")
-    check_schema(raw_model, ArmModelSpec, "arm_model")
-    spec = load_typed(raw_model, ArmModelSpec, f"{source}: arm_model")
-    base_dir = Path(source).resolve().parent if Path(source).is_file() else Path.cwd()
-    try:
-        description = model_file_description(name, spec, base_dir)
-        register_arm(description)
-    except ValueError as e:
-        key = "arm" if "built-in" in str(e) else "arm_model." + str(e).split(":", 1)[0]
-        raise ScenarioError(f"{key}: {str(e).split(': ', 1)[-1]}") from None
-    plant = MultibodyPlant(0.0)
-    packages = description.package_map() if description.package_map is not None else None
-    try:
-        (instance,) = make_parser(plant, packages).AddModels(url=description.model_url)
-    except Exception as e:  # the parser's own message names the file and the element
-        raise ScenarioError(f"arm_model.model: Drake cannot parse it: {str(e).splitlines()[0]}") from None
-    bodies = {plant.get_body(b).name() for b in plant.GetBodyIndices(instance)}
-    joints = {plant.get_joint(j).name() for j in plant.GetJointIndices(instance)}
-    for key, names, have in (("joints", spec.joints, joints), ("welded_joints", spec.welded_joints, joints), ("contact_links", spec.contact_links, bodies)):
-        missing = [n for n in names if n not in have]
-        if missing:
-            raise ScenarioError(f"arm_model.{key}: {', '.join(missing)} not in the model (it has {', '.join(sorted(have))})")
-    if not plant.HasFrameNamed(spec.base_frame, instance):
-        raise ScenarioError(f"arm_model.base_frame: no frame {spec.base_frame!r} in the model")
-    try:
-        arm_model_plant(name)
-    except Exception as e:
-        raise ScenarioError(f"arm_model: Drake cannot build the arm: {str(e).splitlines()[0]}") from None
-    if not spec.contact_links:
-        register_arm(dataclasses.replace(description, contact_links=tuple(plant.GetJointByName(j, instance).child_body().name() for j in spec.joints)))
-
-
 def load_common(raw: dict, source: str = "scenario") -> Scenario:
     """The common part of a scenario from its raw mapping (without the task's section), the
-    arm's plant defaults under what `plant_config` gives; checked (`validate_common`)."""
+    arm's plant defaults under what `plant_config` gives; checked (`validate_common`). An
+    `arm_model:` arm is registered before (`tasks.scenario_file.register_model_file_arm`)."""
     check_schema(raw, Scenario, "")
     arm = raw.get("arm", Scenario.arm)
-    if raw.get("arm_model") is not None:
-        register_model_file_arm(arm, raw["arm_model"], source)
     check_arm_name(arm)
     defaults = Scenario(arm=arm, plant_config=arm_description(arm).default_plant_config())
     return validate_common(load_typed(raw, Scenario, source, defaults))

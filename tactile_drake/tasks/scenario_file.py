@@ -1,6 +1,7 @@
-"""A scenario file read whole: the common part (`core/scenario.py`) and the section of its task,
-typed by the task's own spec type (`Task.spec_type`, the `<task>_spec.py` modules) and checked by
-the task (`Task.check_spec`).
+"""A scenario file read whole: its own arm where it describes one (`arm_model:`, registered
+first: `register_model_file_arm`), the common part (`core/scenario.py`) and the section of its
+task, typed by the task's own spec type (`Task.spec_type`, the `<task>_spec.py` modules) and
+checked by the task (`Task.check_spec`).
 
 A scenario holds the section of its own task only: another task's section is a one-line error
 that names both tasks. So is a file in the old form, which named the plant's step `time_step_s`
@@ -8,7 +9,15 @@ at the top level and the planar wall's contact in its task's section; the error 
 key has moved.
 """
 
-from tactile_drake.arms import arm_description
+import dataclasses
+from pathlib import Path
+
+from pydrake.multibody.plant import MultibodyPlant
+
+from tactile_drake.arms import arm_description, register_arm
+from tactile_drake.arms.model_file import ArmModelSpec, model_file_description
+from tactile_drake.arms.parse import arm_model_plant
+from tactile_drake.base.paths import make_parser
 from tactile_drake.core.scenario import (
     Scenario,
     ScenarioError,
@@ -38,6 +47,44 @@ def _check_old_form(raw: dict, section: str) -> None:
             raise ScenarioError(f"{section}.{key}: {where}")
 
 
+def register_model_file_arm(name, raw_model: dict, source: str) -> None:
+    """Registers the arm a scenario's `arm_model:` section describes under the scenario's `arm:`
+    name, its relative paths from the scenario file's folder (the working folder for a scenario
+    given as text); ScenarioError naming the key. Its model file is parsed here, so that a joint
+    or a body it does not have is refused before the run."""
+    if not isinstance(name, str) or not name:
+        raise ScenarioError("arm: name the arm that arm_model describes")
+    check_schema(raw_model, ArmModelSpec, "arm_model")
+    spec = load_typed(raw_model, ArmModelSpec, f"{source}: arm_model")
+    base_dir = Path(source).resolve().parent if Path(source).is_file() else Path.cwd()
+    try:
+        description = model_file_description(name, spec, base_dir)
+        register_arm(description)
+    except ValueError as e:
+        key = "arm" if "built-in" in str(e) else "arm_model." + str(e).split(":", 1)[0]
+        raise ScenarioError(f"{key}: {str(e).split(': ', 1)[-1]}") from None
+    plant = MultibodyPlant(0.0)
+    packages = description.package_map() if description.package_map is not None else None
+    try:
+        (instance,) = make_parser(plant, packages).AddModels(url=description.model_url)
+    except Exception as e:  # the parser's own message names the file and the element
+        raise ScenarioError(f"arm_model.model: Drake cannot parse it: {str(e).splitlines()[0]}") from None
+    bodies = {plant.get_body(b).name() for b in plant.GetBodyIndices(instance)}
+    joints = {plant.get_joint(j).name() for j in plant.GetJointIndices(instance)}
+    for key, names, have in (("joints", spec.joints, joints), ("welded_joints", spec.welded_joints, joints), ("contact_links", spec.contact_links, bodies)):
+        missing = [n for n in names if n not in have]
+        if missing:
+            raise ScenarioError(f"arm_model.{key}: {', '.join(missing)} not in the model (it has {', '.join(sorted(have))})")
+    if not plant.HasFrameNamed(spec.base_frame, instance):
+        raise ScenarioError(f"arm_model.base_frame: no frame {spec.base_frame!r} in the model")
+    try:
+        arm_model_plant(name)
+    except Exception as e:
+        raise ScenarioError(f"arm_model: Drake cannot build the arm: {str(e).splitlines()[0]}") from None
+    if not spec.contact_links:
+        register_arm(dataclasses.replace(description, contact_links=tuple(plant.GetJointByName(j, instance).child_body().name() for j in spec.joints)))
+
+
 def _task_of(raw: dict):
     name = raw.get("task", Scenario.task)
     if name not in TASK_NAMES:
@@ -58,6 +105,8 @@ def load_scenario_text(text: str, source: str = "scenario") -> Scenario:
             )
     section = raw.pop(own.section, None) or {}
     check_schema(section, own.spec_type, own.section)
+    if raw.get("arm_model") is not None:
+        register_model_file_arm(raw.get("arm", Scenario.arm), raw["arm_model"], source)
     scenario = load_common(raw, source)
     if not runs_on(own, scenario):
         raise ScenarioError(f"arm: the {own.name} task runs on {arms_phrase(own)}, not {scenario.arm}")
