@@ -53,6 +53,9 @@ from tactile_drake.world.wall_contact import (
 
 SCENARIO = examples_dir() / "scenarios" / "extended_impedance_wall.yaml"
 K_E = 2.0e5
+# The IDIC run (a session fixture, one per worker) is read by most tests here: keep them on one
+# worker, so that it is run once (45 s).
+pytestmark = pytest.mark.xdist_group("extended_impedance_3link")
 
 
 def with_spec(scenario, **changes):

@@ -51,6 +51,6 @@ PANDA = ArmDescription(
     welded_joints=("panda_finger_joint1", "panda_finger_joint2"),
     joint_torque_limits_nm=PANDA_TORQUE_LIMITS_NM,
     # The primitives of non-adjacent links overlap in folded poses (the package's SRDF disables
-    # those pairs for its planners): the arm does not touch itself here.
+    # 35 such pairs for its planners): the arm does not touch itself here.
     self_collisions=False,
 )
