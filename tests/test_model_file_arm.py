@@ -77,3 +77,10 @@ def test_a_model_file_given_by_its_path_relative_to_the_scenario(tmp_path):
 def test_what_cannot_be_an_arm_is_refused_naming_the_key(name, changes, message):
     with pytest.raises(ScenarioError, match=message):
         load_scenario_text(my_arm(name=name, **changes))
+
+
+def test_a_refused_arm_is_not_left_in_the_registry():
+    with pytest.raises(ScenarioError, match="arm_model.joints"):
+        load_scenario_text(my_arm(name="half_panda", joints=["panda_joint1", "elbow"], joint_torque_limits_nm=[87.0, 87.0]))
+    with pytest.raises(ValueError, match="unknown arm 'half_panda'"):
+        arm_description("half_panda")

@@ -29,6 +29,13 @@ def register_arm(description: ArmDescription) -> None:
     ARMS[description.name] = description
 
 
+def unregister_arm(name: str) -> None:
+    """Takes a registered (not built-in) arm out of the registry; nothing for an unknown name."""
+    if name in BUILT_IN_ARMS:
+        raise ValueError(f"{name!r} is a built-in arm")
+    ARMS.pop(name, None)
+
+
 def arm_description(name: str) -> ArmDescription:
     """The description of the arm `name`; ValueError naming the known arms otherwise."""
     try:

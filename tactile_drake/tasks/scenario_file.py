@@ -14,7 +14,7 @@ from pathlib import Path
 
 from pydrake.multibody.plant import MultibodyPlant
 
-from tactile_drake.arms import arm_description, register_arm
+from tactile_drake.arms import BUILT_IN_ARMS, arm_description, register_arm, unregister_arm
 from tactile_drake.arms.model_file import ArmModelSpec, model_file_description
 from tactile_drake.arms.parse import arm_model_plant
 from tactile_drake.base.paths import make_parser
@@ -51,18 +51,20 @@ def register_model_file_arm(name, raw_model: dict, source: str) -> None:
     """Registers the arm a scenario's `arm_model:` section describes under the scenario's `arm:`
     name, its relative paths from the scenario file's folder (the working folder for a scenario
     given as text); ScenarioError naming the key. Its model file is parsed here, so that a joint
-    or a body it does not have is refused before the run."""
+    or a body it does not have is refused before the run, and only an arm that passes every check
+    is registered."""
     if not isinstance(name, str) or not name:
         raise ScenarioError("arm: name the arm that arm_model describes")
     check_schema(raw_model, ArmModelSpec, "arm_model")
     spec = load_typed(raw_model, ArmModelSpec, f"{source}: arm_model")
     base_dir = Path(source).resolve().parent if Path(source).is_file() else Path.cwd()
+    if name in BUILT_IN_ARMS:
+        raise ScenarioError(f"arm: {name!r} is a built-in arm; name the arm that arm_model describes another way")
     try:
         description = model_file_description(name, spec, base_dir)
-        register_arm(description)
     except ValueError as e:
-        key = "arm" if "built-in" in str(e) else "arm_model." + str(e).split(":", 1)[0]
-        raise ScenarioError(f"{key}: {str(e).split(': ', 1)[-1]}") from None
+        key, message = str(e).split(": ", 1)
+        raise ScenarioError(f"arm_model.{key}: {message}") from None
     plant = MultibodyPlant(0.0)
     packages = description.package_map() if description.package_map is not None else None
     try:
@@ -77,12 +79,14 @@ def register_model_file_arm(name, raw_model: dict, source: str) -> None:
             raise ScenarioError(f"arm_model.{key}: {', '.join(missing)} not in the model (it has {', '.join(sorted(have))})")
     if not plant.HasFrameNamed(spec.base_frame, instance):
         raise ScenarioError(f"arm_model.base_frame: no frame {spec.base_frame!r} in the model")
+    if not spec.contact_links:
+        description = dataclasses.replace(description, contact_links=tuple(plant.GetJointByName(j, instance).child_body().name() for j in spec.joints))
+    register_arm(description)
     try:
         arm_model_plant(name)
     except Exception as e:
+        unregister_arm(name)  # what cannot be built is not left in the registry
         raise ScenarioError(f"arm_model: Drake cannot build the arm: {str(e).splitlines()[0]}") from None
-    if not spec.contact_links:
-        register_arm(dataclasses.replace(description, contact_links=tuple(plant.GetJointByName(j, instance).child_body().name() for j in spec.joints)))
 
 
 def _task_of(raw: dict):
