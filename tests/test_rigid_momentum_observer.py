@@ -13,23 +13,20 @@ noise alone flags the free arm.
 
 import numpy as np
 import pytest
-from pydrake.common import RandomDistribution
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import AddMultibodyPlant, ExternallyAppliedSpatialForce
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOutput, MatrixGain, Multiplexer, RandomSource
+from pydrake.systems.primitives import LogVectorOutput
 
 from tactile_drake.arms import arm_description
 from tactile_drake.arms.panda import PANDA_TORQUE_LIMITS_NM
-from tactile_drake.arms.parse import add_arm, arm_model_plant, exclude_self_collisions
+from tactile_drake.arms.parse import add_arm, exclude_self_collisions
 from tactile_drake.arms.rigid import rigid_arm
 from tactile_drake.hardware.direct_drive_encoders import JointEncoders
 from tactile_drake.hardware.sensor_model import TorqueSensorModel
-from tactile_drake.hardware.torque_sensor import sensor_reading_system
 from tactile_drake.perception.rigid_arm_dynamics import RigidArmDynamics
 from tactile_drake.perception.rigid_momentum_observer import (
     RigidMomentumObserver,
@@ -39,6 +36,8 @@ from tactile_drake.perception.rigid_momentum_observer import (
     residual_noise_nm,
     touched_link,
 )
+from tactile_drake.tasks.contact_isolation import add_hold, add_joint_torque_sensors
+from tactile_drake.tasks.contact_isolation_spec import ContactIsolationSpec
 
 
 POSE_RAD = np.array([0.0, -0.4, 0.0, -2.0, 0.0, 1.7, 0.8])
@@ -132,27 +131,10 @@ def held_panda_with_push(link: str, p_B, force_W, dynamics: RigidArmDynamics, mo
     arm = rigid_arm(plant, instance)
     encoders = builder.AddSystem(JointEncoders(arm, ANGLE_RESOLUTION_RAD, VELOCITY_RESOLUTION_RAD_PER_S))
     builder.Connect(plant.get_state_output_port(), encoders.GetInputPort("plant_state"))
-    # The hold: tau = K_p (q_d - q) - K_d v + g_model(q), all of Drake's C++ systems.
-    estimated = builder.AddSystem(Multiplexer([7, 7]))
-    builder.Connect(encoders.GetOutputPort("joint_angles_rad"), estimated.get_input_port(0))
-    builder.Connect(encoders.GetOutputPort("joint_velocities_rad_per_s"), estimated.get_input_port(1))
-    model_plant, _ = arm_model_plant("panda")
-    gravity = builder.AddSystem(InverseDynamics(model_plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation))
-    pd = builder.AddSystem(MatrixGain(-np.hstack([np.diag(KP), np.diag(KD)])))
-    setpoint = builder.AddSystem(ConstantVectorSource(KP * POSE_RAD))
-    torque = builder.AddSystem(Adder(3, 7))
-    builder.Connect(estimated.get_output_port(), gravity.get_input_port_estimated_state())
-    builder.Connect(estimated.get_output_port(), pd.get_input_port())
-    for k, port in enumerate((gravity.get_output_port_generalized_force(), pd.get_output_port(), setpoint.get_output_port())):
-        builder.Connect(port, torque.get_input_port(k))
+    # The task's hold (a PD with the model file's gravity, C++) and joint-torque sensors.
+    torque = add_hold(builder, "panda", ContactIsolationSpec(stiffness_nm_per_rad=list(KP), damping_nm_s_per_rad=list(KD)), encoders, POSE_RAD)
     builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
-    # The joint-torque sensors read the torque the drives put through to the links.
-    reading_in = builder.AddSystem(Multiplexer([7, 7]))
-    noise = builder.AddSystem(RandomSource(RandomDistribution.kGaussian, 7, 0.001))
-    sensors = builder.AddSystem(sensor_reading_system(SENSORS))
-    builder.Connect(torque.get_output_port(), reading_in.get_input_port(0))
-    builder.Connect(noise.get_output_port(), reading_in.get_input_port(1))
-    builder.Connect(reading_in.get_output_port(), sensors.get_input_port())
+    sensors = add_joint_torque_sensors(builder, torque.get_output_port(), SENSORS, 0.001)
     observer = builder.AddSystem(RigidMomentumObserver(
         dynamics, SENSORS.noise_fraction * SENSORS.full_scale_nm, VELOCITY_RESOLUTION_RAD_PER_S / np.sqrt(12.0), model_error,
         sensor_bias_nm=SENSORS.nonlinearity_fraction * SENSORS.full_scale_nm,

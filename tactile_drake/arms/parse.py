@@ -11,6 +11,16 @@ from tactile_drake.arms import arm_description
 from tactile_drake.base.paths import make_parser
 
 
+def parse_model_file(plant: MultibodyPlant, description) -> object:
+    """The arm's model file parsed into `plant` as it is (its packages resolved, nothing welded,
+    added or renamed): the model instance. What `add_arm` builds on, and what a scenario's own
+    arm is checked against."""
+    packages = description.package_map() if description.package_map is not None else None
+    with _quiet_about_unsupported_urdf_tags():
+        (instance,) = make_parser(plant, packages).AddModels(url=description.model_url)
+    return instance
+
+
 def add_arm(plant: MultibodyPlant, name: str = "tsetserukou") -> object:
     """Parses the arm `name` into `plant` and welds its base to the world; its `welded_joints`
     become welds and, where its file declares none, its joints get actuators.
@@ -19,9 +29,7 @@ def add_arm(plant: MultibodyPlant, name: str = "tsetserukou") -> object:
     `Finalize()`.
     """
     description = arm_description(name)
-    packages = description.package_map() if description.package_map is not None else None
-    with _quiet_about_unsupported_urdf_tags():
-        (instance,) = make_parser(plant, packages).AddModels(url=description.model_url)
+    instance = parse_model_file(plant, description)
     if description.welded_joints:
         # A welded joint's coupler (a URDF mimic) must go first: Drake removes a joint only
         # from a plant without user-added constraints.

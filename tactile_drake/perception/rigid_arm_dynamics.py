@@ -29,6 +29,14 @@ def with_inertial_error(inertia: SpatialInertia, mass_error: float, com_error: f
     return SpatialInertia(mass, np.zeros(3), unit).Shift(-com)
 
 
+def per_joint_fractions(fractions, n: int, key: str) -> np.ndarray:
+    """Model-error fractions, one per joint (n), or none (empty: zeros); ValueError naming `key`
+    for another count."""
+    if len(fractions) not in (0, n):
+        raise ValueError(f"{key}: one fraction per joint ({n}), got {len(fractions)}")
+    return np.asarray(fractions, dtype=float) if len(fractions) else np.zeros(n)
+
+
 class RigidArmDynamics:
     """The model of the rigid arm `arm_name`.
 
@@ -48,19 +56,15 @@ class RigidArmDynamics:
         context = plant.CreateDefaultContext()
         joints = [plant.GetJointByName(name, instance) for name in description.joint_names]
         n = len(joints)
-        for key, errors in (("mass_error", mass_error), ("com_error", com_error)):
-            if len(errors) not in (0, n):
-                raise ValueError(f"{key}: one fraction per joint ({n}), got {len(errors)}")
-        mass_error = np.asarray(mass_error, dtype=float) if len(mass_error) else np.zeros(n)
-        com_error = np.asarray(com_error, dtype=float) if len(com_error) else np.zeros(n)
+        mass_error, com_error = per_joint_fractions(mass_error, n, "mass_error"), per_joint_fractions(com_error, n, "com_error")
         for joint, e_m, e_c in zip(joints, mass_error, com_error):
             body = joint.child_body()
             body.SetSpatialInertiaInBodyFrame(context, with_inertial_error(body.CalcSpatialInertiaInBodyFrame(context), e_m, e_c))
         self.num_joints = n
-        self.mass_error, self.com_error = mass_error, com_error
         self.link_bodies = tuple(joint.child_body().name() for joint in joints)
         self._model = pinocchio_model(plant, context, joints)
         self._data = self._model.createData()
+        self._link_frames = tuple(self._model.getFrameId(name) for name in self.link_bodies)
         # One model per link holding that link's body alone (every other body of the plant
         # weightless, the bodies welded to it too): g_l(q), what that link's error acts on.
         self._link_models = []
@@ -95,7 +99,7 @@ class RigidArmDynamics:
         in world-aligned axes (pinocchio's LOCAL_WORLD_ALIGNED)."""
         model, data = self._model, self._data
         q = np.asarray(q_rad, dtype=float)
-        frame = model.getFrameId(self.link_bodies[link])
+        frame = self._link_frames[link]
         pin.forwardKinematics(model, data, q)
         pin.updateFramePlacements(model, data)
         J = pin.computeFrameJacobian(model, data, q, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)

@@ -30,7 +30,7 @@ import numpy as np
 from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.perception.contact_detection import hysteresis_flags
 from tactile_drake.perception.momentum_observer import momentum_residual_step
-from tactile_drake.perception.rigid_arm_dynamics import RigidArmDynamics
+from tactile_drake.perception.rigid_arm_dynamics import RigidArmDynamics, per_joint_fractions
 
 # Standard deviations of white noise a joint's threshold sits above.
 THRESHOLD_SIGMAS = 6.0
@@ -111,8 +111,7 @@ class RigidMomentumObserver(DiscreteBlocksSystem):
         self._velocity_noise = velocity_noise_rad_per_s
         self._sensor_bias = np.broadcast_to(np.asarray(sensor_bias_nm, dtype=float), (n,)).copy()
         mass, com = model_error
-        self._mass_error = np.asarray(mass, dtype=float) if len(mass) else np.zeros(n)
-        self._com_error = np.asarray(com, dtype=float) if len(com) else np.zeros(n)
+        self._mass_error, self._com_error = per_joint_fractions(mass, n, "model_error (mass)"), per_joint_fractions(com, n, "model_error (com)")
         self._q_port = self.DeclareVectorInputPort("joint_angles_rad", n)
         self._v_port = self.DeclareVectorInputPort("joint_velocities_rad_per_s", n)
         self._torque_port = self.DeclareVectorInputPort("measured_torque_nm", n)

@@ -130,6 +130,21 @@ def add_hold(builder, arm_name: str, spec: ContactIsolationSpec, encoders, pose_
     return torque
 
 
+def add_joint_torque_sensors(builder, drive_torque_port, model: TorqueSensorModel, period_s: float):
+    """The joint-torque sensors, on the link side of each drive: they read the torque the drives
+    put through (`drive_torque_port`, N m) with the sensor model's non-linearity, noise (a
+    RandomSource sampled every `period_s`) and quantisation, in C++. Returns the reading's
+    system (its output port: the readings, N m)."""
+    n = len(model.full_scale_nm)
+    sensor_in = builder.AddNamedSystem("torque_sensor_input", Multiplexer([n, n]))
+    noise = builder.AddNamedSystem("torque_sensor_noise", RandomSource(RandomDistribution.kGaussian, n, period_s))
+    sensors = builder.AddNamedSystem("torque_sensors", sensor_reading_system(model))
+    builder.Connect(drive_torque_port, sensor_in.get_input_port(0))
+    builder.Connect(noise.get_output_port(), sensor_in.get_input_port(1))
+    builder.Connect(sensor_in.get_output_port(), sensors.get_input_port())
+    return sensors
+
+
 def add_pusher_drive(builder, plant, pusher):
     """The pusher's soft position loop along its slide (C++): u = K (x_d - x) - D x' + m g_slide."""
     K, D, mass = pusher_gains()
@@ -167,20 +182,14 @@ def build_contact_isolation(scenario: Scenario, meshcat=None) -> Station:
     plant.Finalize()
     plant.SetDefaultPositions(instance, pose)
     arm = rigid_arm(plant, instance)
-    n, period = arm.num_joints, scenario.sensor.period_s
+    period = scenario.sensor.period_s
 
     encoders = builder.AddNamedSystem("encoders", JointEncoders(arm, spec.angle_resolution_rad, spec.velocity_resolution_rad_per_s))
     builder.Connect(plant.get_state_output_port(), encoders.GetInputPort("plant_state"))
     torque = add_hold(builder, scenario.arm, spec, encoders, pose)
     builder.Connect(torque.get_output_port(), plant.get_actuation_input_port(instance))
-    # The joint-torque sensors, on the link side: they read the torque the drives put through.
     sensors_model = torque_sensor_model(scenario, arm)
-    sensor_in = builder.AddNamedSystem("torque_sensor_input", Multiplexer([n, n]))
-    noise = builder.AddNamedSystem("torque_sensor_noise", RandomSource(RandomDistribution.kGaussian, n, period))
-    sensors = builder.AddNamedSystem("torque_sensors", sensor_reading_system(sensors_model))
-    builder.Connect(torque.get_output_port(), sensor_in.get_input_port(0))
-    builder.Connect(noise.get_output_port(), sensor_in.get_input_port(1))
-    builder.Connect(sensor_in.get_output_port(), sensors.get_input_port())
+    sensors = add_joint_torque_sensors(builder, torque.get_output_port(), sensors_model, period)
 
     model_error = (spec.model_mass_error, spec.model_com_error)
     dynamics = RigidArmDynamics(scenario.arm, *model_error)

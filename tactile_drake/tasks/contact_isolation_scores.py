@@ -88,8 +88,7 @@ def point_figures(station: Station, log: dict, held) -> dict:
     row = log["isolation"][i]
     truth_W = log["contact_truth"][i, TRUTH["centre_of_pressure_W"]]
     link = int(row[ISOLATION["link"]])
-    dynamics = RigidArmDynamics(station.arm.name)
-    points, normals, jacobians_T = point_jacobians_T(dynamics, log["joint_angles_rad"][i], link, *surfaces_of(station.arm.name)[link])
+    points, normals, jacobians_T = point_jacobians_T(kinematics_of(station.arm.name), log["joint_angles_rad"][i], link, *surfaces_of(station.arm.name)[link])
     weights = log["threshold_nm"][i, : link + 1] / THRESHOLD_SIGMAS
     found = isolate(points, normals, jacobians_T, log["external_torque_nm"][i, : link + 1], weights)
     return {
@@ -104,6 +103,17 @@ def point_figures(station: Station, log: dict, held) -> dict:
         "force_estimated_W_n": row[ISOLATION["force_W_n"]].tolist(),
         "force_true_W_n": log["contact_truth"][i, TRUTH["force_W"]].tolist(),  # the world's on the arm, as the estimate
     }
+
+
+@functools.lru_cache(maxsize=4)
+def _kinematics_of(description) -> RigidArmDynamics:
+    return RigidArmDynamics(description.name)
+
+
+def kinematics_of(arm_name: str) -> RigidArmDynamics:
+    """The arm's model as the scores' second search uses it, built once per arm: its kinematics
+    (the point Jacobians), which no mass error changes, are the isolator's."""
+    return _kinematics_of(arm_description(arm_name))
 
 
 @functools.lru_cache(maxsize=4)

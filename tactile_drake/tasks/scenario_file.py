@@ -16,8 +16,7 @@ from pydrake.multibody.plant import MultibodyPlant
 
 from tactile_drake.arms import BUILT_IN_ARMS, arm_description, register_arm, unregister_arm
 from tactile_drake.arms.model_file import ArmModelSpec, model_file_description
-from tactile_drake.arms.parse import arm_model_plant
-from tactile_drake.base.paths import make_parser
+from tactile_drake.arms.parse import arm_model_plant, parse_model_file
 from tactile_drake.core.scenario import (
     Scenario,
     ScenarioError,
@@ -66,9 +65,8 @@ def register_model_file_arm(name, raw_model: dict, source: str) -> None:
         key, message = str(e).split(": ", 1)
         raise ScenarioError(f"arm_model.{key}: {message}") from None
     plant = MultibodyPlant(0.0)
-    packages = description.package_map() if description.package_map is not None else None
     try:
-        (instance,) = make_parser(plant, packages).AddModels(url=description.model_url)
+        instance = parse_model_file(plant, description)
     except Exception as e:  # the parser's own message names the file and the element
         raise ScenarioError(f"arm_model.model: Drake cannot parse it: {str(e).splitlines()[0]}") from None
     bodies = {plant.get_body(b).name() for b in plant.GetBodyIndices(instance)}

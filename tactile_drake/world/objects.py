@@ -63,20 +63,27 @@ def object_pose(spec: ObjectSpec) -> RigidTransform:
     return RigidTransform(RollPitchYaw(np.radians(spec.rpy_deg)), np.asarray(spec.position_m))
 
 
+def compliant_properties(material: Material, shape: str, size_m, resolution_m: float):
+    """The proximity properties of a compliant-hydroelastic `shape` of `material`: its modulus
+    (the material's, or its calibrated pressure gradient over the shape's depth, so that its
+    stiffness is the material's whatever the size), its mesh's resolution hint, its dissipation
+    and friction. Returns (ProximityProperties, the modulus in Pa)."""
+    modulus = material.hydroelastic_modulus_pa or calibrated_pressure_gradient(material.stiffness_n_per_m) * shape_depth_m(shape, size_m)
+    props = ProximityProperties()
+    AddCompliantHydroelasticProperties(resolution_m, modulus, props)
+    mu = material.friction_coefficient
+    AddContactMaterial(material.hunt_crossley_dissipation_s_per_m, None, CoulombFriction(mu, mu), props)
+    props.AddProperty("material", "relaxation_time", material.relaxation_time_s)
+    return props, modulus
+
+
 def add_object(plant: MultibodyPlant, spec: ObjectSpec, resolution_scale: float = 1.0) -> PlacedObject:
     """Registers `spec` as compliant-hydroelastic collision and visual geometry on the world, its
     mesh resolution hint `mesh_resolution_m` times `resolution_scale`."""
     material = resolve_material(spec.material)
     shape = "box" if spec.shape == "table" else spec.shape
-    modulus = material.hydroelastic_modulus_pa or calibrated_pressure_gradient(material.stiffness_n_per_m) * shape_depth_m(shape, spec.size_m)
     resolution_m = mesh_resolution_m(shape, spec.size_m, material.stiffness_n_per_m) * resolution_scale
-    props = ProximityProperties()
-    AddCompliantHydroelasticProperties(resolution_m, modulus, props)
-    mu = material.friction_coefficient
-    AddContactMaterial(
-        material.hunt_crossley_dissipation_s_per_m, None, CoulombFriction(mu, mu), props
-    )
-    props.AddProperty("material", "relaxation_time", material.relaxation_time_s)
+    props, modulus = compliant_properties(material, shape, spec.size_m, resolution_m)
     X_WO = object_pose(spec)
     geometry = make_shape(shape, spec.size_m)
     geometry_id = plant.RegisterCollisionGeometry(

@@ -13,13 +13,13 @@ arm's perception never reads it (the pushers' states are not sensors).
 import dataclasses
 
 import numpy as np
-from pydrake.geometry import AddCompliantHydroelasticProperties, AddContactMaterial, ProximityProperties, Sphere
+from pydrake.geometry import Sphere
 from pydrake.math import RigidTransform
-from pydrake.multibody.plant import CoulombFriction
 from pydrake.multibody.tree import FixedOffsetFrame, PrismaticJoint, SpatialInertia, UnitInertia
 from pydrake.trajectories import PiecewisePolynomial
 
-from tactile_drake.world.materials import calibrated_pressure_gradient, material_by_name
+from tactile_drake.world.materials import material_by_name
+from tactile_drake.world.objects import compliant_properties
 
 PUSHER_MASS_KG = 0.05
 PUSHER_STIFFNESS_N_PER_M = 500.0  # the position loop's spring: 10 N 2 cm past the surface
@@ -87,12 +87,7 @@ def add_pusher(plant, push: Push, entry_W, resolution_hint_m: float) -> PlacedPu
     joint = plant.AddJoint(PrismaticJoint(f"{push.name}_slide", frame, body.body_frame(), direction))
     plant.AddJointActuator(f"{push.name}_drive", joint)
     material = material_by_name(push.material)
-    props = ProximityProperties()
-    # The material's pressure gradient over the sphere's depth (its radius), as for any object.
-    modulus = material.hydroelastic_modulus_pa or calibrated_pressure_gradient(material.stiffness_n_per_m) * push.radius_m
-    AddCompliantHydroelasticProperties(resolution_hint_m, modulus, props)
-    AddContactMaterial(material.hunt_crossley_dissipation_s_per_m, None, CoulombFriction(material.friction_coefficient, material.friction_coefficient), props)
-    props.AddProperty("material", "relaxation_time", material.relaxation_time_s)
+    props, _ = compliant_properties(material, "sphere", [push.radius_m], resolution_hint_m)  # as any object's
     plant.RegisterCollisionGeometry(body, RigidTransform(), Sphere(push.radius_m), f"{push.name}_sphere", props)
     plant.RegisterVisualGeometry(body, RigidTransform(), Sphere(push.radius_m), f"{push.name}_visual", np.asarray(material.rgba))
     return PlacedPusher(push, instance, joint, park, body.index())
