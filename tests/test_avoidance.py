@@ -216,6 +216,27 @@ def test_first_contact_on_the_upper_arm_blocks_the_target(material, out_dir):
     assert summary["final_contact_force_n"] <= summary["contact_force_setpoint_n"] + 1.0
 
 
+def test_an_outline_that_leads_away_from_the_target_blocks_it(out_dir):
+    """A wooden post between the forearm and a target on its far side (avoid_post.yaml). The
+    forearm meets the post's top corner, is probed and follows the post the way the target's rate
+    leaves it, which turns the arm up and off the post, away from the target. Once the desired
+    angles have come 20 degrees further from the target than the nearest they came, the tracker
+    holds there: blocked by the outline, not a fault, and holding at no more than the set force
+    and 1 N. Measured: led away at 19.4 s, holding 1.6 N (at most 3.1 N, the probe's rise)."""
+    scenario = load_scenario(SCENARIOS / "avoid_post.yaml")
+    summary = run(scenario, f"{out_dir}/post", progress=False, plots=False).summary
+    assert summary["contact_link"] == "forearm"  # the truth: the forearm met the post
+    assert summary["stages_reached"] == ["free", "back_off", "probe", "follow", "led_away"]
+    assert summary["status"] == "blocked" and summary["target_blocked_by"] == "contour_leads_away"
+    assert summary["fault_detected"] is None and not summary["target_reached"]
+    assert summary["avoidance_success"] is True
+    assert summary["max_contact_force_n"] <= 10.0
+    assert 0.5 * summary["contact_force_setpoint_n"] <= summary["final_contact_force_n"] <= summary["contact_force_setpoint_n"] + 1.0
+    # what it measured on the way holds against the truth: the post's corner, its stiffness
+    assert summary["contact_points_error_max_m"] <= 0.005
+    assert summary["stiffness_estimate_n_per_m"] == pytest.approx(summary["stiffness_true_n_per_m"], rel=0.10)
+
+
 def test_a_long_reach_in_free_space_raises_no_phantom_contact(tmp_path):
     """The example's reach (the shoulder 55 to 10 degrees, the elbow 0 to 100) with the log far
     out of the way, for the first 12 s: no contact, so the tracker stays free. The shoulder's
