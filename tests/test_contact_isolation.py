@@ -126,3 +126,19 @@ def test_the_observer_never_flags_the_free_arm(isolation_run):
     assert free.sum() > 500
     assert not log["contact_flags"][free].any()
     assert np.all(np.abs(log["external_torque_nm"][free]) < log["threshold_nm"][free])
+
+
+@pytest.mark.full
+def test_free_motion_at_up_to_one_radian_a_second_raises_no_flag(tmp_path):
+    """The Panda swinging freely for 30 s (panda_free_motion.yaml: every joint 10-20 degrees about
+    the hold pose, at up to 1 rad/s), its observer's model 5 % off: no flag, and every residual
+    under its threshold, which allows for the model's error of the whole inverse dynamics in
+    motion. Measured: the joints at up to 0.44-1.0 rad/s, the residual at most 0.06-0.30 of its
+    threshold (joint 7 the most), no flag; under a minute of wall time."""
+    result = run(load_scenario(examples_dir() / "scenarios" / "panda_free_motion.yaml"), tmp_path, progress=False, plots=False)
+    s = result.summary
+    assert s["status"] == "ok" and s["max_contact_force_n"] == 0.0
+    assert s["max_joint_speed_rad_per_s"] >= 0.9  # the motion is what it says
+    assert not s["contact_detected"] and s["false_alarm_times_s"] == [] and s["contact_isolation_success"]
+    log = result.log
+    assert np.all(np.abs(log["external_torque_nm"]) < log["threshold_nm"])

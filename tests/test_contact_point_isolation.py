@@ -11,7 +11,7 @@ from pydrake.multibody.tree import JacobianWrtVariable
 
 from tactile_drake.arms.parse import arm_model_plant
 from tactile_drake.perception.contact_point_isolation import cone_edges, fit_force_in_cone, isolate, unconstrained_residuals
-from tactile_drake.perception.contact_point_isolator import point_jacobians_T
+from tactile_drake.perception.contact_point_isolator import point_jacobians_T, refine_point
 from tactile_drake.perception.link_surface import cylinder_points, link_surfaces, primitive_signed_distance, sphere_points
 from tactile_drake.perception.rigid_arm_dynamics import RigidArmDynamics
 
@@ -109,3 +109,24 @@ def test_the_unconstrained_bound_is_below_the_cones_residual(panda):
     bounds = unconstrained_residuals(jacobians_T, torque, weights)
     for i in range(0, len(points), 97):
         assert bounds[i] <= fit_force_in_cone(jacobians_T[i], torque, cone_edges(normals[i], 0.5), weights)[1] + 1e-9
+
+
+
+def test_a_point_between_the_coarse_samples_is_refined_on_the_fine_ones(panda):
+    """A contact on link 7 at a sample of the 2.5 mm surface: the 1 cm search's best sample lies
+    a few millimetres off it; the refinement around that sample finds it."""
+    dynamics, surfaces = panda
+    fine = link_surfaces("panda", 0.0025)
+    points, normals, jacobians_T = point_jacobians_T(dynamics, POSE_RAD, 6, *fine[6])
+    coarse_points, coarse_normals, coarse_J = point_jacobians_T(dynamics, POSE_RAD, 6, *surfaces[6])
+    # the fine sample furthest from any coarse one, among the first 4000
+    gaps = np.array([np.min(np.linalg.norm(coarse_points - p, axis=1)) for p in points[:4000]])
+    index = int(np.argmax(gaps))
+    force = -15.0 * normals[index]
+    torque = jacobians_T[index] @ force
+    coarse = isolate(coarse_points, coarse_normals, coarse_J, torque, np.full(7, 0.01))
+    assert not coarse.ambiguous and np.linalg.norm(coarse.point_W - points[index]) > 0.003
+    point, normal, found_force, residual = refine_point(dynamics, POSE_RAD, 6, *fine[6], coarse.point_W, torque, np.full(7, 0.01), 0.5, 0.015)
+    assert np.linalg.norm(point - points[index]) < 1e-9 and residual <= coarse.residual
+    np.testing.assert_allclose(found_force, force, atol=0.05)
+    assert refine_point(dynamics, POSE_RAD, 6, *fine[6], coarse.point_W + 1.0, torque, np.full(7, 0.01), 0.5, 0.015) is None

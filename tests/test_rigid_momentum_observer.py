@@ -7,8 +7,8 @@ Tolerances: before the push, no flag; 0.3 s after it (7.5 time constants of K = 
 residual within each joint's threshold of J^T F (the plant's Jacobian at the push point, the
 truth); the flag within 30 ms; the touched link the pushed one. With the model's links off by
 10 % (masses) and 5 % (centres of mass), the threshold that allows for that error raises no flag
-before the push, names a link no further out than the pushed one, and the threshold from the
-noise alone flags the free arm.
+before the push, the held arm's tared detector names the pushed link where that threshold alone
+would name one nearer the base, and the threshold from the noise alone flags the free arm.
 """
 
 import numpy as np
@@ -29,11 +29,17 @@ from tactile_drake.hardware.direct_drive_encoders import JointEncoders
 from tactile_drake.hardware.sensor_model import TorqueSensorModel
 from tactile_drake.perception.rigid_arm_dynamics import RigidArmDynamics
 from tactile_drake.perception.rigid_momentum_observer import (
+    REST_TIME_S,
     RigidMomentumObserver,
     detection_threshold_nm,
+    lagged_model_bound_nm,
     model_error_bound_nm,
     momentum_noise_nm_s,
     residual_noise_nm,
+    rest_time_s,
+    tare_step,
+    tared_noise_nm,
+    tared_threshold_nm,
     touched_link,
 )
 from tactile_drake.tasks.contact_isolation import add_hold, add_joint_torque_sensors
@@ -101,6 +107,41 @@ def test_the_models_error_is_the_stated_one():
     assert np.all(np.abs(both - g) <= bound + 1e-12) and np.abs(both - g).max() > np.abs(heavier - g).max()
 
 
+def test_the_tared_detectors_noise_and_threshold_by_hand():
+    # K = 25 1/s, tau = 0.2 s: sigma of r - tare = sigma_r sqrt(25 / (5 + 25))
+    assert tared_noise_nm([0.01, 0.02], 25.0, 0.2) == pytest.approx(np.array([0.01, 0.02]) * np.sqrt(25.0 / 30.0))
+    G = np.array([[0.0, 2.0], [0.0, 1.0]])  # link 1 holds 2 N m at joint 2, link 2 1 N m
+    same = tared_threshold_nm([0.01, 0.01], G, G, [0.05, 0.05], [0.0, 0.0], [0.02, 0.02], 25.0)
+    assert same == pytest.approx(6 * 0.01 * np.sqrt(25.0 / 30.0) + 0.02)  # no change since the tare: no model term
+    moved = tared_threshold_nm([0.01, 0.01], G, G - np.array([[0.0, 0.4], [0.0, 0.0]]), [0.05, 0.05], [0.0, 0.0], [0.02, 0.02], 25.0)
+    assert moved - same == pytest.approx([0.0, 0.05 * 0.4])  # link 1's weight torque changed by 0.4 N m
+
+
+def test_the_tare_follows_the_residual_while_no_contact_and_holds_under_one():
+    tare, G = np.zeros(2), np.zeros((2, 2))
+    tare, G = tare_step(tare, G, np.array([1.0, -1.0]), np.ones((2, 2)), False, 0.25)
+    assert tare == pytest.approx([0.25, -0.25]) and G == pytest.approx(np.full((2, 2), 0.25))
+    held = tare_step(tare, G, np.array([9.0, 9.0]), np.zeros((2, 2)), True, 0.25)
+    assert held[0] == pytest.approx([0.25, -0.25]) and held[1] == pytest.approx(G)
+    assert rest_time_s(0.5, [0.01, -0.02], 0.001) == pytest.approx(0.501) and rest_time_s(0.5, [0.01, 0.2], 0.001) == 0.0
+
+
+def test_the_model_bound_in_motion_is_each_links_share_of_the_inverse_dynamics_through_the_lag():
+    import pinocchio as pin
+
+    dynamics = RigidArmDynamics("panda")
+    q, v, a = POSE_RAD, np.linspace(-1.0, 1.0, 7), np.linspace(2.0, -2.0, 7)
+    by_link = dynamics.inverse_dynamics_by_link_nm(q, v, a)
+    assert np.allclose(dynamics.inverse_dynamics_by_link_nm(q, np.zeros(7), np.zeros(7)), dynamics.gravity_by_link_nm(q))  # at rest: the weights
+    # link 4's mass 10 % heavier (its centre of mass kept): the arm's M a + C v + g grows by 10 % of link 4's share
+    heavier = RigidArmDynamics("panda", [0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0])
+    whole = pin.rnea(dynamics.model, dynamics.model.createData(), q, v, a)
+    assert pin.rnea(heavier.model, heavier.model.createData(), q, v, a) - whole == pytest.approx(0.1 * by_link[3], abs=1e-9)
+    assert np.abs(by_link[3]).max() > 0.1
+    # through the residual's lag: b_k = (1 - K T) b_(k-1) + K T bound_k
+    assert lagged_model_bound_nm([1.0, 0.0], [0.0, 2.0], 25.0, 0.001) == pytest.approx([0.975, 0.05])
+
+
 # --- The observer in a small diagram ---------------------------------------------------------
 
 
@@ -134,14 +175,14 @@ def held_panda_with_push(link: str, p_B, force_W, dynamics: RigidArmDynamics, mo
     # The task's hold (a PD with the model file's gravity, C++) and joint-torque sensors.
     torque = add_hold(builder, "panda", ContactIsolationSpec(stiffness_nm_per_rad=list(KP), damping_nm_s_per_rad=list(KD)), encoders, POSE_RAD)
     builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
-    sensors = add_joint_torque_sensors(builder, torque.get_output_port(), SENSORS, 0.001)
+    sensors = add_joint_torque_sensors(builder, plant.get_net_actuation_output_port(instance), SENSORS, 0.001)
     observer = builder.AddSystem(RigidMomentumObserver(
         dynamics, SENSORS.noise_fraction * SENSORS.full_scale_nm, VELOCITY_RESOLUTION_RAD_PER_S / np.sqrt(12.0), model_error,
         sensor_bias_nm=SENSORS.nonlinearity_fraction * SENSORS.full_scale_nm,
     ))
     builder.Connect(encoders.GetOutputPort("joint_angles_rad"), observer.GetInputPort("joint_angles_rad"))
     builder.Connect(encoders.GetOutputPort("joint_velocities_rad_per_s"), observer.GetInputPort("joint_velocities_rad_per_s"))
-    builder.Connect(sensors.get_output_port(), observer.GetInputPort("measured_torque_nm"))
+    builder.Connect(sensors.GetOutputPort("measured_torque_nm"), observer.GetInputPort("measured_torque_nm"))
     body = plant.GetBodyByName(link, instance)
     push = builder.AddSystem(StepPush(body, p_B, force_W, PUSH_TIME_S))
     builder.Connect(push.get_output_port(), plant.get_applied_spatial_force_input_port())
@@ -180,10 +221,12 @@ def test_the_threshold_allows_for_the_models_stated_error():
     """The observer's model with masses off by +-10 % and centres of mass by +-5 % (alternating).
     Its residual on the free, held arm is off by up to 0.56 N m (joints 2 and 4). Its threshold,
     told that tolerance, rises to about 3 N m there (the bound adds each link's share at its
-    worst sign) and raises no flag before the push. The push's 3.65 N m at joint 2 is still seen;
-    its 1.2 N m at joint 4 is within what the model cannot tell from its own error, so the
-    observer names link 2, the most distal it is sure of: nearer the base than the pushed link 4,
-    never beyond it. Told no tolerance (noise alone), it flags the free arm."""
+    worst sign) and raises no flag before the push. The push's 3.65 N m at joint 2 is over it;
+    its 1.2 N m at joint 4 is within what the model cannot tell from its own error, so that
+    threshold alone would name link 2, nearer the base than the pushed link 4. But the arm has
+    rested since the start (REST_TIME_S before the push): the tared detector, which needs only
+    the error's change since its tare, sees joint 4 too and names link 4. Told no tolerance
+    (noise alone), the observer flags the free arm."""
     error = ([0.1, -0.1, 0.1, -0.1, 0.1, -0.1, 0.1], [0.05, -0.05, 0.05, -0.05, 0.05, -0.05, 0.05])
     dynamics = RigidArmDynamics("panda", *error)
     log, _ = held_panda_with_push("panda_link4", [0.08, 0.0, 0.0], [15.0, 0.0, 0.0], dynamics, model_error=error)
@@ -191,6 +234,10 @@ def test_the_threshold_allows_for_the_models_stated_error():
     before = (t > 0.1) & (t < PUSH_TIME_S)
     assert not log["contact"][before].any()
     assert 0.3 < np.abs(log["external_torque_nm"][before]).max() < np.abs(log["threshold_nm"][before]).max()
-    assert np.all(log["touched_link"][t >= PUSH_TIME_S + 0.3, 0] == 1)
+    assert PUSH_TIME_S >= REST_TIME_S + 0.1
+    pushed = t >= PUSH_TIME_S + 0.3
+    assert np.all(np.abs(log["external_torque_nm"][pushed, 3]) < log["threshold_nm"][pushed, 3])  # under the first threshold
+    assert np.all(np.abs(log["external_torque_nm"][pushed, 1]) > log["threshold_nm"][pushed, 1])
+    assert np.all(log["touched_link"][pushed, 0] == 3)
     log, _ = held_panda_with_push("panda_link4", [0.08, 0.0, 0.0], [15.0, 0.0, 0.0], dynamics, duration_s=0.6)
     assert log["contact"][log["time_s"] > 0.1].any()

@@ -132,7 +132,7 @@ def test_a_bad_run_is_named_with_its_fields():
         check_runs(expand(load_sweep_text(_sweep(grid={"duration_s": [1.0, -2.0]}))))
 
 
-@pytest.mark.parametrize("name, at_least, task", [("stiffness_accuracy", 50, "stiffness_probe"), ("avoidance_robustness", 40, "tactile_avoidance"), ("avoidance_table_top", 20, "tactile_avoidance"), ("avoidance_upper_arm", 20, "tactile_avoidance")])
+@pytest.mark.parametrize("name, at_least, task", [("stiffness_accuracy", 50, "stiffness_probe"), ("avoidance_robustness", 40, "tactile_avoidance"), ("avoidance_table_top", 20, "tactile_avoidance"), ("avoidance_upper_arm", 20, "tactile_avoidance"), ("panda_isolation", 100, "contact_isolation")])
 def test_the_example_sweeps_validate(name, at_least, task):
     runs = expand(load_sweep(SWEEPS / f"{name}.yaml"))
     scenarios = check_runs(runs)
@@ -147,8 +147,8 @@ def test_a_report_of_a_folder_that_is_no_sweep_ends_in_one_line(tmp_path, capsys
 
 
 def test_flatten_and_cells():
-    summary = {"a": 1.5, "b": None, "c": [1, 2, 3], "d": list(range(10)), "e": [[1, 2]], "f": {"g": True}}
-    assert flatten(summary, "summary") == {"summary.a": 1.5, "summary.c.0": 1, "summary.c.1": 2, "summary.c.2": 3, "summary.f.g": True}
+    summary = {"a": 1.5, "b": None, "c": [1, 2, 3], "d": list(range(10)), "e": [[1, 2]], "f": {"g": True}, "p": [{"x": 1}, {"x": 2, "y": None}], "m": [{"x": 1}, 2]}
+    assert flatten(summary, "summary") == {"summary.a": 1.5, "summary.c.0": 1, "summary.c.1": 2, "summary.c.2": 3, "summary.f.g": True, "summary.p.0.x": 1, "summary.p.1.x": 2}
     assert [format_cell(v) for v in (None, True, 3, 0.1, float("nan"), "wood")] == ["", "true", "3", "0.1", "nan", "wood"]
 
 

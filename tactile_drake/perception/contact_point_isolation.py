@@ -62,6 +62,7 @@ class Isolation:
     """One isolation's answer, in the world frame."""
 
     point_W: np.ndarray  # the best candidate (m)
+    normal_W: np.ndarray  # the link's outward normal there
     force_W: np.ndarray  # its fitted force on the arm (N)
     residual: float  # its weighted squared residual
     candidates_W: np.ndarray  # (M, 3) the candidate set
@@ -107,4 +108,4 @@ def isolate(points_W, normals_W, jacobians_T, torque, weights, mu: float = 0.5, 
     chosen = [i for i, (_, residual) in fitted.items() if residual <= best_residual + margin]
     candidates = points_W[chosen]
     spread = float(np.max(np.linalg.norm(candidates - points_W[best], axis=1)))
-    return Isolation(points_W[best], fitted[best][0], float(best_residual), candidates, spread, spread > ambiguity_spread_m)
+    return Isolation(points_W[best], normals_W[best], fitted[best][0], float(best_residual), candidates, spread, spread > ambiguity_spread_m)

@@ -106,6 +106,13 @@ class RigidArmDynamics:
         X = data.oMf[frame]
         return np.array(X.rotation), np.array(X.translation), np.vstack([J[3:], J[:3]])
 
+    def inverse_dynamics_by_link_nm(self, q_rad, v_rad_per_s, a_rad_per_s2) -> np.ndarray:
+        """(n links, n joints): row l is the torque that moves link l's body alone at `q_rad`,
+        `v_rad_per_s`, `a_rad_per_s2` against gravity (its share of M q'' + C v + g; the bodies
+        welded to it apart, as `gravity_by_link_nm`); at rest, `gravity_by_link_nm`."""
+        q, v, a = (np.asarray(x, dtype=float) for x in (q_rad, v_rad_per_s, a_rad_per_s2))
+        return np.array([pin.rnea(model, data, q, v, a) for model, data in self._link_models])
+
     def gravity_by_link_nm(self, q_rad) -> np.ndarray:
         """(n links, n joints): row l is the torque that holds the weight of link l's body alone at
         `q_rad` (the bodies welded to it apart: a hand on the last link keeps its own model); the

@@ -17,7 +17,23 @@ mass is off by e_m and whose centre of mass is off by e_c (from its body's origi
 off by at most ((1 + |e_m|)(1 + |e_c|) - 1) |g_l(q)|. A joint's threshold is 6 sigma_r (one false
 flag in about 10^9 samples of white noise) plus that bound, plus what the sensors may read off
 the load beyond their noise (their rated non-linearity). In motion the error's inertial part
-(Delta M q'' + Delta C v) adds to it: the bound is for a slow arm, and says so.
+adds to it: r converges to tau_ext + Delta M q'' + Delta C v + Delta g, so the bound is taken on
+each link's share of the whole inverse dynamics, sum_l factor_l |tau_l(q, v, q'')| (tau_l: the
+torque that moves link l's body alone; at rest g_l), with q'' the encoders' rate difference over
+a sample, through the residual's own lag (`lagged_model_bound_nm`: |lag(e)| <= lag(|e|)).
+
+A held arm's tare (`tare_step`, `tared_threshold_nm`): while the arm rests (every joint slower
+than REST_RATE_RAD_PER_S for REST_TIME_S), the model's error of its weight hardly changes, so a
+second detector watches the residual's change from its tare, a low-pass of r (time constant
+tau) held while a contact is flagged. Its threshold drops the model's bound for that of the
+bound's change since the tare, sum_l factor_l |g_l(q) - G_l| with G_l the same low-pass of each
+link's weight torque, and its noise is that of r - tare: for r an Ornstein-Uhlenbeck process of
+rate K and y its low-pass of rate a = 1/tau, var(r - y) = sigma_r^2 K / (a + K). With the
+Panda's links 5 % off, joints 2 and 4 allow 1.8-1.9 N m at rest; the tared detector 0.15 N m.
+A joint is flagged by either detector; a contact that comes on slowly enough to be taken into
+the tare is still caught by the first. The contact's torques (`contact_torque_nm`) are then
+r - tare, with the tared thresholds as their noise (`contact_threshold_nm`), where the tare
+serves (the arm rested when the flag rose), else r and the first thresholds.
 
 Which link: a contact on link k pushes tau_ext = J_k^T F, whose entries for the joints beyond k
 are zero (J_k does not depend on them). So the touched link is that of the most distal joint
@@ -62,9 +78,54 @@ def model_error_bound_nm(gravity_by_link_nm, mass_error, com_error) -> np.ndarra
     return factor @ G
 
 
+def lagged_model_bound_nm(lagged_bound_nm, bound_nm, gain_per_s: float, period_s: float) -> np.ndarray:
+    """One sample of the model bound through the residual's lag, b_k = (1 - K T) b_(k-1) + K T
+    bound_k: the residual is that lag of tau_ext plus the model's error, and a first-order lag
+    of a signal is at most the same lag of its size."""
+    KT = gain_per_s * period_s
+    return (1.0 - KT) * np.asarray(lagged_bound_nm, dtype=float) + KT * np.asarray(bound_nm, dtype=float)
+
+
 def detection_threshold_nm(residual_sigma_nm, model_bound_nm, sigmas: float = THRESHOLD_SIGMAS) -> np.ndarray:
     """A joint's contact threshold: `sigmas` times the residual's noise plus the model's bound."""
     return sigmas * np.asarray(residual_sigma_nm, dtype=float) + np.asarray(model_bound_nm, dtype=float)
+
+
+# The held arm's tare: its rest (every joint slower than the rate for the time: four of the
+# tare's time constants, by which it has taken in all but 2 % of the residual's level since the
+# arm stopped or the observer started), and the low-pass's time constant.
+REST_RATE_RAD_PER_S = 0.05
+REST_TIME_S = 0.8
+TARE_TIME_CONSTANT_S = 0.2
+
+
+def tared_noise_nm(residual_sigma_nm, gain_per_s: float, tare_time_constant_s: float = TARE_TIME_CONSTANT_S) -> np.ndarray:
+    """sigma of r - tare: sigma_r sqrt(K / (a + K)), a = 1 / tau (module docstring). Hand-worked:
+    K = 25 1/s, tau = 0.2 s: 0.913 sigma_r."""
+    a = 1.0 / tare_time_constant_s
+    return np.asarray(residual_sigma_nm, dtype=float) * np.sqrt(gain_per_s / (a + gain_per_s))
+
+
+def tared_threshold_nm(residual_sigma_nm, gravity_by_link_nm, tare_gravity_by_link_nm, mass_error, com_error, sensor_bias_nm, gain_per_s: float, sigmas: float = THRESHOLD_SIGMAS) -> np.ndarray:
+    """The tared detector's threshold: `sigmas` times the noise of r - tare (`tared_noise_nm`),
+    the model's bound on its change since the tare (`model_error_bound_nm` of g_l(q) - G_l), and
+    what the sensors may read off the load beyond their noise."""
+    change = np.asarray(gravity_by_link_nm, dtype=float) - np.asarray(tare_gravity_by_link_nm, dtype=float)
+    return sigmas * tared_noise_nm(residual_sigma_nm, gain_per_s) + model_error_bound_nm(change, mass_error, com_error) + np.asarray(sensor_bias_nm, dtype=float)
+
+
+def tare_step(tare_nm, tare_gravity_by_link_nm, residual_nm, gravity_by_link_nm, flagged: bool, gain: float):
+    """One sample of the tare (and of each link's weight torque beside it): a low-pass of gain
+    T / tau while no contact is flagged, held while one is. Returns (tare, tare's G)."""
+    if flagged:
+        return np.asarray(tare_nm, dtype=float), np.asarray(tare_gravity_by_link_nm, dtype=float)
+    tare, G = np.asarray(tare_nm, dtype=float), np.asarray(tare_gravity_by_link_nm, dtype=float)
+    return tare + gain * (np.asarray(residual_nm) - tare), G + gain * (np.asarray(gravity_by_link_nm) - G)
+
+
+def rest_time_s(rest_s: float, velocity_rad_per_s, period_s: float, rest_rate_rad_per_s: float = REST_RATE_RAD_PER_S) -> float:
+    """How long every joint has been slower than `rest_rate_rad_per_s`, s (0 on any faster)."""
+    return rest_s + period_s if np.all(np.abs(velocity_rad_per_s) < rest_rate_rad_per_s) else 0.0
 
 
 def touched_link(residual_nm, threshold_nm) -> int:
@@ -98,7 +159,10 @@ class RigidMomentumObserver(DiscreteBlocksSystem):
     Output ports:
         external_torque_nm: r, a first-order lag of tau_ext (N m).
         threshold_nm: each joint's threshold at this pose (N m).
-        contact_flags: 1 where |r| is over its threshold (off below half of it).
+        contact_torque_nm: the contact's torques, r - tare where the tare serves, else r (N m).
+        contact_threshold_nm: their thresholds, the tared detector's or the first (N m).
+        contact_flags: 1 where |r| is over its threshold, or where the arm rests |r - tare| over
+            the tared threshold (each off below half of it).
         contact: 1 while any joint is flagged.
         touched_link: [the 0-based index of the touched link (`touched_link`), -1 for none].
     """
@@ -115,30 +179,60 @@ class RigidMomentumObserver(DiscreteBlocksSystem):
         self._q_port = self.DeclareVectorInputPort("joint_angles_rad", n)
         self._v_port = self.DeclareVectorInputPort("joint_velocities_rad_per_s", n)
         self._torque_port = self.DeclareVectorInputPort("measured_torque_nm", n)
+        self._tare_gain = min(period_s / TARE_TIME_CONSTANT_S, 1.0)
         self._declare_blocks(
-            {"residual": n, "threshold": n, "flags": n, "link": 1, "integral": n, "initial_momentum": n, "started": 1},
+            {
+                "residual": n, "threshold": n, "flags": n, "link": 1, "integral": n, "initial_momentum": n, "started": 1,
+                "static_flags": n, "tared_flags": n, "tare": n, "tare_gravity": n * n, "rest_s": 1, "tare_serves": 1,
+                "contact_torque": n, "contact_threshold": n, "model_bound": n, "last_velocity": n,
+            },
             initial={"link": -1.0},
-            outputs={"external_torque_nm": "residual", "threshold_nm": "threshold", "contact_flags": "flags", "touched_link": "link"},
+            outputs={
+                "external_torque_nm": "residual", "threshold_nm": "threshold", "contact_flags": "flags", "touched_link": "link",
+                "contact_torque_nm": "contact_torque", "contact_threshold_nm": "contact_threshold",
+            },
             any_outputs={"contact": "flags"},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
-    def threshold_nm(self, q_rad, mass_matrix) -> np.ndarray:
-        """The derived threshold at joint angles `q_rad` (module docstring)."""
-        sigma = residual_noise_nm(self._torque_noise, momentum_noise_nm_s(mass_matrix, self._velocity_noise), self._gain, self._period_s)
-        bound = model_error_bound_nm(self._dynamics.gravity_by_link_nm(q_rad), self._mass_error, self._com_error)
-        return detection_threshold_nm(sigma, bound + self._sensor_bias)
+    def residual_sigma_nm(self, mass_matrix) -> np.ndarray:
+        """sigma_r per joint at this mass matrix (module docstring)."""
+        return residual_noise_nm(self._torque_noise, momentum_noise_nm_s(mass_matrix, self._velocity_noise), self._gain, self._period_s)
 
     def _update(self, context, discrete_state):
         x = self._read_blocks(context)
+        n = len(x["residual"])
         q, v, torque = self._q_port.Eval(context), self._v_port.Eval(context), self._torque_port.Eval(context)
         M, coriolis_transpose_v, gravity = self._dynamics.terms(q, v)
         momentum = M @ v
-        if x["started"][0] == 0.0:
-            x.update(initial_momentum=momentum, started=1.0)
+        first = x["started"][0] == 0.0
+        acceleration = np.zeros(n) if first else (v - x["last_velocity"]) / self._period_s
+        # Each link's share of the inverse dynamics (at rest, of the gravity): what its error acts on.
+        G = self._dynamics.inverse_dynamics_by_link_nm(q, v, acceleration)
+        bound = model_error_bound_nm(G, self._mass_error, self._com_error)
+        if first:
+            x.update(initial_momentum=momentum, started=1.0, model_bound=bound)
         residual, integral = momentum_residual_step(x["residual"], x["integral"], momentum, x["initial_momentum"], torque, gravity, coriolis_transpose_v, self._gain, self._period_s)
-        threshold = self.threshold_nm(q, M)
-        flags = hysteresis_flags(x["flags"], residual, threshold, 0.5 * threshold)
-        # The flagged joints (on over the threshold, off below half of it): the most distal one's link.
-        x.update(residual=residual, integral=integral, threshold=threshold, flags=flags, link=float(touched_link(flags, 0.5)))
+        sigma = self.residual_sigma_nm(M)
+        model_bound = lagged_model_bound_nm(x["model_bound"], bound, self._gain, self._period_s)
+        threshold = detection_threshold_nm(sigma, model_bound + self._sensor_bias)
+        static_flags = hysteresis_flags(x["static_flags"], residual, threshold, 0.5 * threshold)
+        # The held arm's tare and its detector (module docstring).
+        tare_G = G if first else x["tare_gravity"].reshape(n, n)
+        tare = residual if first else x["tare"]
+        flagged = bool(x["flags"].any())
+        rest = rest_time_s(x["rest_s"][0], v, self._period_s)
+        armed = flagged and x["tare_serves"][0] > 0 or (not flagged and rest >= REST_TIME_S)
+        tared_threshold = tared_threshold_nm(sigma, G, tare_G, self._mass_error, self._com_error, self._sensor_bias, self._gain)
+        tared_flags = hysteresis_flags(x["tared_flags"], residual - tare, tared_threshold, 0.5 * tared_threshold) if armed else np.zeros(n, dtype=bool)
+        flags = static_flags | tared_flags
+        serves = armed if (flags.any() and not flagged) else (x["tare_serves"][0] > 0 and flags.any())
+        tare, tare_G = tare_step(tare, tare_G, residual, G, bool(flags.any()), self._tare_gain)
+        # The flagged joints (on over a threshold, off below half of it): the most distal one's link.
+        x.update(
+            residual=residual, integral=integral, threshold=threshold, flags=flags.astype(float), link=float(touched_link(flags, 0.5)),
+            static_flags=static_flags.astype(float), tared_flags=tared_flags.astype(float), tare=tare, tare_gravity=tare_G.ravel(), rest_s=rest, tare_serves=float(serves),
+            contact_torque=residual - tare if serves else residual, contact_threshold=tared_threshold if serves else threshold,
+            model_bound=model_bound, last_velocity=v,
+        )
         self._write_blocks(discrete_state, x)

@@ -6,7 +6,7 @@ estimate, the contour, the contact point, the final position and the tracking, t
 success criterion names, else the first there is), the success rate by
 material (where the sweep names success criteria), and writes report.md: the runs by status, the
 error's statistics, the success rate by material, by any other swept name and by the true class,
-and the failures' causes.
+the failures' causes, and for a contact_isolation sweep its contacts by link (`isolation_report`).
 """
 
 import collections
@@ -18,6 +18,7 @@ import numpy as np
 
 from tactile_drake.base.plotting import pyplot, save_figure
 from tactile_drake.core.scenario import ScenarioError
+from tactile_drake.sweeps.isolation_report import isolation_lines
 from tactile_drake.sweeps.sweep_folder import MANIFEST, read_manifest
 from tactile_drake.sweeps.sweep_table import RESULTS, cell_value, flatten, read_table
 
@@ -232,6 +233,7 @@ def _markdown(rows, manifest, errors, rates, what, other_rates, figures) -> str:
             lines += ["", "Failures' causes (a run may have several):", ""] + [f"- {cause}: {n}" for cause, n in causes.items()]
             failed = [r for r in rows if r.get("success") == "false"]
             lines += ["", "| run | why |", "|---|---|"] + [f"| {r['id']} | {r['failed']} |" for r in failed[:30]]
+    lines += isolation_lines(rows)  # a contact_isolation sweep's contacts by link
     errors = error_causes(rows)
     if errors:
         lines += ["", f"## Runs that failed to run ({sum(errors.values())}, in error.json)", ""] + [f"- {cause}: {n}" for cause, n in errors.items()]

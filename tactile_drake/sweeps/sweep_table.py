@@ -4,8 +4,9 @@ Columns: `id`, `status` (pending | error | the summary's status), `error` (a fai
 error), `success` and `failed` (when the sweep names success criteria: true/false and the
 criteria a run failed; empty for a run that failed to run, whose `error` says why), the swept fields under their paths (`objects.0.material.stiffness_n_per_m`),
 then the summary's scalar figures as `summary.<key>`, nested ones flattened with dots
-(`summary.contact_centre_of_pressure_m.0`); lists of more than `MAX_FLATTENED_ITEMS` items, and
-lists of lists, are left out (they stay in each run's summary.json). Last the figures derived
+(`summary.contact_centre_of_pressure_m.0`), a short list of mappings by index
+(`summary.pushes.0.point_error_m`); lists of more than `MAX_FLATTENED_ITEMS` items, and lists of
+lists, are left out (they stay in each run's summary.json). Last the figures derived
 from the summary (`derived_figures`) as `derived.<name>`; success criteria may name them too.
 
 Timing is not in results.csv: the real-time factor and the wall time differ from one machine
@@ -27,19 +28,27 @@ RESULTS = "results.csv"
 TIMING = "timing.csv"
 # Summary keys that measure the machine, not the run.
 TIMING_KEYS = ("real_time_factor",)
-MAX_FLATTENED_ITEMS = 6
+# Long enough for a value per joint of a 7-joint arm (the swept model error of each link).
+MAX_FLATTENED_ITEMS = 8
 
 
 def flatten(value, prefix: str) -> typing.Dict[str, typing.Any]:
     """Scalars of `value` by dotted name under `prefix`: a mapping's items by key, a short list of
-    scalars by index; None, long lists and lists of lists give nothing."""
+    scalars or of mappings by index; None, long lists and lists of lists give nothing."""
     if isinstance(value, dict):
         flat = {}
         for key, item in value.items():
             flat.update(flatten(item, f"{prefix}.{key}"))
         return flat
     if isinstance(value, (list, tuple)):
-        if len(value) > MAX_FLATTENED_ITEMS or any(isinstance(v, (list, tuple, dict)) for v in value):
+        if len(value) > MAX_FLATTENED_ITEMS or any(isinstance(v, (list, tuple)) for v in value):
+            return {}
+        if value and all(isinstance(v, dict) for v in value):
+            flat = {}
+            for i, item in enumerate(value):
+                flat.update(flatten(item, f"{prefix}.{i}"))
+            return flat
+        if any(isinstance(v, dict) for v in value):
             return {}
         return {f"{prefix}.{i}": v for i, v in enumerate(value) if v is not None}
     return {} if value is None else {prefix: value}

@@ -1,7 +1,8 @@
 """The `contact_isolation` task: an arm from its own model file (the Franka Panda) holds a pose
 while pushing bodies meet it at chosen links, points and times; its joint-torque sensors and a
-momentum observer detect each contact and name the touched link. Its diagram, its summary and
-its plot.
+momentum observer detect each contact and name the touched link, the isolator locates it, and
+(with `press_back_m`) the arm presses back into each located contact and measures its
+stiffness. Its diagram, its summary and its plot.
 
 The arm's perception reads the encoders and the joint-torque sensors only
 (`perception.rigid_momentum_observer`); the pushers and the plant's contact results are the
@@ -12,11 +13,11 @@ import functools
 from pathlib import Path
 
 import numpy as np
-from pydrake.common import RandomDistribution
 from pydrake.multibody.plant import AddMultibodyPlant
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, ConstantVectorSource, MatrixGain, Multiplexer, RandomSource, TrajectorySource
+from pydrake.systems.primitives import Adder, ConstantVectorSource, MatrixGain, Multiplexer, TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
 
 from tactile_drake.arms import arm_description
 from tactile_drake.arms.parse import add_arm, arm_model_plant, exclude_self_collisions
@@ -25,11 +26,14 @@ from tactile_drake.base.plotting import pyplot, save_figure
 from tactile_drake.core.scenario import Scenario, ScenarioError
 from tactile_drake.core.scoring import at_first, base_summary
 from tactile_drake.core.station import Station, built_station, log_ports
+from tactile_drake.control.press_back import PressBackParams
+from tactile_drake.control.press_back_controller import PressBackController
 from tactile_drake.hardware.direct_drive_encoders import JointEncoders
+from tactile_drake.hardware.joint_torque_sensors import joint_torque_sensors
 from tactile_drake.hardware.sensor_model import TorqueSensorModel
-from tactile_drake.hardware.torque_sensor import sensor_reading_system
 from tactile_drake.perception.contact_point_isolator import ContactPointIsolator
 from tactile_drake.perception.link_surface import link_surfaces
+from tactile_drake.perception.press_stiffness_estimator import PressStiffnessEstimator
 from tactile_drake.perception.rigid_arm_dynamics import RigidArmDynamics
 from tactile_drake.perception.rigid_momentum_observer import RigidMomentumObserver
 from tactile_drake.tasks import Task
@@ -41,14 +45,16 @@ from tactile_drake.world.truth import TRUTH, ContactTruth
 
 # The pushing spheres' mesh (a 2 cm sphere: eight cells across).
 PUSHER_MESH_RESOLUTION_M = 0.005
-# The contact point's search rate (its surface spacing: contact_isolation_scores), s.
+# The contact point's search rate (its surface spacing: contact_isolation_scores), s, and the
+# spacing of the surface it refines a single point on, m (a quarter of the search's).
 ISOLATION_PERIOD_S = 0.05
+FINE_SURFACE_SPACING_M = 0.0025
 
 
 def pushes_of(spec: ContactIsolationSpec) -> list:
     """The spec's pushes as `world.pushers.Push`es, named push_0, push_1, ..."""
     return [
-        Push(f"push_{i}", p.link, np.array(p.point_m, dtype=float), np.array(p.direction, dtype=float), p.start_s, p.duration_s, p.press_m, p.approach_m, p.ramp_s, p.radius_m, p.material)
+        Push(f"push_{i}", p.link, np.array(p.point_m, dtype=float), np.array(p.direction, dtype=float), p.start_s, p.duration_s, p.press_m, p.approach_m, p.ramp_s, p.radius_m, p.material, p.stiffness_n_per_m)
         for i, p in enumerate(spec.pushes)
     ]
 
@@ -111,9 +117,28 @@ def gravity_model_plant(arm_name: str):
     return _gravity_model_plant(arm_description(arm_name))
 
 
-def add_hold(builder, arm_name: str, spec: ContactIsolationSpec, encoders, pose_rad):
+# The free motion's set point is sampled this often, s, and held linearly between the samples.
+MOTION_SAMPLE_S = 0.005
+
+
+def motion_setpoint_rad(pose_rad, amplitude_deg, period_s, times_s) -> np.ndarray:
+    """The free motion's set point, (len(times), n): q_j = pose_j + amplitude_j sin(2 pi t / period_j)."""
+    t = np.asarray(times_s, dtype=float)[:, None]
+    return np.asarray(pose_rad, dtype=float) + np.radians(amplitude_deg) * np.sin(2.0 * np.pi * t / np.asarray(period_s, dtype=float))
+
+
+def add_motion_setpoint(builder, spec: ContactIsolationSpec, pose_rad, duration_s: float):
+    """K_p q_d(t) of the free motion (`motion_setpoint_rad`), a C++ TrajectorySource. Returns its port."""
+    times = np.arange(0.0, duration_s + MOTION_SAMPLE_S, MOTION_SAMPLE_S)
+    q = motion_setpoint_rad(pose_rad, spec.motion_amplitude_deg, spec.motion_period_s, times)
+    values = (np.array(spec.stiffness_nm_per_rad) * q).T
+    return builder.AddNamedSystem("motion_setpoint", TrajectorySource(PiecewisePolynomial.FirstOrderHold(times, values))).get_output_port()
+
+
+def add_hold(builder, arm_name: str, spec: ContactIsolationSpec, encoders, pose_rad, setpoint_port=None):
     """tau = K_p (q_d - q) - K_d q' + g(q), of the encoders, all Drake's C++ systems (the gravity
-    from the arm's model file through InverseDynamics). Returns the Adder whose output is tau."""
+    from the arm's model file through InverseDynamics); K_p q_d the constant K_p `pose_rad`, or
+    `setpoint_port`'s (N m) where given (a press back's). Returns the Adder whose output is tau."""
     n = len(pose_rad)
     K_p, K_d = np.array(spec.stiffness_nm_per_rad), np.array(spec.damping_nm_s_per_rad)
     state = builder.AddNamedSystem("estimated_state", Multiplexer([n, n]))
@@ -121,33 +146,28 @@ def add_hold(builder, arm_name: str, spec: ContactIsolationSpec, encoders, pose_
     builder.Connect(encoders.GetOutputPort("joint_velocities_rad_per_s"), state.get_input_port(1))
     gravity = builder.AddNamedSystem("model_gravity", InverseDynamics(gravity_model_plant(arm_name), InverseDynamics.InverseDynamicsMode.kGravityCompensation))
     pd = builder.AddNamedSystem("hold_pd", MatrixGain(-np.hstack([np.diag(K_p), np.diag(K_d)])))
-    setpoint = builder.AddNamedSystem("hold_setpoint", ConstantVectorSource(K_p * pose_rad))
+    if setpoint_port is None:
+        setpoint_port = builder.AddNamedSystem("hold_setpoint", ConstantVectorSource(K_p * pose_rad)).get_output_port()
     torque = builder.AddNamedSystem("hold_torque", Adder(3, n))
     builder.Connect(state.get_output_port(), gravity.get_input_port_estimated_state())
     builder.Connect(state.get_output_port(), pd.get_input_port())
-    for k, port in enumerate((gravity.get_output_port_generalized_force(), pd.get_output_port(), setpoint.get_output_port())):
+    for k, port in enumerate((gravity.get_output_port_generalized_force(), pd.get_output_port(), setpoint_port)):
         builder.Connect(port, torque.get_input_port(k))
     return torque
 
 
-def add_joint_torque_sensors(builder, drive_torque_port, model: TorqueSensorModel, period_s: float):
-    """The joint-torque sensors, on the link side of each drive: they read the torque the drives
-    put through (`drive_torque_port`, N m) with the sensor model's non-linearity, noise (a
-    RandomSource sampled every `period_s`) and quantisation, in C++. Returns the reading's
-    system (its output port: the readings, N m)."""
-    n = len(model.full_scale_nm)
-    sensor_in = builder.AddNamedSystem("torque_sensor_input", Multiplexer([n, n]))
-    noise = builder.AddNamedSystem("torque_sensor_noise", RandomSource(RandomDistribution.kGaussian, n, period_s))
-    sensors = builder.AddNamedSystem("torque_sensors", sensor_reading_system(model))
-    builder.Connect(drive_torque_port, sensor_in.get_input_port(0))
-    builder.Connect(noise.get_output_port(), sensor_in.get_input_port(1))
-    builder.Connect(sensor_in.get_output_port(), sensors.get_input_port())
+def add_joint_torque_sensors(builder, applied_torque_port, model: TorqueSensorModel, period_s: float):
+    """The arm's joint-torque sensors (`hardware.joint_torque_sensors`), reading
+    `applied_torque_port` (the plant's net actuation, N m). Returns the sensors' diagram (its
+    output port: the readings, N m)."""
+    sensors = builder.AddSystem(joint_torque_sensors(model, period_s))
+    builder.Connect(applied_torque_port, sensors.GetInputPort("applied_torque_nm"))
     return sensors
 
 
 def add_pusher_drive(builder, plant, pusher):
     """The pusher's soft position loop along its slide (C++): u = K (x_d - x) - D x' + m g_slide."""
-    K, D, mass = pusher_gains()
+    K, D, mass = pusher_gains(pusher.push)
     name = pusher.push.name
     target = builder.AddNamedSystem(f"{name}_target", TrajectorySource(pusher_target_m(pusher.push)))
     spring = builder.AddNamedSystem(f"{name}_spring", MatrixGain(np.array([[K]])))
@@ -186,13 +206,18 @@ def build_contact_isolation(scenario: Scenario, meshcat=None) -> Station:
 
     encoders = builder.AddNamedSystem("encoders", JointEncoders(arm, spec.angle_resolution_rad, spec.velocity_resolution_rad_per_s))
     builder.Connect(plant.get_state_output_port(), encoders.GetInputPort("plant_state"))
-    torque = add_hold(builder, scenario.arm, spec, encoders, pose)
-    builder.Connect(torque.get_output_port(), plant.get_actuation_input_port(instance))
-    sensors_model = torque_sensor_model(scenario, arm)
-    sensors = add_joint_torque_sensors(builder, torque.get_output_port(), sensors_model, period)
-
     model_error = (spec.model_mass_error, spec.model_com_error)
     dynamics = RigidArmDynamics(scenario.arm, *model_error)
+    press = None
+    if spec.press_back_m > 0:
+        press = builder.AddNamedSystem("press_back", PressBackController(dynamics, pose, spec.stiffness_nm_per_rad, PressBackParams(press_m=spec.press_back_m), period))
+    setpoint = press.GetOutputPort("setpoint_torque_nm") if press is not None else add_motion_setpoint(builder, spec, pose, scenario.duration_s) if spec.motion_amplitude_deg else None
+    torque = add_hold(builder, scenario.arm, spec, encoders, pose, setpoint)
+    builder.Connect(torque.get_output_port(), plant.get_actuation_input_port(instance))
+    sensors_model = torque_sensor_model(scenario, arm)
+    # The sensors read the torque the plant applied over its last step (its net actuation).
+    sensors = add_joint_torque_sensors(builder, plant.get_net_actuation_output_port(instance), sensors_model, period)
+
     observer = builder.AddNamedSystem("momentum_observer", RigidMomentumObserver(
         dynamics,
         sensors_model.noise_fraction * sensors_model.full_scale_nm,
@@ -204,11 +229,25 @@ def build_contact_isolation(scenario: Scenario, meshcat=None) -> Station:
     ))
     for port in ("joint_angles_rad", "joint_velocities_rad_per_s"):
         builder.Connect(encoders.GetOutputPort(port), observer.GetInputPort(port))
-    builder.Connect(sensors.get_output_port(), observer.GetInputPort("measured_torque_nm"))
-    isolator = builder.AddNamedSystem("contact_point_isolator", ContactPointIsolator(dynamics, link_surfaces(scenario.arm, SURFACE_SPACING_M), period_s=ISOLATION_PERIOD_S))
+    builder.Connect(sensors.GetOutputPort("measured_torque_nm"), observer.GetInputPort("measured_torque_nm"))
+    isolator = builder.AddNamedSystem("contact_point_isolator", ContactPointIsolator(
+        dynamics, link_surfaces(scenario.arm, SURFACE_SPACING_M), period_s=ISOLATION_PERIOD_S,
+        fine_surfaces=link_surfaces(scenario.arm, FINE_SURFACE_SPACING_M), spacing_m=SURFACE_SPACING_M,
+    ))
     builder.Connect(encoders.GetOutputPort("joint_angles_rad"), isolator.GetInputPort("joint_angles_rad"))
-    for port in ("external_torque_nm", "threshold_nm", "touched_link", "contact"):
+    for port in ("contact_torque_nm", "contact_threshold_nm", "touched_link", "contact"):
         builder.Connect(observer.GetOutputPort(port), isolator.GetInputPort(port))
+    press_logs = {}
+    if press is not None:
+        builder.Connect(encoders.GetOutputPort("joint_angles_rad"), press.GetInputPort("joint_angles_rad"))
+        builder.Connect(isolator.GetOutputPort("isolation"), press.GetInputPort("isolation"))
+        builder.Connect(observer.GetOutputPort("contact"), press.GetInputPort("contact"))
+        estimator = builder.AddNamedSystem("press_stiffness_estimator", PressStiffnessEstimator(dynamics, spec.stiffness_nm_per_rad, spec.press_back_m, spec.angle_resolution_rad, period))
+        builder.Connect(encoders.GetOutputPort("joint_angles_rad"), estimator.GetInputPort("joint_angles_rad"))
+        for port in ("contact_torque_nm", "contact_threshold_nm"):
+            builder.Connect(observer.GetOutputPort(port), estimator.GetInputPort(port))
+        builder.Connect(press.GetOutputPort("press"), estimator.GetInputPort("press"))
+        press_logs = {"press": press.GetOutputPort("press"), "press_estimate": estimator.GetOutputPort("estimate")}
     for pusher in pushers:
         add_pusher_drive(builder, plant, pusher)
     truth = builder.AddNamedSystem("contact_truth", ContactTruth(plant, instance))
@@ -217,20 +256,22 @@ def build_contact_isolation(scenario: Scenario, meshcat=None) -> Station:
     loggers = {}
     log_ports(builder, loggers, {
         "plant_state": plant.get_state_output_port(instance),
-        "measured_torque_nm": sensors.get_output_port(),
-        **{name: observer.GetOutputPort(name) for name in ("external_torque_nm", "threshold_nm", "contact_flags", "contact", "touched_link")},
+        "measured_torque_nm": sensors.GetOutputPort("measured_torque_nm"),
+        **{name: observer.GetOutputPort(name) for name in ("external_torque_nm", "threshold_nm", "contact_torque_nm", "contact_threshold_nm", "contact_flags", "contact", "touched_link")},
         "isolation": isolator.GetOutputPort("isolation"),
         "joint_angles_rad": encoders.GetOutputPort("joint_angles_rad"),
         "contact_truth": truth.GetOutputPort("truth"),
         # The truth's external torque: what the contacts do to the arm's joints (scores only).
         "true_external_torque_nm": plant.get_generalized_contact_forces_output_port(instance),
+        **press_logs,
     }, spec.log_period_s)
     return built_station(builder, scenario, plant, scene_graph, arm, [], loggers, meshcat, camera=([1.2, -1.2, 1.0], [0.3, 0.0, 0.5]))
 
 
 def summarize_contact_isolation(scenario: Scenario, station: Station, log: dict, status: str, rtf: float) -> dict:
     """The summary keys (scoring.SUMMARY_KEYS) and, per push, `push_figures`; success where every
-    push that touched was detected within the scores' DETECTION_WINDOW_S, its link named no further out than
+    push that touched was detected (the scores' DETECTION_WINDOW_S after its force reached
+    DETECTION_FORCE_N; a run without pushes has none), its link named no further out than
     the truth's (nearer the base only where the distal joints' torques are within their
     thresholds), and no flag was raised away from a contact (`false_alarms`); the scores are
     `tasks.contact_isolation_scores`'."""
@@ -245,13 +286,14 @@ def summarize_contact_isolation(scenario: Scenario, station: Station, log: dict,
         contact_link=[p["link"] for p in touched] or None,
         max_contact_force_n=float(force.max()),
         contact_impulse_n_s=float(force.sum() * scenario.spec.log_period_s),
+        max_joint_speed_rad_per_s=float(np.abs(log["plant_state"][:, station.plant.num_positions(station.arm.model_instance):]).max()),
         pushes=pushes,
         pushes_detected=sum(bool(p.get("detected")) for p in touched),
         pushes_link_exact=sum(p.get("link_index_named") == p.get("link_index_true") for p in touched),
         false_alarm_times_s=false_alarms(log),
     )
     summary["contact_isolation_success"] = bool(
-        touched
+        (touched or not pushes)  # a free motion with no pushes: no flag is the success
         and all(p["detected"] and p["link_index_named"] is not None and 0 <= p["link_index_named"] <= p["link_index_true"] for p in touched)
         and not summary["false_alarm_times_s"]
     )

@@ -28,6 +28,9 @@ class PushSpec:
     # The pushing sphere's radius, metres, and its material (sponge | rubber_sponge | rubber | wood | aluminium).
     radius_m: float = 0.02
     material: str = "rubber"
+    # Its position loop's spring, N/m: the force it reaches is about this times press_m, and held
+    # against the arm it is an object this stiff in series with its sphere.
+    stiffness_n_per_m: float = 500.0
 
 
 @dataclasses.dataclass
@@ -47,7 +50,15 @@ class ContactIsolationSpec:
     # The encoders: angle resolution (2^19 counts a turn), rad; rate resolution, rad/s.
     angle_resolution_rad: float = 1.2e-5
     velocity_resolution_rad_per_s: float = 1.0e-3
-    # The pushes, in any order.
+    # How far the arm presses back into each contact it has located (its point fixed), along the
+    # contact's normal as the torques give it, m, to measure the object's stiffness (0: it only holds).
+    press_back_m: float = 0.0
+    # Free motion instead of a hold: each joint's set point swings about the hold pose,
+    # amplitude_j sin(2 pi t / period_j), degrees and seconds, one per joint (empty: it holds).
+    # Its peak rate is 2 pi amplitude / period.
+    motion_amplitude_deg: typing.List[float] = dataclasses.field(default_factory=list)
+    motion_period_s: typing.List[float] = dataclasses.field(default_factory=list)
+    # The pushes, in any order (none only in free motion).
     pushes: typing.List[PushSpec] = dataclasses.field(default_factory=lambda: [PushSpec()])
     # Sample period of the logs, seconds.
     log_period_s: float = 0.001
@@ -64,11 +75,19 @@ def check_contact_isolation_spec(spec: ContactIsolationSpec, scenario: Scenario,
             check_lengths(spec, name, (key,), num_joints)
             if min(getattr(spec, key)) <= -1.0:
                 raise ScenarioError(f"{name}.{key}: each fraction must be over -1, got {getattr(spec, key)}")
+    if not 0.0 <= spec.press_back_m <= 0.02:
+        raise ScenarioError(f"{name}.press_back_m: 0 (no press) up to 0.02 m, got {spec.press_back_m}")
     check_positive(spec, name, ("observer_gain_per_s", "angle_resolution_rad", "velocity_resolution_rad_per_s", "log_period_s"))
     if not spec.observer_gain_per_s * scenario.sensor.period_s < 1.0:
         raise ScenarioError(f"{name}.observer_gain_per_s: K T must stay under 1 at the sensors' period, got {spec.observer_gain_per_s * scenario.sensor.period_s:g}")
-    if not spec.pushes:
-        raise ScenarioError(f"{name}.pushes: at least one push")
+    if spec.motion_amplitude_deg or spec.motion_period_s:
+        check_lengths(spec, name, ("motion_amplitude_deg", "motion_period_s"), num_joints)
+        if min(spec.motion_period_s) <= 0:
+            raise ScenarioError(f"{name}.motion_period_s: each period must be positive, got {spec.motion_period_s}")
+        if spec.press_back_m > 0:
+            raise ScenarioError(f"{name}.press_back_m: the arm presses back from a hold, not in free motion (motion_amplitude_deg)")
+    elif not spec.pushes:
+        raise ScenarioError(f"{name}.pushes: at least one push (or free motion: motion_amplitude_deg)")
     links = arm_description(scenario.arm).contact_links
     for i, push in enumerate(spec.pushes):
         where = f"{name}.pushes[{i}]"
@@ -78,7 +97,7 @@ def check_contact_isolation_spec(spec: ContactIsolationSpec, scenario: Scenario,
             raise ScenarioError(f"{where}: point_m and direction are [x, y, z]")
         if not sum(d * d for d in push.direction) > 0:
             raise ScenarioError(f"{where}.direction: must not be zero")
-        check_positive(push, where, ("duration_s", "press_m", "approach_m", "ramp_s", "radius_m"))
+        check_positive(push, where, ("duration_s", "press_m", "approach_m", "ramp_s", "radius_m", "stiffness_n_per_m"))
         if not 2 * push.ramp_s < push.duration_s:
             raise ScenarioError(f"{where}.ramp_s: the ramps in and out must fit in duration_s")
         if not (0 <= push.start_s and push.start_s + push.duration_s <= scenario.duration_s):

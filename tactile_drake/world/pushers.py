@@ -22,7 +22,7 @@ from tactile_drake.world.materials import material_by_name
 from tactile_drake.world.objects import compliant_properties
 
 PUSHER_MASS_KG = 0.05
-PUSHER_STIFFNESS_N_PER_M = 500.0  # the position loop's spring: 10 N 2 cm past the surface
+PUSHER_STIFFNESS_N_PER_M = 500.0  # the position loop's spring by default: 10 N 2 cm past the surface
 PUSHER_DAMPING_RATIO = 1.0
 
 
@@ -42,6 +42,7 @@ class Push:
     ramp_s: float
     radius_m: float
     material: str
+    stiffness_n_per_m: float = PUSHER_STIFFNESS_N_PER_M  # its position loop's spring (N/m)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -106,7 +107,9 @@ def pusher_target_m(push: Push) -> PiecewisePolynomial:
     return PiecewisePolynomial.CubicShapePreserving(times, values, zero_end_point_derivatives=True)
 
 
-def pusher_gains():
-    """(K, D, gravity feed-forward mass): the loop's spring (N/m), its damping (critical for the
-    pusher's own mass, N s/m) and the mass whose weight it carries (kg)."""
-    return PUSHER_STIFFNESS_N_PER_M, 2.0 * PUSHER_DAMPING_RATIO * np.sqrt(PUSHER_STIFFNESS_N_PER_M * PUSHER_MASS_KG), PUSHER_MASS_KG
+def pusher_gains(push: Push):
+    """(K, D, gravity feed-forward mass): the loop's spring (N/m, the push's), its damping (critical
+    for the pusher's own mass, N s/m) and the mass whose weight it carries (kg). Held in place
+    against the arm, the pusher is an object as stiff as that spring in series with its sphere."""
+    K = float(push.stiffness_n_per_m)
+    return K, 2.0 * PUSHER_DAMPING_RATIO * np.sqrt(K * PUSHER_MASS_KG), PUSHER_MASS_KG
