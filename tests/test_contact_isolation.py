@@ -141,4 +141,5 @@ def test_free_motion_at_up_to_one_radian_a_second_raises_no_flag(tmp_path):
     assert s["max_joint_speed_rad_per_s"] >= 0.9  # the motion is what it says
     assert not s["contact_detected"] and s["false_alarm_times_s"] == [] and s["contact_isolation_success"]
     log = result.log
-    assert np.all(np.abs(log["external_torque_nm"]) < log["threshold_nm"])
+    sampled = log["time_s"] > 0.0  # the first row is published before the observer's first sample
+    assert np.all(np.abs(log["external_torque_nm"][sampled]) < log["threshold_nm"][sampled])
