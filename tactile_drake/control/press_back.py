@@ -58,7 +58,7 @@ _TIMED = {LEVEL_0: "measure_s", RAMP_IN: "ramp_s", SETTLE: "settle_s", LEVEL_1: 
 
 def press_step(state: PressState, t: float, located: bool, contact: bool, link: int, point_W, normal_W, params: PressBackParams) -> PressState:
     """One tick of the phases (module docstring): the next state, from the time `t` (s), whether
-    the isolator has the contact `located` (on `link`, at `point_W` with the outward `normal_W`)
+    the isolator has the contact `located` (on `link`, at `point_W`, `normal_W` out of the link)
     and the observer's `contact` flag."""
     p = params
     if state.phase == WAIT:

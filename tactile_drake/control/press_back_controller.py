@@ -28,11 +28,10 @@ class PressBackController(DiscreteBlocksSystem):
     torques give it, against the isolator's fitted force (the object's push on the arm; in the
     friction cone about the surface normal, and along it where the contact has no friction to
     use), and the joint motion the least-norm one that moves the located point along it
-    (`press_direction_rad`),
-    taken at the capture from the encoders' angles and the arm's model. A contact whose point the
-    isolator leaves ambiguous is not pressed. It reads what the arm
-    perceives: the encoders, the observer's flag and the isolator's estimate (its point and the
-    link's outward normal there); never the plant.
+    (`press_direction_rad`), taken at the capture from the encoders' angles and the arm's model.
+    A contact whose point the isolator leaves ambiguous is not pressed. It reads what the arm
+    perceives: the encoders, the observer's flag and the isolator's estimate (its point, its
+    force and whether it is ambiguous); never the plant.
 
     Its rate: the sensors' (1 kHz), as the hold it drives.
 

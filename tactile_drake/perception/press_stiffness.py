@@ -21,7 +21,8 @@ from tactile_drake.perception.stiffness import object_stiffness_or_bound
 
 # A press as the arm's controller makes it and the estimator reads it: the controller's phase, the
 # level it holds to be measured (0 none, 1 the first, 2 the pressed one), the contact it presses
-# (its link, -1 none, the point and the link's outward normal there, world frame, at the capture)
+# (its link, -1 none, the point and the normal out of the link into the object, world frame, at
+# the capture)
 # and how far the set point has been pressed along the normal (m).
 PRESS = SignalLayout("phase", "measuring", "link", ("point_W_m", 3), ("normal_W", 3), "pressed_m")
 
