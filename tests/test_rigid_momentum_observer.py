@@ -30,8 +30,10 @@ from tactile_drake.hardware.sensor_model import TorqueSensorModel
 from tactile_drake.perception.rigid_arm_dynamics import RigidArmDynamics
 from tactile_drake.perception.rigid_momentum_observer import (
     REST_TIME_S,
+    HeldArmTare,
     RigidMomentumObserver,
     detection_threshold_nm,
+    held_arm_step,
     lagged_model_bound_nm,
     model_error_bound_nm,
     momentum_noise_nm_s,
@@ -140,6 +142,28 @@ def test_the_model_bound_in_motion_is_each_links_share_of_the_inverse_dynamics_t
     assert np.abs(by_link[3]).max() > 0.1
     # through the residual's lag: b_k = (1 - K T) b_(k-1) + K T bound_k
     assert lagged_model_bound_nm([1.0, 0.0], [0.0, 2.0], 25.0, 0.001) == pytest.approx([0.975, 0.05])
+
+
+def test_the_held_arm_detector_arms_at_rest_serves_its_contact_and_holds_its_tare():
+    n, T, gain = 2, 0.001, 0.005
+    threshold = np.array([0.1, 0.1])
+    still, none = np.zeros(n), np.zeros(n, dtype=bool)
+    state = HeldArmTare(np.zeros(n), np.zeros((n, n)), REST_TIME_S - 1.5 * T, False, none)
+    # not yet rested: a step of 0.3 N m is not the tared detector's, and the tare takes it in
+    state, flags = held_arm_step(state, [0.3, 0.0], np.zeros((n, n)), still, none, False, threshold, T, gain)
+    assert not flags.any() and not state.serves and state.tare_nm == pytest.approx([0.3 * gain, 0.0])
+    # rested now: the same residual is over the tared threshold; it serves, and the tare holds
+    state, flags = held_arm_step(state, [0.3, 0.0], np.zeros((n, n)), still, none, False, threshold, T, gain)
+    assert list(flags) == [True, False] and state.serves and state.tare_nm == pytest.approx([0.3 * gain, 0.0])
+    # moving while flagged: still armed (it serves its contact); the flag falls below half the threshold
+    state, flags = held_arm_step(state, [0.3, 0.0], np.zeros((n, n)), np.array([1.0, 0.0]), none, True, threshold, T, gain)
+    assert flags.any() and state.serves and state.rest_s == 0.0
+    state, flags = held_arm_step(state, [0.04, 0.0], np.zeros((n, n)), still, none, True, threshold, T, gain)
+    assert not flags.any() and not state.serves
+    # a contact the first detector flags while the arm moves: the tare does not serve it
+    moving = HeldArmTare(np.zeros(n), np.zeros((n, n)), 0.0, False, none)
+    moving, flags = held_arm_step(moving, [2.0, 0.0], np.zeros((n, n)), np.array([0.5, 0.0]), np.array([True, False]), False, threshold, T, gain)
+    assert flags[0] and not moving.serves and moving.tare_nm == pytest.approx([0.0, 0.0])
 
 
 # --- The observer in a small diagram ---------------------------------------------------------

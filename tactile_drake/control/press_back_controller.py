@@ -67,11 +67,11 @@ class PressBackController(DiscreteBlocksSystem):
         isolation = self._isolation_port.Eval(context)
         link = int(isolation[ISOLATION["link"]])
         contact = self._contact_port.Eval(context)[0] > 0.0
-        located = contact and link >= 0 and isolation[ISOLATION["ambiguous"]] == 0.0
         # The contact's normal as the torques give it: against the force the object puts on the arm.
         force = isolation[ISOLATION["force_W_n"]]
-        located = located and np.linalg.norm(force) > 0.0
-        normal = -force / max(np.linalg.norm(force), 1e-12)
+        size = np.linalg.norm(force)
+        located = contact and link >= 0 and isolation[ISOLATION["ambiguous"]] == 0.0 and size > 0.0
+        normal = -force / max(size, 1e-12)
         new = press_step(state, t, located, contact, link, isolation[ISOLATION["point_W_m"]], normal, self._params)
         direction = blocks["direction"]
         if new.phase != state.phase and state.phase == WAIT:  # captured: the press direction at the encoders' angles

@@ -68,7 +68,8 @@ class PressStiffnessEstimator(DiscreteBlocksSystem):
             name = f"level_{measuring}"
             updates = {name: blocks[name] + sample}
             if blocks["estimate"][PRESS_ESTIMATE["done"]] > 0:  # a new press: the last estimate is over
-                updates["estimate"] = blocks["estimate"] * np.where(np.arange(PRESS_ESTIMATE.size) == PRESS_ESTIMATE["done"], 0.0, 1.0)
+                updates["estimate"] = blocks["estimate"]  # a copy (`_read_blocks`)
+                updates["estimate"][PRESS_ESTIMATE["done"]] = 0.0
             self._write_blocks(discrete_state, updates)
         elif blocks["level_2"][0] > 0:  # the second level has ended: estimate, and start the sums afresh
             self._write_blocks(discrete_state, {"estimate": self._estimate(blocks, press, context.get_time()), "level_1": 0.0, "level_2": 0.0})

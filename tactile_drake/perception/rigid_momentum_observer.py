@@ -41,6 +41,8 @@ whose residual is over its threshold (`touched_link`); a push whose line passes 
 distal joint's axis leaves that joint's torque zero too, and reads a link nearer the base.
 """
 
+import typing
+
 import numpy as np
 
 from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
@@ -126,6 +128,34 @@ def tare_step(tare_nm, tare_gravity_by_link_nm, residual_nm, gravity_by_link_nm,
 def rest_time_s(rest_s: float, velocity_rad_per_s, period_s: float, rest_rate_rad_per_s: float = REST_RATE_RAD_PER_S) -> float:
     """How long every joint has been slower than `rest_rate_rad_per_s`, s (0 on any faster)."""
     return rest_s + period_s if np.all(np.abs(velocity_rad_per_s) < rest_rate_rad_per_s) else 0.0
+
+
+class HeldArmTare(typing.NamedTuple):
+    """The tared detector's state: the tare (N m) and the links' shares beside it (n x n), how long
+    the arm has rested (s), whether the tare serves the contact now flagged, its flags."""
+
+    tare_nm: np.ndarray
+    by_link_nm: np.ndarray
+    rest_s: float
+    serves: bool
+    flags: np.ndarray
+
+
+def held_arm_step(state: HeldArmTare, residual_nm, by_link_nm, velocity_rad_per_s, static_flags, was_flagged: bool, tared_threshold, period_s: float, tare_gain: float):
+    """One sample of the held arm's tared detector (module docstring), beside the first one's
+    `static_flags`: armed while a contact it served stays flagged, or, none flagged, once the arm
+    has rested REST_TIME_S; its flags on |r - tare| over `tared_threshold` (off below half); the
+    tare serving a contact whose flag rose while armed; the tare taken on while none is flagged.
+    Returns (the next state, every flag: the first detector's or the tared one's)."""
+    rest = rest_time_s(state.rest_s, velocity_rad_per_s, period_s)
+    armed = (was_flagged and state.serves) or (not was_flagged and rest >= REST_TIME_S)
+    residual = np.asarray(residual_nm, dtype=float)
+    tared_flags = hysteresis_flags(state.flags, residual - state.tare_nm, tared_threshold, 0.5 * tared_threshold) if armed else np.zeros(len(residual), dtype=bool)
+    flags = np.asarray(static_flags, dtype=bool) | tared_flags
+    flagged = bool(flags.any())
+    serves = flagged and (armed if not was_flagged else state.serves)
+    tare, by_link = tare_step(state.tare_nm, state.by_link_nm, residual, by_link_nm, flagged, tare_gain)
+    return HeldArmTare(tare, by_link, rest, serves, tared_flags), flags
 
 
 def touched_link(residual_nm, threshold_nm) -> int:
@@ -218,21 +248,15 @@ class RigidMomentumObserver(DiscreteBlocksSystem):
         threshold = detection_threshold_nm(sigma, model_bound + self._sensor_bias)
         static_flags = hysteresis_flags(x["static_flags"], residual, threshold, 0.5 * threshold)
         # The held arm's tare and its detector (module docstring).
-        tare_G = G if first else x["tare_gravity"].reshape(n, n)
-        tare = residual if first else x["tare"]
-        flagged = bool(x["flags"].any())
-        rest = rest_time_s(x["rest_s"][0], v, self._period_s)
-        armed = flagged and x["tare_serves"][0] > 0 or (not flagged and rest >= REST_TIME_S)
-        tared_threshold = tared_threshold_nm(sigma, G, tare_G, self._mass_error, self._com_error, self._sensor_bias, self._gain)
-        tared_flags = hysteresis_flags(x["tared_flags"], residual - tare, tared_threshold, 0.5 * tared_threshold) if armed else np.zeros(n, dtype=bool)
-        flags = static_flags | tared_flags
-        serves = armed if (flags.any() and not flagged) else (x["tare_serves"][0] > 0 and flags.any())
-        tare, tare_G = tare_step(tare, tare_G, residual, G, bool(flags.any()), self._tare_gain)
+        held = HeldArmTare(residual if first else x["tare"], G if first else x["tare_gravity"].reshape(n, n), float(x["rest_s"][0]), bool(x["tare_serves"][0] > 0), x["tared_flags"] > 0)
+        tared_threshold = tared_threshold_nm(sigma, G, held.by_link_nm, self._mass_error, self._com_error, self._sensor_bias, self._gain)
+        tare = held.tare_nm
+        held, flags = held_arm_step(held, residual, G, v, static_flags, bool(x["flags"].any()), tared_threshold, self._period_s, self._tare_gain)
         # The flagged joints (on over a threshold, off below half of it): the most distal one's link.
         x.update(
             residual=residual, integral=integral, threshold=threshold, flags=flags.astype(float), link=float(touched_link(flags, 0.5)),
-            static_flags=static_flags.astype(float), tared_flags=tared_flags.astype(float), tare=tare, tare_gravity=tare_G.ravel(), rest_s=rest, tare_serves=float(serves),
-            contact_torque=residual - tare if serves else residual, contact_threshold=tared_threshold if serves else threshold,
+            static_flags=static_flags.astype(float), tared_flags=held.flags.astype(float), tare=held.tare_nm, tare_gravity=held.by_link_nm.ravel(), rest_s=held.rest_s,
+            tare_serves=float(held.serves), contact_torque=residual - tare if held.serves else residual, contact_threshold=tared_threshold if held.serves else threshold,
             model_bound=model_bound, last_velocity=v,
         )
         self._write_blocks(discrete_state, x)

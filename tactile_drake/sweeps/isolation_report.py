@@ -62,6 +62,10 @@ def force_relative_error(record: dict) -> typing.Optional[float]:
     return float(np.linalg.norm(estimated) / np.linalg.norm(true) - 1.0)
 
 
+def _link_right(record: dict) -> bool:
+    return _number(record.get("link_index_named")) == _number(record.get("link_index_true"))
+
+
 def link_group_figures(records: list) -> dict:
     """One group's figures: contacts (those the truth has), detected, link named right, and over
     the contacts whose point was fixed (not ambiguous) the point error's median and 95th
@@ -81,8 +85,8 @@ def link_group_figures(records: list) -> dict:
         "detected": sum(_truthy(r.get("detected")) for r in touched),
         "strong": len(strong),
         "strong_detected": sum(_truthy(r.get("detected")) for r in strong),
-        "strong_link_right": sum(_number(r.get("link_index_named")) == _number(r.get("link_index_true")) for r in strong),
-        "link_right": sum(_number(r.get("link_index_named")) == _number(r.get("link_index_true")) for r in touched),
+        "strong_link_right": sum(_link_right(r) for r in strong),
+        "link_right": sum(_link_right(r) for r in touched),
         "fixed": len(fixed),
         "point_error_median_m": float(np.median(point_errors)) if point_errors else None,
         "point_error_p95_m": float(np.percentile(point_errors, 95)) if point_errors else None,

@@ -211,7 +211,11 @@ def build_contact_isolation(scenario: Scenario, meshcat=None) -> Station:
     press = None
     if spec.press_back_m > 0:
         press = builder.AddNamedSystem("press_back", PressBackController(dynamics, pose, spec.stiffness_nm_per_rad, PressBackParams(press_m=spec.press_back_m), period))
-    setpoint = press.GetOutputPort("setpoint_torque_nm") if press is not None else add_motion_setpoint(builder, spec, pose, scenario.duration_s) if spec.motion_amplitude_deg else None
+    setpoint = None  # the hold's own: K_p times the pose
+    if press is not None:
+        setpoint = press.GetOutputPort("setpoint_torque_nm")
+    elif spec.motion_amplitude_deg:
+        setpoint = add_motion_setpoint(builder, spec, pose, scenario.duration_s)
     torque = add_hold(builder, scenario.arm, spec, encoders, pose, setpoint)
     builder.Connect(torque.get_output_port(), plant.get_actuation_input_port(instance))
     sensors_model = torque_sensor_model(scenario, arm)
