@@ -83,3 +83,42 @@ def test_impedance_holds_k_times_deflection(elbow_stiffness):
     assert abs(true_elbow_torque) == pytest.approx(series * deflection, rel=0.03)
     # The observer's elbow torque is that torque, within 5 % (the sensor's noise and non-linearity).
     assert last["external"][3] == pytest.approx(abs(true_elbow_torque), rel=0.05)
+
+
+def test_the_controller_s_c_plus_plus_update_gives_its_plain_step():
+    """The JointImpedanceController (a discrete SymbolicVectorSystem) against
+    `joint_impedance_step`, sample by sample over 200 samples: the first (t = 0, only theta_c
+    moves), a stiffness blend with external torques, then a fault from sample 150 on (the motors
+    held where they were); both outputs within 1e-12 at every sample."""
+    from test_observers import _step_system_through
+
+    from tactile_drake.arms.elastic import elastic_arm
+    from tactile_drake.arms.parse import arm_model_plant
+    from tactile_drake.control.joint_impedance_controller import joint_impedance_step
+
+    plant, instance = arm_model_plant("tsetserukou")
+    arm = elastic_arm(plant, instance)
+    n, T, inertia = arm.num_joints, 0.001, [0.05, 0.05, 0.02, 0.02]
+    hold = np.array([1.2, -0.3, 0.4, 0.8])
+    controller = JointImpedanceController(arm, inertia, hold, period_s=T)
+    rng = np.random.default_rng(9)
+    inputs = []
+    for k in range(200):
+        blend = min(1.0, k / 100.0)
+        inputs.append({
+            "desired_angles_rad": np.array([0.5, 0.1, -0.2, 0.9]) + 1e-3 * k,
+            "stiffness_nm_per_rad": np.array([200.0, 200.0, 100.0, 4.0]) * (1.0 - 0.7 * blend),
+            "external_torque_nm": 0.3 * rng.standard_normal(n),
+            "model_gravity_torque_nm": hold + 0.01 * rng.standard_normal(n),
+            "motor_angles_rad": np.array([0.5, 0.1, -0.2, 0.9]) + 0.01 * rng.standard_normal(n),
+            "motor_velocities_rad_per_s": 0.1 * rng.standard_normal(n),
+            "fault": np.array([float(k >= 150)]),
+        })
+    got = _step_system_through(controller, inputs, T)
+    x = dict(deflection=np.zeros(n), rate=np.zeros(n), compliant=np.zeros(n), command=hold, hold=np.zeros(n), holding=np.zeros(1))
+    gains = arm.description.default_gains
+    for k, (values, out) in enumerate(zip(inputs, got)):
+        x = joint_impedance_step(x, values, k * T, inertia, arm.params.spring_stiffness_nm_per_rad, gains, T)
+        np.testing.assert_allclose(out["motor_torque_command_nm"], x["command"], rtol=0, atol=1e-12, err_msg=f"sample {k}")
+        np.testing.assert_allclose(out["compliant_angles_rad"], x["compliant"], rtol=0, atol=1e-12, err_msg=f"sample {k}")
+    np.testing.assert_array_equal(x["hold"], inputs[150]["motor_angles_rad"])  # held where the fault found them

@@ -25,7 +25,7 @@ from tactile_drake.arms import arm_description
 from tactile_drake.arms.panda import PANDA_TORQUE_LIMITS_NM
 from tactile_drake.arms.parse import add_arm, exclude_self_collisions
 from tactile_drake.arms.rigid import rigid_arm
-from tactile_drake.hardware.direct_drive_encoders import JointEncoders
+from tactile_drake.hardware.direct_drive_encoders import joint_encoders
 from tactile_drake.hardware.sensor_model import TorqueSensorModel
 from tactile_drake.perception.rigid_arm_dynamics import RigidArmDynamics
 from tactile_drake.perception.rigid_momentum_observer import (
@@ -194,7 +194,7 @@ def held_panda_with_push(link: str, p_B, force_W, dynamics: RigidArmDynamics, mo
     plant.Finalize()
     plant.SetDefaultPositions(instance, POSE_RAD)
     arm = rigid_arm(plant, instance)
-    encoders = builder.AddSystem(JointEncoders(arm, ANGLE_RESOLUTION_RAD, VELOCITY_RESOLUTION_RAD_PER_S))
+    encoders = builder.AddSystem(joint_encoders(arm, ANGLE_RESOLUTION_RAD, VELOCITY_RESOLUTION_RAD_PER_S))
     builder.Connect(plant.get_state_output_port(), encoders.GetInputPort("plant_state"))
     # The task's hold (a PD with the model file's gravity, C++) and joint-torque sensors.
     torque = add_hold(builder, "panda", ContactIsolationSpec(stiffness_nm_per_rad=list(KP), damping_nm_s_per_rad=list(KD)), encoders, POSE_RAD)

@@ -255,3 +255,93 @@ def test_the_logged_reading_is_the_one_the_observers_read(case):
     np.testing.assert_array_equal(logged, np.array(read))
     assert len({tuple(row) for row in logged}) == len(logged)
     assert np.array_equal(direct.FindLog(context).data().T[1:], logged) == (case == "shipped")
+
+
+def test_the_direct_drive_encoders_c_plus_plus_readings_are_quantize_s():
+    """joint_encoders (a SymbolicVectorSystem) against `quantize` of the plant's joint angles and
+    rates, bit for bit: random states, values on exact half-steps (numpy rounds ties to even),
+    and a rate resolution of 0 (the rates as they are)."""
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from tactile_drake.arms.parse import add_arm
+    from tactile_drake.arms.rigid import rigid_arm
+    from tactile_drake.hardware.direct_drive_encoders import joint_encoders
+
+    plant = MultibodyPlant(0.0)
+    instance = add_arm(plant, "planar3")
+    plant.Finalize()
+    arm = rigid_arm(plant, instance)
+    nq, angle_res, rate_res = arm.num_positions, 2 * np.pi / 2**19, 1e-3
+    rng = np.random.default_rng(3)
+    for resolution in (rate_res, 0.0):
+        encoders = joint_encoders(arm, angle_res, resolution)
+        context = encoders.CreateDefaultContext()
+        for k in range(100):
+            x = rng.standard_normal(nq + arm.num_velocities)
+            if k % 4 == 0:  # ties
+                x[:nq] = (np.round(x[:nq] / angle_res) + 0.5) * angle_res
+                x[nq:] = (np.round(x[nq:] / rate_res) + 0.5) * rate_res
+            encoders.GetInputPort("plant_state").FixValue(context, x)
+            np.testing.assert_array_equal(encoders.GetOutputPort("joint_angles_rad").Eval(context), quantize(x[:nq][arm.q], angle_res))
+            np.testing.assert_array_equal(encoders.GetOutputPort("joint_velocities_rad_per_s").Eval(context), quantize(x[nq:][arm.v], resolution))
+
+
+def _encoder_samples(encoders, states, num_positions, period_s):
+    """Each output of `encoders` at t = 0 before any sample (their start set to the first state's
+    positions), then after each sample of `states`."""
+    from test_observers import _step_system_through
+
+    encoders.set_start_positions(states[0][:num_positions])
+    context = encoders.CreateDefaultContext()
+    encoders.GetInputPort("plant_state").FixValue(context, states[0])
+    first = {encoders.get_output_port(i).get_name(): encoders.get_output_port(i).Eval(context).copy() for i in range(encoders.num_output_ports())}
+    return first, _step_system_through(encoders, [{"plant_state": x} for x in states], period_s)
+
+
+def test_the_elastic_arm_s_c_plus_plus_encoders_sample_and_difference_as_quantize_does():
+    """elastic_joint_encoders against `quantize` and the backward difference: at t = 0, before
+    any sample, the reading of the start positions and a rate of 0; after each sample, that
+    sample's reading and (reading - the one before) / T (the one before the first: the start's),
+    to 1e-12."""
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from tactile_drake.arms.elastic import elastic_arm
+    from tactile_drake.arms.parse import add_arm
+    from tactile_drake.hardware.elastic_joint_encoders import elastic_joint_encoders
+
+    plant = MultibodyPlant(0.0)
+    instance = add_arm(plant)
+    plant.Finalize()
+    arm = elastic_arm(plant, instance)
+    T, nq = 0.001, arm.num_positions
+    rng = np.random.default_rng(8)
+    q0 = rng.standard_normal(nq + arm.num_velocities)
+    states = [q0 + 1e-3 * k * rng.standard_normal(len(q0)) for k in range(30)]
+    first, after = _encoder_samples(elastic_joint_encoders(arm, T), states, nq, T)
+    resolution = arm.params.motor_encoder_resolution_rad
+    readings = [quantize(x[:nq][arm.motor_q], resolution) for x in states]
+    np.testing.assert_array_equal(first["motor_angles_rad"], readings[0])
+    assert not first["motor_velocities_rad_per_s"].any()
+    for k, out in enumerate(after):
+        np.testing.assert_array_equal(out["motor_angles_rad"], readings[k])
+        rate = (readings[k] - readings[k - 1]) / T if k else np.zeros(arm.num_joints)
+        np.testing.assert_allclose(out["motor_velocities_rad_per_s"], rate, rtol=0, atol=1e-12)
+    assert np.abs(after[-1]["motor_velocities_rad_per_s"]).max() > 0.1  # the rates moved
+
+
+def test_the_wam_s_c_plus_plus_encoders_filter_the_difference_as_filtered_rate_step_does():
+    """incremental_encoders against `quantize` and `filtered_rate_step`, sample by sample: the
+    start's reading at t = 0 before any sample, the rates' low-pass from 0, to 1e-12."""
+    from tactile_drake.hardware.incremental_encoders import filtered_rate_step, incremental_encoders
+
+    T, resolution, index = 0.001, 2 * np.pi / 4096 / 100, np.array([0, 1, 3])
+    states = [np.concatenate([0.2 + 0.01 * k * np.arange(1, 5), np.zeros(4)]) for k in range(40)]  # 10-40 rad/s
+    first, after = _encoder_samples(incremental_encoders(4, 4, index, resolution, T, 50.0), states, 4, T)
+    readings = [quantize(x[index], resolution) for x in states]
+    np.testing.assert_array_equal(first["joint_angles_rad"], readings[0])
+    rate = np.zeros(3)
+    for k, out in enumerate(after):
+        rate = filtered_rate_step(rate, readings[k], readings[max(k - 1, 0)], T, 50.0)
+        np.testing.assert_array_equal(out["joint_angles_rad"], readings[k])
+        np.testing.assert_allclose(out["joint_velocities_rad_per_s"], rate, rtol=0, atol=1e-12)
+    assert rate.min() > 5.0  # the filter has risen toward the joints' 10-40 rad/s

@@ -52,6 +52,45 @@ def test_post_position_matches_the_example():
     np.testing.assert_allclose(post_position_m(0.12), [0.2219, 0.0, -0.3891], atol=1e-4)
 
 
+OUT_OF_PLANE = ROOT / "examples" / "scenarios" / "stiffness_probe_out_of_plane.yaml"
+
+
+def test_the_out_of_plane_post_is_where_the_in_plane_one_is_on_the_tilted_forearm():
+    """The out-of-plane scene's post: 0.12 m from the elbow, 2 mm below the forearm at joint 4 =
+    30 degrees, with joint 2 at 20 degrees (the in-plane post's place in the forearm's own frame:
+    along its axis, along the point's motion as the elbow turns down), its axis the normal of the
+    forearm's plane of motion."""
+    from pydrake.math import RollPitchYaw
+
+    from tactile_drake.perception.arm_model import ArmModel
+
+    model, post = ArmModel("tsetserukou"), load_scenario(OUT_OF_PLANE).objects[0]
+    q = np.radians([30.0, 20.0, 0.0, 30.0])
+    elbow, tip = model.forearm_line_m(q)
+    axis = (tip - elbow) / np.linalg.norm(tip - elbow)
+    point, J = model.forearm_point_jacobian(q, 0.12)
+    motion = -J[:, 3] - (-J[:, 3] @ axis) * axis
+    motion /= np.linalg.norm(motion)
+    np.testing.assert_allclose(post.position_m, point + (0.030 + 0.040 + 0.002) * motion, atol=2e-4)
+    post_axis = RollPitchYaw(np.radians(post.rpy_deg)).ToRotationMatrix().matrix()[:, 2]
+    assert abs(post_axis @ np.cross(axis, motion)) == pytest.approx(1.0, abs=1e-4)
+    assert post.position_m[1] > 0.15  # beside the vertical plane y = 0
+
+
+def test_probe_out_of_the_arm_s_plane_locates_the_contact_in_3d(tmp_path):
+    """Joint 2 holds the upper arm 20 degrees out of the vertical plane; the elbow presses the
+    forearm into a wooden post beside that plane (0.15 m from it). The contact point, from all four
+    joints' torques, within 5 mm of the truth (measured 2.6 mm); the stiffness within 8 % (measured
+    5.0 % low, as the in-plane probe's 5.3 %), dangerous."""
+    summary = run(load_scenario(OUT_OF_PLANE), tmp_path, progress=False).summary
+    assert summary["status"] == "ok" and summary["contact_detected"]
+    assert summary["contact_points_true_m"][0][1] > 0.1  # the truth is out of the plane
+    assert summary["contact_point_error_m"] <= 0.005
+    assert summary["classification"] == summary["classification_true"] == "dangerous"
+    assert not summary["stiffness_lower_bound"]
+    assert summary["stiffness_estimate_n_per_m"] == pytest.approx(summary["stiffness_true_n_per_m"], rel=0.08)
+
+
 @pytest.mark.full
 @pytest.mark.parametrize(
     "distance_m, material",

@@ -25,6 +25,8 @@ class ContourTracker(DiscreteBlocksSystem):
     stage, and the outputs) as named discrete blocks. It sees the observer's link angles, contact
     flag and external torques and the estimator's outputs only.
 
+    Python: the stage machine's branches (and the arm model's Jacobians a stage asks for).
+
     Input ports:
         link_angles_rad: the observer's link angles.
         contact: the observer's contact flag.

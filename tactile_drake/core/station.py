@@ -16,7 +16,8 @@ from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, Rando
 from tactile_drake.arms.elastic import ElasticArm, elastic_arm
 from tactile_drake.arms.parse import add_arm
 from tactile_drake.core.scenario import Scenario
-from tactile_drake.hardware.elastic_joint_encoders import Encoders
+from tactile_drake.hardware.elastic_joint_encoders import elastic_joint_encoders
+from tactile_drake.hardware.encoder_hold import SampledEncoders
 from tactile_drake.hardware.motor_drive import motor_drive
 from tactile_drake.hardware.sensor_fault_injector import SensorFaults
 from tactile_drake.hardware.sensor_model import TorqueSensorModel, calibration_curve
@@ -75,7 +76,7 @@ class ArmParts:
     arm: ElasticArm
     objects: list  # of PlacedObject
     sensor: HardwareDiagram  # torque_sensor: measured_torque_nm, spring_torque_nm
-    encoders: Encoders
+    encoders: SampledEncoders  # elastic_joint_encoders
     drive: HardwareDiagram  # motor_drive: actuation, friction_generalized_force
     truth: ContactTruth  # the plant's contact results, for the logs and scores only
     model: ArmModel  # the one model of the arm that every system of the diagram evaluates
@@ -113,7 +114,7 @@ def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmPar
         "sensor_noise",
         RandomSource(RandomDistribution.kGaussian, arm.num_joints, sensor_spec.period_s),
     )
-    encoders = builder.AddNamedSystem("encoders", Encoders(arm, sensor_spec.period_s))
+    encoders = builder.AddSystem(elastic_joint_encoders(arm, sensor_spec.period_s, plant.GetDefaultPositions()))
     drive = builder.AddSystem(motor_drive(arm))
     forces = builder.AddNamedSystem("generalized_force_sum", Adder(2, arm.num_velocities))
     truth = builder.AddNamedSystem("contact_truth", ContactTruth(plant, instance))
@@ -136,7 +137,7 @@ def add_elastic_arm_plant(builder: DiagramBuilder, scenario: Scenario) -> ArmPar
     return ArmParts(plant, scene_graph, arm, objects, sensor, encoders, drive, truth, ArmModel(arm.name), readings, sensor_model)
 
 
-def add_sensor_faults(builder, scenario: Scenario, sensor: HardwareDiagram, encoders: Encoders, sensor_model: TorqueSensorModel) -> SensorReadings:
+def add_sensor_faults(builder, scenario: Scenario, sensor: HardwareDiagram, encoders: SampledEncoders, sensor_model: TorqueSensorModel) -> SensorReadings:
     """The scenario's sensor faults (a SensorFaults block after the sensors), or, with none,
     the sensors' own ports: a run without faults has the diagram it always had; and the port
     the logs read the torque readings from (`logged_torque_port`)."""
@@ -312,6 +313,7 @@ def set_resting_start(parts: ArmParts, link_angles_rad) -> np.ndarray:
     for i, name in enumerate(arm.params.joint_names):
         plant.GetJointByName(name, arm.model_instance).set_default_angle(link_angles_rad[i])
         plant.GetJointByName(name + "_motor", arm.model_instance).set_default_angle(motor_angles[i])
+    parts.encoders.set_start_positions(plant.GetDefaultPositions())  # their first reading
     return motor_angles
 
 

@@ -1,15 +1,19 @@
-"""Joint encoders: quantised angles and their backward-difference rates."""
+"""Joint encoders of an elastic-joint arm: quantised angles and their backward-difference rates."""
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import DiagramBuilder
 
 from tactile_drake.arms.elastic import ElasticArm
-from tactile_drake.hardware.sensor_model import quantize
+from tactile_drake.hardware.encoder_hold import SampledEncoders, add_sampled_readings, build_sampled_encoders
 
 
-class Encoders(LeafSystem):
+def elastic_joint_encoders(arm: ElasticArm, period_s: float = 0.001, start_positions=None) -> SampledEncoders:
     """Incremental encoders on the motor side of every joint (and absolute ones on the link side
-    where the arm has them), sampled every `period_s`.
+    where the arm has them), sampled every `period_s`: the angles quantised
+    (`sensor_model.quantize`), the rates the backward difference of successive readings. The
+    outputs hold between samples: a reader at a sample sees the one before, and at the start the
+    reading of the plant's start state (`start_positions`, the plant's q; zeros if None:
+    `SampledEncoders.set_start_positions` sets it), with a rate of 0. Drake's C++ systems.
 
     Input ports:
         plant_state: the plant's [q; v] (rad, rad/s).
@@ -18,50 +22,14 @@ class Encoders(LeafSystem):
         motor_velocities_rad_per_s: backward difference of successive readings.
         link_angles_rad: only where the arm has link-side encoders.
     """
-
-    def __init__(self, arm: ElasticArm, period_s: float = 0.001):
-        super().__init__()
-        self._arm = arm
-        self._period_s = period_s
-        n = arm.num_joints
-        self._has_link = arm.params.link_encoder_resolution_rad is not None
-        self._state_port = self.DeclareVectorInputPort(
-            "plant_state", arm.num_positions + arm.num_velocities
-        )
-        # Discrete state, each output its own group, served by C++ (a state output port): the
-        # motor angles now, their backward-difference rates (computed at the sample), the link
-        # angles now.
-        self._angles = self.DeclareDiscreteState(n)
-        self._rates = self.DeclareDiscreteState(n)
-        self._link = self.DeclareDiscreteState(n)
-        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._sample)
-        self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
-        self.DeclareStateOutputPort("motor_angles_rad", self._angles)
-        self.DeclareStateOutputPort("motor_velocities_rad_per_s", self._rates)
-        if self._has_link:
-            self.DeclareStateOutputPort("link_angles_rad", self._link)
-
-    def _read(self, context):
-        q = self._state_port.Eval(context)[: self._arm.num_positions]
-        p = self._arm.params
-        motor = quantize(q[self._arm.motor_q], p.motor_encoder_resolution_rad)
-        link = (
-            quantize(q[self._arm.link_q], p.link_encoder_resolution_rad)
-            if self._has_link
-            else np.zeros(self._arm.num_joints)
-        )
-        return motor, link
-
-    def _write(self, discrete_state, motor, rates, link):
-        discrete_state.get_mutable_vector(self._angles).SetFromVector(motor)
-        discrete_state.get_mutable_vector(self._rates).SetFromVector(rates)
-        discrete_state.get_mutable_vector(self._link).SetFromVector(link)
-
-    def _initialize(self, context, discrete_state):
-        motor, link = self._read(context)
-        self._write(discrete_state, motor, np.zeros_like(motor), link)
-
-    def _sample(self, context, discrete_state):
-        previous = context.get_discrete_state(self._angles).value()
-        motor, link = self._read(context)
-        self._write(discrete_state, motor, (motor - previous) / self._period_s, link)
+    p = arm.params
+    channels = [(arm.motor_q, p.motor_encoder_resolution_rad)]
+    if p.link_encoder_resolution_rad is not None:
+        channels.append((arm.link_q, p.link_encoder_resolution_rad))
+    builder = DiagramBuilder()
+    holds, rates = add_sampled_readings(builder, arm.num_positions + arm.num_velocities, channels, period_s, lambda r, now, held: (now - held) / period_s)
+    builder.ExportOutput(holds[0][0].get_output_port(), "motor_angles_rad")
+    builder.ExportOutput(rates.get_output_port(), "motor_velocities_rad_per_s")
+    if len(holds) > 1:
+        builder.ExportOutput(holds[1][0].get_output_port(), "link_angles_rad")
+    return build_sampled_encoders(builder, holds, np.zeros(arm.num_positions) if start_positions is None else start_positions, "encoders")

@@ -94,6 +94,13 @@ def round_half_even(y):
     return symbolic.if_then_else(fraction > 0.5, r + 1.0, symbolic.if_then_else(fraction < 0.5, r, r + odd))
 
 
+def quantized_expressions(values, resolution: float) -> list:
+    """`quantize` of symbolic `values` to `resolution` (0 leaves them as they are),
+    numpy's rounding bit for bit (`round_half_even`)."""
+    resolution = float(resolution)
+    return [round_half_even(v / resolution) * resolution if resolution > 0 else v + 0.0 for v in values]
+
+
 @dataclasses.dataclass(frozen=True)
 class Calibration:
     gain: float  # reading per newton-metre of load, from the best-fit line

@@ -23,6 +23,7 @@ the reference the pinocchio path is tested and measured against.
 
 import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable, SpatialInertia
+from pydrake.symbolic import Expression
 
 from tactile_drake.arms.elastic import elastic_arm, set_arm_angles
 from tactile_drake.arms.parse import arm_model_plant
@@ -125,6 +126,7 @@ class ArmModel:
         self._arm = elastic_arm(plant, instance)
         context = plant.CreateDefaultContext()
         apply_model_errors(plant, context, instance, mass_scale, com_offset_m)
+        self._context = context  # the model's parameters (its errors included)
         if engine == "pinocchio":
             joints = [plant.GetJointByName(name, instance) for name in self._arm.description.joint_names]
             self._terms = PinocchioArmTerms(pinocchio_model(plant, context, joints), "forearm", FOREARM_AXIS)
@@ -157,6 +159,20 @@ class ArmModel:
         if "gravity" not in at:
             at["gravity"] = self._terms.torque_nm(self._q)
         return at["gravity"].copy()
+
+    def torque_expressions(self, link_angles) -> np.ndarray:
+        """`torque_nm` as symbolic expressions (pydrake.symbolic) of `link_angles` (n symbolic
+        expressions, rad): the model plant's Newton-Euler gravity forces on its symbolic copy,
+        with the same parameters (the model's errors), for a SymbolicVectorSystem to evaluate in
+        C++. Their values agree with `torque_nm`'s to rounding (1e-15 N m)."""
+        plant = self._plant.ToSymbolic()
+        context = plant.CreateDefaultContext()
+        context.SetTimeStateAndParametersFrom(self._context)
+        q = np.array([Expression(0.0)] * plant.num_positions(), dtype=object)
+        q[self._arm.link_q] = link_angles
+        q[self._arm.motor_q] = link_angles  # as `set_arm_angles`: the motors follow the links
+        plant.SetPositions(context, q)
+        return -plant.CalcGravityGeneralizedForces(context)[self._arm.link_v]
 
     def mass_matrix(self, link_angles_rad) -> np.ndarray:
         """M(q) of the links (kg m^2; the motors' block is separate: see the model file)."""

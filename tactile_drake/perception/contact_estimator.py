@@ -57,6 +57,9 @@ class ContactEstimator(LeafSystem):
     holds the estimate. It samples every `period_s`, the scenario's perception rate
     (`perception_rate_hz`, by default the sensors'; docs/performance.md).
 
+    Python: it fits (the contact point by the roots of a polynomial, the stiffness by least
+    squares over buffered samples), which Drake's C++ primitives do not.
+
     Input ports:
         motor_angles_rad: the motor encoders.
         external_torque_nm: from the gravity observer.

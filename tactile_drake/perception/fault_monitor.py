@@ -52,6 +52,11 @@ class FaultMonitor(DiscreteBlocksSystem):
     has: the encoders' angles, the measured torques and the controller's motor commands (and the
     arm's model, for the gravity torque) - never the plant, its contacts or the injected fault.
 
+    Python: its diagnosis tries seven kinds of evidence at each joint in order, over running
+    counts and shares. As a C++ SymbolicVectorSystem (about half a microsecond a tick for each
+    state element, measured, before its expressions' own cost) its 60 state elements and that
+    chain would save little of its cost and none of its clarity.
+
     Input ports:
         motor_angles_rad: the motor encoders, rad.
         measured_torque_nm: the torque sensors, N m.

@@ -38,6 +38,8 @@ class LineContactLocator(LeafSystem):
     encoder-derived angles only. It samples every `period_s`, the scenario's perception rate
     (`perception_rate_hz`).
 
+    Python: it keeps a buffer of lines and intersects pairs of them.
+
     Input ports:
         link_angles_rad: the observer's link-angle estimate.
         contact: 1 while the arm moves along an object in contact (the controller's slide phase

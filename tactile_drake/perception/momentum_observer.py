@@ -40,6 +40,11 @@ class MomentumObserver(JointTorqueObserver):
     Mdot v - C v, with Mdot from successive mass matrices. The sensors are tared at rest, as in
     the gravity observer.
 
+    Python, not a C++ SymbolicVectorSystem: its M(q) and C(q, v) v as symbolic expressions are
+    thousands of nodes each (Drake evaluates the trees with no shared subexpressions): gravity
+    and M took 0.74 ms a tick, with C v 2.2 ms, against the pinocchio model's tens of
+    microseconds.
+
     Input ports:
         motor_angles_rad: the motor encoders.
         measured_torque_nm: the torque sensors.

@@ -28,7 +28,7 @@ from tactile_drake.core.scoring import at_first, base_summary
 from tactile_drake.core.station import Station, built_station, log_ports
 from tactile_drake.control.press_back import PressBackParams
 from tactile_drake.control.press_back_controller import PressBackController
-from tactile_drake.hardware.direct_drive_encoders import JointEncoders
+from tactile_drake.hardware.direct_drive_encoders import joint_encoders
 from tactile_drake.hardware.joint_torque_sensors import joint_torque_sensors
 from tactile_drake.hardware.sensor_model import TorqueSensorModel
 from tactile_drake.perception.contact_point_isolator import ContactPointIsolator
@@ -204,7 +204,7 @@ def build_contact_isolation(scenario: Scenario, meshcat=None) -> Station:
     arm = rigid_arm(plant, instance)
     period = scenario.sensor.period_s
 
-    encoders = builder.AddNamedSystem("encoders", JointEncoders(arm, spec.angle_resolution_rad, spec.velocity_resolution_rad_per_s))
+    encoders = builder.AddNamedSystem("encoders", joint_encoders(arm, spec.angle_resolution_rad, spec.velocity_resolution_rad_per_s))
     builder.Connect(plant.get_state_output_port(), encoders.GetInputPort("plant_state"))
     model_error = (spec.model_mass_error, spec.model_com_error)
     dynamics = RigidArmDynamics(scenario.arm, *model_error)

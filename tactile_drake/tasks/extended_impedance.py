@@ -53,7 +53,7 @@ from tactile_drake.control.trajectories import CircleThenDwell
 from tactile_drake.core.scenario import Scenario
 from tactile_drake.core.scoring import at_first, base_summary, true_force_n
 from tactile_drake.core.station import Station, built_station, held_for_log, log_ports
-from tactile_drake.hardware.direct_drive_encoders import JointEncoders
+from tactile_drake.hardware.direct_drive_encoders import joint_encoders
 from tactile_drake.hardware.force_torque_sensor import WristForceTorqueSensor
 from tactile_drake.tasks import Task
 from tactile_drake.tasks.extended_impedance_spec import ExtendedImpedanceSpec, check_extended_impedance_spec, wall_contact
@@ -145,7 +145,7 @@ def build_extended_impedance(scenario: Scenario, meshcat=None) -> Station:
     path = seed_path(spec)
 
     period = spec.control_period_s
-    encoders = builder.AddNamedSystem("encoders", JointEncoders(arm, spec.angle_resolution_rad, spec.velocity_resolution_rad_per_s))
+    encoders = builder.AddNamedSystem("encoders", joint_encoders(arm, spec.angle_resolution_rad, spec.velocity_resolution_rad_per_s))
     sensor_joint = plant.GetJointByName(SENSOR_JOINT, instance).index()
     sensor = builder.AddNamedSystem("wrist_sensor", WristForceTorqueSensor(plant, sensor_joint, spec.force_noise_n, spec.torque_noise_nm))
     noise = builder.AddNamedSystem("wrist_sensor_noise", RandomSource(RandomDistribution.kGaussian, 6, period))

@@ -23,6 +23,8 @@ TRUTH = SignalLayout(("force_W", 3), "force_n", ("centre_of_pressure_W", 3), ("n
 class ContactTruth(LeafSystem):
     """The total contact force the world exerts on the arm, where, and along which normal.
 
+    Python: it reads the plant's ContactResults (an abstract value) contact by contact.
+
     Input ports:
         contact_results: the plant's ContactResults.
     Output ports:
