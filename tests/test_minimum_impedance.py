@@ -19,7 +19,7 @@ from tactile_drake.control.wam_trajectories import Probing, Quadrant
 from tactile_drake.core.scenario import ScenarioError
 from tactile_drake.tasks.scenario_file import load_scenario, load_scenario_text
 from tactile_drake.hardware.friction import friction_torque_nm
-from tactile_drake.hardware.joint_stiction import joint_stiction
+from tactile_drake.hardware.joint_stiction import JointStiction
 from tactile_drake.identification.regression import coulomb_from_ramps, least_squares, stacked_regression
 from tactile_drake.runs.runner import run
 
@@ -135,7 +135,7 @@ def _rotor_under_torque(torque_nm: float, coulomb_nm: float = 0.5, duration_s: f
     plant.Finalize()
     builder = DiagramBuilder()
     builder.AddSystem(plant)
-    stiction = builder.AddSystem(joint_stiction(1, [0], [coulomb_nm], 0.001, 1000.0, 5.0, 1))
+    stiction = builder.AddSystem(JointStiction(1, [0], [coulomb_nm], 0.001, 1000.0, 5.0, 1))
     builder.Connect(plant.get_state_output_port(), stiction.GetInputPort("plant_state"))
     builder.Connect(stiction.GetOutputPort("generalized_force_nm"), plant.get_applied_generalized_force_input_port())
     source = builder.AddSystem(ConstantVectorSource([torque_nm]))
@@ -148,33 +148,6 @@ def _rotor_under_torque(torque_nm: float, coulomb_nm: float = 0.5, duration_s: f
         angles.append(plant.GetPositions(plant.GetMyContextFromRoot(simulator.get_context()))[0])
     state = plant.GetPositionsAndVelocities(plant.GetMyContextFromRoot(simulator.get_context()))
     return np.array(angles), state[1]
-
-
-def test_the_stiction_s_c_plus_plus_step_gives_its_plain_math():
-    """joint_stiction (a discrete SymbolicVectorSystem) against `bristle_step` and
-    `stick_slip_torque_nm` on the same bristles and rates: stuck, at the limit and slipping,
-    either way; the force on the stiction joints and the next deflections within 1e-12, zero on
-    the other joints."""
-    from tactile_drake.hardware.friction import bristle_step, stick_slip_torque_nm
-
-    active, S, k, d, h = np.array([0, 1, 3]), np.array([1.2, 0.8, 0.3]), np.array([5000.0, 5000.0, 1000.0]), np.array([5.0, 5.0, 2.0]), 0.001
-    stiction = joint_stiction(4, active, S, h, k, d)
-    assert stiction.get_name() == "joint_stiction"
-    leaf = stiction.GetSubsystemByName("bristles")
-    context = stiction.CreateDefaultContext()
-    rng = np.random.default_rng(5)
-    for _ in range(200):
-        z = (S / k) * rng.uniform(-1.0, 1.0, 3)
-        state = np.concatenate([rng.standard_normal(4), rng.choice([0.0, 1e-3, 0.1, 2.0]) * rng.standard_normal(4)])
-        context.SetDiscreteState(z)
-        stiction.GetInputPort("plant_state").FixValue(context, state)
-        z_next, slipping = bristle_step(z, state[4 + active], h, S, k)
-        force = stiction.GetOutputPort("generalized_force_nm").Eval(context)
-        np.testing.assert_allclose(force[active], stick_slip_torque_nm(z_next, slipping, state[4 + active], k, d), rtol=0, atol=1e-12)
-        assert force[2] == 0.0
-        np.testing.assert_array_equal(stiction.GetOutputPort("bristle_rad").Eval(context), z)
-        updated = leaf.EvalUniquePeriodicDiscreteUpdate(leaf.GetMyContextFromRoot(context)).get_vector().value()
-        np.testing.assert_allclose(updated, z_next, rtol=0, atol=1e-15)
 
 
 def test_stiction_holds_below_coulomb_without_creep_and_slides_above():
@@ -212,13 +185,13 @@ def test_the_law_gives_the_arm_the_impedance_it_asks():
 def _plant_tip_acceleration(wam_plant, q, qd, tau):
     """The tip's acceleration under joint torques `tau` as the plant has it: its own inertia,
     gravity, Coriolis and joint damping (Drake's inverse dynamics, solved for the acceleration)
-    and its own stick-slip friction (`joint_stiction`, its bristles slipped in the direction of
+    and its own stick-slip friction (`JointStiction`, its bristles slipped in the direction of
     motion, as they are once a joint slides)."""
     plant, context, _ = wam_plant
     bias = drake_torque(plant, context, q, qd, np.zeros(3))
     H = np.column_stack([drake_torque(plant, context, q, qd, column) - bias for column in np.eye(3)])
     k = 1000.0
-    stiction = joint_stiction(4, ACTIVE, COULOMB_FRICTION_NM, 0.001, k, 5.0)
+    stiction = JointStiction(4, ACTIVE, COULOMB_FRICTION_NM, 0.001, k, 5.0)
     stiction_context = stiction.CreateDefaultContext()
     state = np.zeros(8)
     state[ACTIVE], state[4 + np.array(ACTIVE)] = q, qd

@@ -328,20 +328,3 @@ def test_the_elastic_arm_s_c_plus_plus_encoders_sample_and_difference_as_quantiz
         np.testing.assert_allclose(out["motor_velocities_rad_per_s"], rate, rtol=0, atol=1e-12)
     assert np.abs(after[-1]["motor_velocities_rad_per_s"]).max() > 0.1  # the rates moved
 
-
-def test_the_wam_s_c_plus_plus_encoders_filter_the_difference_as_filtered_rate_step_does():
-    """incremental_encoders against `quantize` and `filtered_rate_step`, sample by sample: the
-    start's reading at t = 0 before any sample, the rates' low-pass from 0, to 1e-12."""
-    from tactile_drake.hardware.incremental_encoders import filtered_rate_step, incremental_encoders
-
-    T, resolution, index = 0.001, 2 * np.pi / 4096 / 100, np.array([0, 1, 3])
-    states = [np.concatenate([0.2 + 0.01 * k * np.arange(1, 5), np.zeros(4)]) for k in range(40)]  # 10-40 rad/s
-    first, after = _encoder_samples(incremental_encoders(4, 4, index, resolution, T, 50.0), states, 4, T)
-    readings = [quantize(x[index], resolution) for x in states]
-    np.testing.assert_array_equal(first["joint_angles_rad"], readings[0])
-    rate = np.zeros(3)
-    for k, out in enumerate(after):
-        rate = filtered_rate_step(rate, readings[k], readings[max(k - 1, 0)], T, 50.0)
-        np.testing.assert_array_equal(out["joint_angles_rad"], readings[k])
-        np.testing.assert_allclose(out["joint_velocities_rad_per_s"], rate, rtol=0, atol=1e-12)
-    assert rate.min() > 5.0  # the filter has risen toward the joints' 10-40 rad/s

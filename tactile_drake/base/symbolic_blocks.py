@@ -52,7 +52,11 @@ class SymbolicBlocks:
     Drake evaluates an expression as the tree it is, so a subexpression the update uses several
     times (the model's gravity torque at the link angles: the gravity observer's update took 82
     us a tick with it inline, 50 us computed ahead) is evaluated once there instead of at every
-    use."""
+    use.
+
+    Drake 1.58 asks every system of a diagram with continuous state for its time derivatives, and
+    a discrete SymbolicVectorSystem fails there: these systems serve diagrams whose state is all
+    discrete (the elastic arm's, on SAP's discrete plant)."""
 
     def __init__(self, inputs: dict, blocks: dict, initial: dict | None = None):
         self._inputs = {name: MakeVectorVariable(size, name) for name, size in inputs.items()}

@@ -13,10 +13,8 @@ from tactile_drake.arms.parse import add_arm
 from tactile_drake.arms.rigid import RigidArm, rigid_arm
 from tactile_drake.arms.wam import ACTIVE_JOINTS, COULOMB_FRICTION_NM
 from tactile_drake.core.station import scale_resolution_hints
-from tactile_drake.hardware.encoder_hold import SampledEncoders
-from tactile_drake.hardware.hardware_diagram import HardwareDiagram
-from tactile_drake.hardware.incremental_encoders import incremental_encoders
-from tactile_drake.hardware.joint_stiction import joint_stiction
+from tactile_drake.hardware.incremental_encoders import IncrementalEncoders
+from tactile_drake.hardware.joint_stiction import JointStiction
 from tactile_drake.world.objects import add_object
 from tactile_drake.world.truth import ContactTruth
 
@@ -42,8 +40,8 @@ class WamParts:
     scene_graph: object
     arm: RigidArm
     objects: list  # of PlacedObject
-    encoders: SampledEncoders  # incremental_encoders
-    stiction: HardwareDiagram | None
+    encoders: IncrementalEncoders
+    stiction: JointStiction | None
     truth: ContactTruth  # for the logs and scores only
 
 
@@ -80,10 +78,10 @@ def add_wam_plant(builder, plant_config: MultibodyPlantConfig, object_specs=(), 
     state = plant.get_state_output_port()
     friction = None
     if stiction:
-        friction = builder.AddNamedSystem("joint_stiction", joint_stiction(arm.num_positions, arm.v[ACTIVE_JOINTS], COULOMB_FRICTION_NM, plant_config.time_step, BRISTLE_STIFFNESS_NM_PER_RAD, BRISTLE_DAMPING_NM_S_PER_RAD, arm.num_velocities))
+        friction = builder.AddNamedSystem("joint_stiction", JointStiction(arm.num_positions, arm.v[ACTIVE_JOINTS], COULOMB_FRICTION_NM, plant_config.time_step, BRISTLE_STIFFNESS_NM_PER_RAD, BRISTLE_DAMPING_NM_S_PER_RAD, arm.num_velocities))
         builder.Connect(state, friction.GetInputPort("plant_state"))
         builder.Connect(friction.GetOutputPort("generalized_force_nm"), plant.get_applied_generalized_force_input_port())
-    encoders = builder.AddSystem(incremental_encoders(arm.num_positions, arm.num_velocities, arm.q, encoder_resolution_rad, sensor_period_s, start_positions=plant.GetDefaultPositions()))
+    encoders = builder.AddNamedSystem("encoders", IncrementalEncoders(arm.num_positions, arm.num_velocities, arm.q, encoder_resolution_rad, sensor_period_s))
     builder.Connect(state, encoders.GetInputPort("plant_state"))
     truth = builder.AddNamedSystem("contact_truth", ContactTruth(plant, arm.model_instance))
     builder.Connect(plant.get_contact_results_output_port(), truth.GetInputPort("contact_results"))
@@ -95,7 +93,6 @@ def set_wam_start(parts: WamParts, active_angles_rad) -> None:
     for index, angle in zip(ACTIVE_JOINTS, active_angles_rad):
         name = parts.arm.description.joint_names[index]
         parts.plant.GetJointByName(name, parts.arm.model_instance).set_default_angle(float(angle))
-    parts.encoders.set_start_positions(parts.plant.GetDefaultPositions())  # their first reading
 
 
 def connect_actuation(builder, parts: WamParts, port) -> None:

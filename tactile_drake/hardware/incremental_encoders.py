@@ -2,33 +2,22 @@
 rates."""
 
 import numpy as np
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.framework import LeafSystem
 
 from tactile_drake.base.filters import low_pass_step
-from tactile_drake.hardware.encoder_hold import SampledEncoders, add_sampled_readings, build_sampled_encoders
-
-
-def rate_filter_gain(period_s: float, cutoff_hz: float) -> float:
-    """The gain of the rates' first-order low-pass at `cutoff_hz` (a time constant of
-    1 / (2 pi f)), discretised exactly at `period_s`."""
-    return float(1.0 - np.exp(-2.0 * np.pi * cutoff_hz * period_s))
+from tactile_drake.hardware.sensor_model import quantize
 
 
 def filtered_rate_step(rate, angle_now, angle_before, period_s: float, cutoff_hz: float):
-    """One sample of a first-order low-pass (cutoff `cutoff_hz`) on the backward difference of two
-    angle readings."""
-    return low_pass_step(rate, (angle_now - angle_before) / period_s, rate_filter_gain(period_s, cutoff_hz))
+    """One sample of a first-order low-pass (cutoff `cutoff_hz`: a time constant of 1 / (2 pi f))
+    on the backward difference of two angle readings."""
+    return low_pass_step(rate, (angle_now - angle_before) / period_s, 1.0 - np.exp(-2.0 * np.pi * cutoff_hz * period_s))
 
 
-def incremental_encoders(num_positions: int, num_velocities: int, position_indices, resolution_rad: float,
-                         period_s: float = 0.001, rate_cutoff_hz: float = 50.0, start_positions=None) -> SampledEncoders:
+class IncrementalEncoders(LeafSystem):
     """Incremental encoders on every joint of a rigid arm, sampled every `period_s`: the angle
-    quantised to `resolution_rad` (`sensor_model.quantize`), the rate the backward difference of
-    successive readings through a first-order low-pass at `rate_cutoff_hz`
-    (`filtered_rate_step`). The outputs hold between samples: a reader at a sample sees the one
-    before, and at the start the reading of the plant's start state (`start_positions`, the
-    plant's q; zeros if None: `SampledEncoders.set_start_positions` sets it), with a rate of 0.
-    Drake's C++ systems.
+    quantised to `resolution_rad`, the rate the backward difference of successive readings
+    through a first-order low-pass at `rate_cutoff_hz`. The outputs hold between samples.
 
     Input ports:
         plant_state: the plant's [q; v] (rad, rad/s).
@@ -36,9 +25,35 @@ def incremental_encoders(num_positions: int, num_velocities: int, position_indic
         joint_angles_rad: the readings of the joints `position_indices` (rad).
         joint_velocities_rad_per_s: their filtered rates (rad/s).
     """
-    gain = rate_filter_gain(period_s, rate_cutoff_hz)
-    builder = DiagramBuilder()
-    holds, rates = add_sampled_readings(builder, num_positions + num_velocities, [(position_indices, resolution_rad)], period_s, lambda r, now, held: low_pass_step(r, (now - held) / period_s, gain))
-    builder.ExportOutput(holds[0][0].get_output_port(), "joint_angles_rad")
-    builder.ExportOutput(rates.get_output_port(), "joint_velocities_rad_per_s")
-    return build_sampled_encoders(builder, holds, np.zeros(num_positions) if start_positions is None else start_positions, "encoders")
+
+    def __init__(self, num_positions: int, num_velocities: int, position_indices, resolution_rad: float,
+                 period_s: float = 0.001, rate_cutoff_hz: float = 50.0):
+        super().__init__()
+        self._nq, self._q_index = num_positions, np.asarray(position_indices)
+        self._resolution, self._period, self._cutoff = resolution_rad, period_s, rate_cutoff_hz
+        n = len(self._q_index)
+        self._n = n
+        self._state_port = self.DeclareVectorInputPort("plant_state", num_positions + num_velocities)
+        # Discrete state, each output its own group, served by C++ (a state output port): the
+        # angle readings and their filtered rates.
+        self._angles = self.DeclareDiscreteState(n)
+        self._rates = self.DeclareDiscreteState(n)
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._sample)
+        self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
+        self.DeclareStateOutputPort("joint_angles_rad", self._angles)
+        self.DeclareStateOutputPort("joint_velocities_rad_per_s", self._rates)
+
+    def _read(self, context):
+        q = self._state_port.Eval(context)[: self._nq]
+        return quantize(q[self._q_index], self._resolution)
+
+    def _initialize(self, context, discrete_state):
+        discrete_state.get_mutable_vector(self._angles).SetFromVector(self._read(context))
+        discrete_state.get_mutable_vector(self._rates).SetFromVector(np.zeros(self._n))
+
+    def _sample(self, context, discrete_state):
+        before = context.get_discrete_state(self._angles).value()
+        angle = self._read(context)
+        rate = filtered_rate_step(context.get_discrete_state(self._rates).value(), angle, before, self._period, self._cutoff)
+        discrete_state.get_mutable_vector(self._angles).SetFromVector(angle)
+        discrete_state.get_mutable_vector(self._rates).SetFromVector(rate)
