@@ -1,7 +1,8 @@
-"""What the contact observers of an elastic-joint arm share (`gravity_observer.py`,
-`momentum_observer.py`): the motor encoders and the torque sensors as input ports, the link
-angles behind the springs and the model gravity torque at them, the sensors' tare, and per-joint
-contact flags with hysteresis on the external-torque estimate."""
+"""The base of the momentum observer (`momentum_observer.py`), a Python system on an elastic-joint
+arm: the motor encoders and the torque sensors as input ports, the link angles behind the springs
+and the model gravity torque at them, the sensors' tare, and per-joint contact flags with
+hysteresis on the external-torque estimate. (The gravity observer is Drake's C++ now and uses the
+same plain functions of `contact_detection.py` directly.)"""
 
 from tactile_drake.base.discrete_blocks import DiscreteBlocksSystem
 from tactile_drake.perception.arm_model import ArmModel
